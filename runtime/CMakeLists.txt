@@ -1,0 +1,13 @@
+# The runtime a renderer links: open + verify + map a baked file, sample / pdf / eval.
+# Depends on the FlatBuffers headers and zstd only.
+add_library(brdfbake_runtime
+  src/library.cpp
+  src/mapped_file.cpp
+  src/material.cpp)
+add_library(brdfbake::runtime ALIAS brdfbake_runtime)
+target_include_directories(brdfbake_runtime
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(brdfbake_runtime
+  PUBLIC brdfbake::schema
+  PRIVATE zstd::libzstd_shared brdfbake_warnings)

@@ -1,0 +1,18 @@
+// Blinn 1977, normalised Blinn–Phong: f = kd/π + ks (n+8)/(8π) (n·h)^n, h = normalize(wi+wo).
+// Coefficients: [kd, ks, n].
+#pragma once
+#include <cmath>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct Blinn {
+  double kd = 0.5, ks = 0.5, n = 100;
+  double eval(const Dir& wi, const Dir& wo) const {
+    if (wi.z <= 0 || wo.z <= 0) return 0.0;
+    const double ch = normalize(wi + wo).z;
+    return kd * kInvPi + ks * (n + 8) / (8 * kPi) * std::pow(ch, n);
+  }
+};
+
+}  // namespace brdfbake::models

@@ -1,0 +1,47 @@
+// Cook–Torrance 1982: f = kd/π + ks · F(cd) D(h) G / (4 ci co), Beckmann D of roughness m,
+// V-cavity G = min(1, 2 ch co/cd, 2 ch ci/cd), F the unpolarised dielectric Fresnel of index
+// eta, or Schlick's F_s(f0, cd) when f0 was given.
+// Coefficients: [kd, ks, m, eta, f0, use_f0 (0 or 1)].
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+// Unpolarised Fresnel reflectance of a dielectric of relative index eta at cosine c.
+inline double fresnel_dielectric(double c, double eta) {
+  const double g2 = eta * eta - 1 + c * c;
+  if (g2 <= 0) return 1.0;  // total internal reflection (eta < 1 only)
+  const double g = std::sqrt(g2);
+  const double a = (g - c) / (g + c);
+  const double b = (c * (g + c) - 1) / (c * (g - c) + 1);
+  return 0.5 * a * a * (1 + b * b);
+}
+
+inline double fresnel_schlick(double f0, double c) {
+  const double m = 1 - c, m2 = m * m;
+  return f0 + (1 - f0) * m2 * m2 * m;
+}
+
+struct CookTorrance {
+  double kd = 0.2, ks = 0.8, m = 0.2, eta = 1.5, f0 = 0.04;
+  bool use_f0 = false;
+
+  double eval(const Dir& wi, const Dir& wo) const {
+    const double ci = wi.z, co = wo.z;
+    if (ci <= 0 || co <= 0) return 0.0;
+    const Dir h = normalize(wi + wo);
+    const double ch = h.z, cd = std::max(dot(h, wi), 1e-12);
+    const double ch2 = ch * ch, m2 = m * m;
+    const double d = std::exp((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
+    // G / (ci co) taken term by term so that it stays finite as ci or co go to 0:
+    // min(1, a co, a ci) / (ci co) = min(1/(ci co), a/ci, a/co) with a = 2 ch / cd.
+    const double a = 2 * ch / cd;
+    const double g_over = std::min({1.0 / (ci * co), a / ci, a / co});
+    const double fr = use_f0 ? fresnel_schlick(f0, cd) : fresnel_dielectric(cd, eta);
+    return kd * kInvPi + ks * fr * d * g_over * 0.25;
+  }
+};
+
+}  // namespace brdfbake::models

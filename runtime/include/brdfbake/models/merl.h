@@ -1,0 +1,52 @@
+// MERL measured BRDFs (Matusik et al. 2003), indexed exactly as the reference reader
+// (MERL's BRDFRead.cpp) does: half/difference angles, nearest bin,
+//   θh bin = int(sqrt(θh / (π/2)) · 90), θd bin = int(θd / (π/2) · 90),
+//   φd folded to [0, π) (reciprocity), bin = int(φd / π · 180), each clamped to its range.
+// The table is 3 planar channels of 90 · 90 · 180 values, already scaled by the reader's
+// 1/1500, 1.15/1500, 1.66/1500, with unmeasured (negative) entries set to 0.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+inline constexpr int kMerlThetaH = 90, kMerlThetaD = 90, kMerlPhiD = 180;
+inline constexpr std::size_t kMerlChannelSize = std::size_t(kMerlThetaH) * kMerlThetaD * kMerlPhiD;
+inline constexpr double kMerlScale[3] = {1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0};
+
+// Index into one channel of the table for the direction pair (wi, wo), both above the surface.
+inline std::size_t merl_index(const Dir& wi, const Dir& wo) {
+  const Dir h = normalize(wi + wo);
+  const double theta_h = std::acos(std::clamp(h.z, -1.0, 1.0));
+  const double phi_h = std::atan2(h.y, h.x);
+  // Difference vector: wi expressed in the frame where h is the pole — rotate by −φh about
+  // the normal, then by −θh about the binormal (the reader's rotate_vector calls).
+  const double cp = std::cos(phi_h), sp = std::sin(phi_h);
+  const double tx = wi.x * cp + wi.y * sp, ty = -wi.x * sp + wi.y * cp, tz = wi.z;
+  const double ct = std::cos(theta_h), st = std::sin(theta_h);
+  const double dx = tx * ct - tz * st, dy = ty, dz = tx * st + tz * ct;
+  const double theta_d = std::acos(std::clamp(dz, -1.0, 1.0));
+  double phi_d = std::atan2(dy, dx);
+  if (phi_d < 0) phi_d += kPi;
+
+  int ih = 0;
+  if (theta_h > 0) ih = std::clamp(int(std::sqrt(theta_h / (kPi / 2)) * kMerlThetaH), 0, kMerlThetaH - 1);
+  const int id = std::clamp(int(theta_d / (kPi / 2) * kMerlThetaD), 0, kMerlThetaD - 1);
+  const int ip = std::clamp(int(phi_d / kPi * kMerlPhiD), 0, kMerlPhiD - 1);
+  return std::size_t(ip) + std::size_t(id) * kMerlPhiD + std::size_t(ih) * kMerlPhiD * kMerlThetaD;
+}
+
+struct Merl {
+  const float* rgb = nullptr;  // 3 * kMerlChannelSize values, borrowed
+
+  Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
+    if (wi.z <= 0 || wo.z <= 0 || rgb == nullptr) return {};
+    const std::size_t i = merl_index(wi, wo);
+    return {rgb[i], rgb[i + kMerlChannelSize], rgb[i + 2 * kMerlChannelSize]};
+  }
+  double eval(const Dir& wi, const Dir& wo) const { return luminance(eval_rgb(wi, wo)); }
+};
+
+}  // namespace brdfbake::models

@@ -1,0 +1,132 @@
+// brdfbake runtime: open a baked file, look materials up, sample directions ∝ f_r · cos.
+//
+// Lifetimes: a Library owns its memory-mapped file and the inflated sections; every Material
+// pointer it hands out stays valid until the Library is closed, moved from or destroyed.
+// Threads: after open() returns, every const call may run concurrently from any thread.
+// Memory: open() allocates; sample / pdf / eval / sample_batch never allocate, never throw.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "brdfbake/models.h"
+#include "brdfbake/vec.h"
+
+namespace brdfbake {
+
+// The format version this runtime reads; files of another version are refused at open.
+inline constexpr std::uint32_t kFormatVersion = 1;
+
+enum class SampleStatus : std::uint8_t {
+  ok = 0,
+  below_horizon,       // wo.z <= 0 (or not finite): nothing is reflected
+  no_energy,           // f_r is zero for this wo everywhere on the hemisphere
+  too_many_trials,     // rejection gave up after kMaxTrials (never observed for valid bakes)
+};
+
+struct BsdfSample {
+  Vec3 wi;                 // sampled direction toward the light, local frame, unit length
+  float pdf = 0;           // solid-angle density of wi, equal to Material::pdf(wo, wi)
+  Rgb f;                   // f_r(wo, wi)
+  Rgb weight;              // f_r · cos θi / pdf: the Monte Carlo weight of the sample
+  SampleStatus status = SampleStatus::no_energy;
+  std::uint16_t trials = 0;  // rejection trials this sample took
+  bool ok() const { return status == SampleStatus::ok; }
+};
+
+// A caller-owned generator of uniform numbers in [0, 1), borrowed for one call. Any callable
+// `g()` returning a floating-point number in [0, 1) works; it must not throw.
+class UniformSource {
+ public:
+  template <class G>
+  explicit UniformSource(G& g) noexcept : state_(&g), next_([](void* s) noexcept { return double((*static_cast<G*>(s))()); }) {}
+  double next() const noexcept { return next_(state_); }
+
+ private:
+  void* state_;
+  double (*next_)(void*) noexcept;
+};
+
+// Per-slice figures, for inspection and tests.
+struct SliceInfo {
+  float theta = 0, phi = 0;       // incident direction of the slice (radians)
+  double integral = 0;            // directional albedo (luminance) at that direction
+  double envelope = 0;            // Σ area · bound; envelope / integral = mean trials
+  std::uint32_t node_count = 0, leaf_count = 0;
+};
+
+class Material {
+ public:
+  static constexpr int kMaxTrials = 4096;
+
+  std::string_view name() const noexcept;
+  ModelId model() const noexcept;
+  const BrdfModel& brdf() const noexcept;
+  std::uint64_t content_hash() const noexcept;
+  std::size_t slice_count() const noexcept;
+  SliceInfo slice_info(std::size_t i) const noexcept;
+  int theta_slices() const noexcept;
+  int phi_slices() const noexcept;
+  // The inflated MaterialData FlatBuffer (schema/baked_library.fbs), for tools that read it.
+  const std::uint8_t* section_data() const noexcept;
+  std::size_t section_size() const noexcept;
+
+  // Samples wi for the incident direction wo (local frame, unit length) from two uniform
+  // numbers in [0,1), for renderers whose samplers hand out dimensions. The first rejection
+  // trial uses u0, u1; further trials draw from a generator seeded by a hash of (u, wo), so the
+  // result is a deterministic function of (wo, u0, u1).
+  BsdfSample sample(Vec3 wo, float u0, float u1) const noexcept;
+  // Same distribution, every random number from the caller's generator.
+  BsdfSample sample(Vec3 wo, UniformSource uniform) const noexcept;
+  // The solid-angle density sample() draws wi from (for MIS); 0 where it never samples.
+  float pdf(Vec3 wo, Vec3 wi) const noexcept;
+  // f_r(wo, wi); zero below the horizon.
+  Rgb eval(Vec3 wo, Vec3 wi) const noexcept;
+  // Fills out[0..count) with samples for one wo, spread over the leaves in proportion to their
+  // probability (paper §3.6) before the rest is drawn independently; every sample has the
+  // distribution of sample(). Deterministic for a seed. Returns how many are valid (all of
+  // them, or 0 when wo has no energy or is below the horizon).
+  std::size_t sample_batch(Vec3 wo, std::uint64_t seed, BsdfSample* out, std::size_t count) const noexcept;
+
+  struct State;  // implementation detail (runtime/src)
+  explicit Material(const State* state) noexcept : state_(state) {}
+
+ private:
+  const State* state_;
+};
+
+class Library {
+ public:
+  Library() noexcept;
+  ~Library();
+  Library(Library&&) noexcept;
+  Library& operator=(Library&&) noexcept;
+  Library(const Library&) = delete;
+  Library& operator=(const Library&) = delete;
+
+  // Maps and verifies the baked file at `path` (FlatBuffers verifier, then range and alignment
+  // checks of every material; compressed sections are inflated here). On failure returns
+  // false, leaves the Library closed and sets `error` to one line naming the file, the
+  // material and the problem.
+  bool open(const std::string& path, std::string* error) noexcept;
+  void close() noexcept;
+
+  // The material called `name`, or nullptr.
+  const Material* find(std::string_view name) const noexcept;
+  std::size_t size() const noexcept;
+  const Material& material(std::size_t i) const noexcept;
+  // Size of the mapped file in bytes, and of the section material i occupies in it.
+  std::size_t file_size() const noexcept;
+  std::size_t stored_section_size(std::size_t i) const noexcept;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace brdfbake

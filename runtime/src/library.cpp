@@ -1,0 +1,214 @@
+// Library: map the baked file, verify it once, inflate compressed sections, index materials.
+//
+// Untrusted input is the normal case: the FlatBuffers verifier checks every offset of the
+// directory and of each section, then verify_material() checks what the verifier cannot know
+// (enum ranges, tree links, alias indices, finite bounds, sizes against the settings), so the
+// sampling code can read without checks.
+#include <zstd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <new>
+#include <string>
+
+#include "brdfbake/baked_library_generated.h"
+#include "brdfbake/runtime.h"
+#include "mapped_file.h"
+#include "material_state.h"
+
+namespace brdfbake {
+
+struct Library::Impl {
+  std::string path;
+  detail::MappedFile file;
+  std::vector<std::unique_ptr<std::uint64_t[]>> inflated;  // 8-byte aligned section copies
+  std::vector<std::unique_ptr<Material::State>> states;
+  std::vector<Material> materials;
+  std::vector<std::size_t> stored_sizes;
+};
+
+namespace {
+
+constexpr std::uint64_t kMaxSectionBytes = std::uint64_t(1) << 32;  // 4 GiB: refuse anything larger
+constexpr std::uint32_t kLeafBit = 0x80000000u;
+
+bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0; }
+
+// Checks one slice's tree; returns an empty string or the problem.
+std::string verify_slice(const fb::Slice& s) {
+  const auto* nodes = s.nodes();
+  const auto* leaves = s.leaves();
+  if (nodes == nullptr || nodes->size() == 0) return "has no quadtree nodes";
+  if (leaves == nullptr || leaves->size() == 0) return "has no leaves";
+  if (leaves->size() >= kLeafBit) return "has too many leaves";
+  if (!std::isfinite(s.theta()) || s.theta() < 0 || s.theta() >= 1.5707964f) return "has an incident elevation out of [0, 90°)";
+  if (!std::isfinite(s.phi())) return "has a non-finite azimuth";
+  if (!finite_nonnegative(s.integral()) || !finite_nonnegative(s.envelope())) return "has a non-finite or negative integral";
+  if (s.integral() > 0 && !(s.envelope() >= s.integral() * 0.999)) return "has an envelope below its integral";
+  std::vector<std::uint8_t> leaf_seen(leaves->size(), 0);
+  for (flatbuffers::uoffset_t i = 0; i < nodes->size(); ++i) {
+    const std::uint32_t link = nodes->Get(i)->link();
+    if (link & kLeafBit) {
+      const std::uint32_t leaf = link & ~kLeafBit;
+      if (leaf >= leaves->size()) return "node " + std::to_string(i) + " names a leaf out of range";
+      if (leaf_seen[leaf]++) return "leaf " + std::to_string(leaf) + " is reached twice";
+    } else if (link <= i || std::uint64_t(link) + 4 > nodes->size()) {
+      return "node " + std::to_string(i) + " has a child link out of range";
+    }
+  }
+  for (flatbuffers::uoffset_t i = 0; i < leaves->size(); ++i) {
+    const fb::Leaf& l = *leaves->Get(i);
+    const bool rect_ok = std::isfinite(l.x0()) && std::isfinite(l.y0()) && l.x0() >= -1 && l.y0() >= -1 &&
+                         l.width() >= 0 && l.height() >= 0 && l.x0() + l.width() <= 1 && l.y0() + l.height() <= 1;
+    if (!rect_ok) return "leaf " + std::to_string(i) + " has a rectangle outside [-1, 1]²";
+    if (!finite_nonnegative(l.bound()) || !finite_nonnegative(l.integral())) return "leaf " + std::to_string(i) + " has a non-finite or negative bound";
+    if (!(l.alias_probability() >= 0 && l.alias_probability() <= 1)) return "leaf " + std::to_string(i) + " has an alias probability outside [0, 1]";
+    if (l.alias() >= leaves->size()) return "leaf " + std::to_string(i) + " has an alias index out of range";
+    if (!leaf_seen[i]) return "leaf " + std::to_string(i) + " is not in the tree";
+  }
+  return {};
+}
+
+std::string verify_material(const fb::MaterialData& d, Material::State* st) {
+  if (d.name() == nullptr) return "section has no name";
+  if (d.model() > fb::Model::MAX) return "unknown model id " + std::to_string(int(d.model()));
+  const fb::BakeSettings* set = d.settings();
+  if (set == nullptr) return "has no bake settings";
+  const int nt = set->theta_slices(), np = set->phi_slices();
+  if (nt < 1 || np < 1) return "has a slice count of zero";
+  if (!(set->phi_period() > 0) || !std::isfinite(set->phi_period()) || set->phi_period() > 6.2832f) return "has an azimuthal period outside (0, 2π]";
+  if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
+  const float* measured = nullptr;
+  if (d.model() == fb::Model::merl) {
+    if (d.measured_rgb() == nullptr || d.measured_rgb()->size() != 3 * models::kMerlChannelSize) return "merl material without a complete measured table";
+    measured = d.measured_rgb()->data();
+    for (std::size_t i = 0; i < 3 * models::kMerlChannelSize; ++i)
+      if (!finite_nonnegative(measured[i])) return "measured table has a negative or non-finite value at index " + std::to_string(i);
+  }
+  const auto* coef = d.coefficients();
+  if (!BrdfModel::from_coefficients(static_cast<ModelId>(d.model()), coef ? coef->data() : nullptr, coef ? coef->size() : 0,
+                                    measured, &st->brdf))
+    return "has coefficients that do not fit its model";
+  st->name = d.name()->str();
+  st->theta_slices = nt;
+  st->phi_slices = np;
+  st->theta_step = (kPi / 2) / nt;
+  st->phi_period = set->phi_period();
+  st->phi_step = st->phi_period / np;
+  st->data = &d;
+  st->slices.resize(d.slices()->size());
+  for (flatbuffers::uoffset_t i = 0; i < d.slices()->size(); ++i) {
+    const fb::Slice* s = d.slices()->Get(i);
+    if (s == nullptr) return "slice " + std::to_string(i) + " is missing";
+    const std::string problem = verify_slice(*s);
+    if (!problem.empty()) return "slice " + std::to_string(i) + " " + problem;
+    detail::SliceState& ss = st->slices[i];
+    const double st_ = std::sin(double(s->theta())), ct = std::cos(double(s->theta()));
+    ss.cos_phi = std::cos(double(s->phi()));
+    ss.sin_phi = std::sin(double(s->phi()));
+    ss.wo = {st_ * ss.cos_phi, st_ * ss.sin_phi, ct};
+    ss.integral = s->integral();
+    ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
+    ss.leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
+    ss.leaf_count = s->leaves()->size();
+  }
+  return {};
+}
+
+}  // namespace
+
+Library::Library() noexcept = default;
+Library::~Library() = default;
+Library::Library(Library&&) noexcept = default;
+Library& Library::operator=(Library&&) noexcept = default;
+
+void Library::close() noexcept { impl_.reset(); }
+
+bool Library::open(const std::string& path, std::string* error) noexcept {
+  close();
+  std::string problem;
+  try {
+    auto impl = std::make_unique<Impl>();
+    impl->path = path;
+    auto fail = [&](const std::string& what) {
+      *error = path + ": " + what;
+      return false;
+    };
+    if (!impl->file.open(path, &problem)) return fail("cannot open: " + problem);
+    const std::uint8_t* data = impl->file.data();
+    const std::size_t size = impl->file.size();
+    if (size < 8 || !flatbuffers::BufferHasIdentifier(data, fb::LibraryIdentifier()))
+      return fail("not a brdfbake file (missing the BRDB identifier)");
+    flatbuffers::Verifier outer(data, size);
+    if (!fb::VerifyLibraryBuffer(outer)) return fail("corrupt or truncated file (FlatBuffers verification failed)");
+    const fb::Library* lib = fb::GetLibrary(data);
+    if (lib->format_version() != kFormatVersion)
+      return fail("format version " + std::to_string(lib->format_version()) + ", this runtime reads version " +
+                  std::to_string(kFormatVersion));
+    if (lib->materials() == nullptr) return fail("has no material directory");
+    const auto& entries = *lib->materials();
+    impl->states.reserve(entries.size());
+    for (flatbuffers::uoffset_t i = 0; i < entries.size(); ++i) {
+      const fb::MaterialEntry* e = entries.Get(i);
+      const std::string label = "material " + std::to_string(i) + (e->name() ? " '" + e->name()->str() + "'" : std::string());
+      if (e->name() == nullptr || e->section() == nullptr) return fail(label + ": entry without name or section");
+      if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
+      const std::uint8_t* section = e->section()->data();
+      std::size_t section_size = e->section()->size();
+      impl->stored_sizes.push_back(section_size);
+      if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
+      auto st = std::make_unique<Material::State>();
+      if (e->compression() == fb::Compression::zstd) {
+        const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
+        if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e->raw_size())
+          return fail(label + ": compressed section does not declare the promised size");
+        auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
+        const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
+        if (ZSTD_isError(got) || got != frame) return fail(label + ": compressed section is corrupt");
+        section = reinterpret_cast<const std::uint8_t*>(buffer.get());
+        section_size = static_cast<std::size_t>(frame);
+        impl->inflated.push_back(std::move(buffer));
+      } else if (e->compression() != fb::Compression::none) {
+        return fail(label + ": unknown compression");
+      } else if (section_size != e->raw_size()) {
+        return fail(label + ": section size does not match the directory");
+      }
+      if (reinterpret_cast<std::uintptr_t>(section) % 8 != 0) return fail(label + ": section is misaligned");
+      flatbuffers::Verifier inner(section, section_size);
+      if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification");
+      const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
+      problem = verify_material(*md, st.get());
+      if (!problem.empty()) return fail(label + ": " + problem);
+      if (st->name != e->name()->str()) return fail(label + ": section names another material");
+      if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return fail(label + ": section has another model than the directory");
+      st->content_hash = e->content_hash();
+      st->section = section;
+      st->section_size = section_size;
+      impl->states.push_back(std::move(st));
+    }
+    impl->materials.reserve(impl->states.size());
+    for (const auto& st : impl->states) impl->materials.emplace_back(st.get());
+    impl_ = std::move(impl);
+    return true;
+  } catch (const std::bad_alloc&) {
+    *error = path + ": out of memory while opening";
+  } catch (...) {
+    *error = path + ": unexpected failure while opening";
+  }
+  return false;
+}
+
+const Material* Library::find(std::string_view name) const noexcept {
+  if (!impl_) return nullptr;
+  const auto& ms = impl_->materials;
+  auto it = std::lower_bound(ms.begin(), ms.end(), name, [](const Material& m, std::string_view n) { return m.name() < n; });
+  return (it != ms.end() && it->name() == name) ? &*it : nullptr;
+}
+
+std::size_t Library::size() const noexcept { return impl_ ? impl_->materials.size() : 0; }
+const Material& Library::material(std::size_t i) const noexcept { return impl_->materials[i]; }
+std::size_t Library::file_size() const noexcept { return impl_ ? impl_->file.size() : 0; }
+std::size_t Library::stored_section_size(std::size_t i) const noexcept { return impl_->stored_sizes[i]; }
+
+}  // namespace brdfbake

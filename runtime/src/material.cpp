@@ -1,0 +1,256 @@
+// Material: slice choice for any incident direction, sample / pdf / eval / batch.
+//
+// Incident directions between slices: wo falls between elevations θ_k and θ_k+1 (and, for
+// anisotropic materials, azimuths φ_j and φ_j+1). sample() picks one of those slices with the
+// bilinear weight w_s, rotates it about the normal onto wo's azimuth, and samples it exactly;
+// the density of the result is the mixture  pdf(wi) = Σ_s w_s · f(R_s⁻¹ wi, u_s) cos θi / I_s,
+// which pdf() evaluates term by term. No slice is "nearest": the mixture is the density drawn
+// from, so the weight f(wo, wi) cos θi / pdf(wi) is unbiased for every wo.
+#include <algorithm>
+#include <cmath>
+
+#include "brdfbake/runtime.h"
+#include "material_state.h"
+#include "random.h"
+#include "slice_sampler.h"
+
+namespace brdfbake {
+namespace {
+
+using detail::SliceMixture;
+using detail::SliceState;
+
+bool above_horizon(const Vec3& w) { return std::isfinite(w.x) && std::isfinite(w.y) && w.z > 0 && std::isfinite(w.z); }
+
+SliceMixture mixture_for(const Material::State& m, const Dir& wo) {
+  SliceMixture mix;
+  const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
+  const double theta = std::atan2(rho, wo.z);
+  const double cos_phi = rho > 0 ? wo.x / rho : 1.0, sin_phi = rho > 0 ? wo.y / rho : 0.0;
+
+  double tx = theta / m.theta_step;
+  int k = static_cast<int>(tx);
+  double t = tx - k;
+  if (k >= m.theta_slices - 1) k = m.theta_slices - 1, t = 0;  // beyond the last slice: use it alone
+
+  int j0 = 0, j1 = 0;
+  double tp = 0;
+  if (m.phi_slices > 1) {
+    double phi = std::fmod(std::atan2(wo.y, wo.x), m.phi_period);
+    if (phi < 0) phi += m.phi_period;
+    const double px = phi / m.phi_step;
+    j0 = std::min(static_cast<int>(px), m.phi_slices - 1);
+    tp = px - j0;
+    j1 = (j0 + 1) % m.phi_slices;
+  }
+  const int ks[4] = {k, std::min(k + 1, m.theta_slices - 1), k, std::min(k + 1, m.theta_slices - 1)};
+  const int js[4] = {j0, j0, j1, j1};
+  const double ws[4] = {(1 - t) * (1 - tp), t * (1 - tp), (1 - t) * tp, t * tp};
+  double total = 0;
+  for (int c = 0; c < 4; ++c) {
+    const int index = ks[c] * m.phi_slices + js[c];
+    const SliceState& s = m.slices[index];
+    if (!(ws[c] > 0) || !(s.integral > 0)) continue;
+    mix.slice[mix.count] = index;
+    mix.weight[mix.count] = ws[c];
+    // rotation by (φ_wo − φ_slice)
+    mix.cos_rot[mix.count] = cos_phi * s.cos_phi + sin_phi * s.sin_phi;
+    mix.sin_rot[mix.count] = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
+    total += ws[c];
+    ++mix.count;
+  }
+  for (int c = 0; c < mix.count; ++c) mix.weight[c] /= total;
+  return mix;
+}
+
+// Picks a mixture component with u and returns u rescaled to [0, 1) within that component.
+int pick_component(const SliceMixture& mix, double u, double* u_rest) {
+  double lo = 0;
+  for (int c = 0; c < mix.count - 1; ++c) {
+    if (u < lo + mix.weight[c]) {
+      *u_rest = std::min((u - lo) / mix.weight[c], 0x1.fffffffffffffp-1);
+      return c;
+    }
+    lo += mix.weight[c];
+  }
+  *u_rest = std::clamp((u - lo) / mix.weight[mix.count - 1], 0.0, 0x1.fffffffffffffp-1);
+  return mix.count - 1;
+}
+
+double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Dir& wi) {
+  double pdf = 0;
+  for (int c = 0; c < mix.count; ++c) {
+    const SliceState& s = m.slices[mix.slice[c]];
+    const Dir local = detail::rotate_z(wi, mix.cos_rot[c], -mix.sin_rot[c]);
+    pdf += mix.weight[c] * m.brdf.eval_luminance(local, s.wo) * wi.z * s.inv_integral;
+  }
+  return pdf;
+}
+
+Vec3 to_vec3(const Dir& d) { return {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)}; }
+
+// Completes a sample from its direction in the slice frame: rotation, f, pdf, weight.
+BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Dir& local,
+                  const Dir& wo, int trials) {
+  BsdfSample out;
+  const Dir wi = detail::rotate_z(local, mix.cos_rot[component], mix.sin_rot[component]);
+  out.wi = to_vec3(wi);
+  const Dir wi_f = to_dir(out.wi);  // evaluate at the float direction the caller receives
+  const double pdf = mixture_pdf(m, mix, wi_f);
+  const Rgb f = m.brdf.eval_rgb(wi_f, wo);
+  out.trials = static_cast<std::uint16_t>(trials);
+  if (!(pdf > 0) || !std::isfinite(pdf)) {  // float rounding put wi where the density vanishes
+    out.status = SampleStatus::too_many_trials;
+    return out;
+  }
+  out.pdf = static_cast<float>(pdf);
+  out.f = f;
+  const double k = wi_f.z / pdf;
+  out.weight = {static_cast<float>(f.r * k), static_cast<float>(f.g * k), static_cast<float>(f.b * k)};
+  out.status = SampleStatus::ok;
+  return out;
+}
+
+// Rejection loop inside one slice; the first trial's uniforms are given, the rest come from
+// `next`. Returns the trial count, or 0 when it gave up.
+template <class Next>
+int sample_in_slice(const Material::State& m, const SliceState& s, double u_leaf, double u_y, Next&& next,
+                    Dir* local) {
+  if (detail::rejection_trial(s, m.brdf, u_leaf, u_y, next(), local)) return 1;
+  for (int trial = 2; trial <= Material::kMaxTrials; ++trial) {
+    const double a = next(), b = next(), c = next();
+    if (detail::rejection_trial(s, m.brdf, a, b, c, local)) return trial;
+  }
+  return 0;
+}
+
+BsdfSample failure(SampleStatus status) {
+  BsdfSample out;
+  out.status = status;
+  return out;
+}
+
+template <class Next>
+BsdfSample sample_impl(const Material::State& m, const Vec3& wo_in, double u0, double u1, Next&& next) {
+  if (!above_horizon(wo_in)) return failure(SampleStatus::below_horizon);
+  const Dir wo = normalize(to_dir(wo_in));
+  const SliceMixture mix = mixture_for(m, wo);
+  if (mix.count == 0) return failure(SampleStatus::no_energy);
+  double u_leaf;
+  const int c = pick_component(mix, u0, &u_leaf);
+  Dir local;
+  const int trials = sample_in_slice(m, m.slices[mix.slice[c]], u_leaf, u1, next, &local);
+  if (trials == 0) return failure(SampleStatus::too_many_trials);
+  return finish(m, mix, c, local, wo, trials);
+}
+
+}  // namespace
+
+std::string_view Material::name() const noexcept { return state_->name; }
+ModelId Material::model() const noexcept { return state_->brdf.id(); }
+const BrdfModel& Material::brdf() const noexcept { return state_->brdf; }
+std::uint64_t Material::content_hash() const noexcept { return state_->content_hash; }
+std::size_t Material::slice_count() const noexcept { return state_->slices.size(); }
+int Material::theta_slices() const noexcept { return state_->theta_slices; }
+int Material::phi_slices() const noexcept { return state_->phi_slices; }
+const std::uint8_t* Material::section_data() const noexcept { return state_->section; }
+std::size_t Material::section_size() const noexcept { return state_->section_size; }
+
+SliceInfo Material::slice_info(std::size_t i) const noexcept {
+  const fb::Slice* s = state_->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i));
+  return {s->theta(), s->phi(), s->integral(), s->envelope(), s->nodes()->size(), s->leaves()->size()};
+}
+
+BsdfSample Material::sample(Vec3 wo, float u0, float u1) const noexcept {
+  // Seed for the trials after the first: a hash of everything the call depends on.
+  std::uint64_t h = detail::mix64(detail::float_bits(u0) | (std::uint64_t(detail::float_bits(u1)) << 32));
+  h = detail::mix64(h ^ detail::float_bits(wo.x) ^ (std::uint64_t(detail::float_bits(wo.y)) << 32));
+  h = detail::mix64(h ^ detail::float_bits(wo.z));
+  detail::Pcg32 rng(h);
+  return sample_impl(*state_, wo, u0, u1, rng);
+}
+
+BsdfSample Material::sample(Vec3 wo, UniformSource uniform) const noexcept {
+  auto next = [&uniform]() noexcept { return uniform.next(); };
+  const double u0 = next(), u1 = next();
+  return sample_impl(*state_, wo, u0, u1, next);
+}
+
+float Material::pdf(Vec3 wo, Vec3 wi) const noexcept {
+  if (!above_horizon(wo) || !above_horizon(wi)) return 0.0f;
+  const SliceMixture mix = mixture_for(*state_, normalize(to_dir(wo)));
+  return static_cast<float>(mixture_pdf(*state_, mix, to_dir(wi)));
+}
+
+Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {
+  return state_->brdf.eval_rgb(to_dir(wi), to_dir(wo));
+}
+
+// Batch (§3.6). Samples are first split over the mixture's slices (systematic sampling, so
+// slice s gets w_s·N in expectation), then within a slice a stratified pass spends a fixed
+// number T of trials split over the leaves in proportion to V_i (again systematically): each
+// trial accepted with probability g/M_i gives an expected count T·∫_A g/ΣV in any region A,
+// exactly ∝ g. T is chosen so that the pass rarely yields more than the slice's share; the
+// shortfall is drawn with the independent sampler, and an excess (rare) is cut to a uniformly
+// random subset (reservoir), which keeps every sample's distribution.
+std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* out, std::size_t count) const noexcept {
+  const State& m = *state_;
+  if (count == 0) return 0;
+  if (!above_horizon(wo_in)) return 0;
+  const Dir wo = normalize(to_dir(wo_in));
+  const SliceMixture mix = mixture_for(m, wo);
+  if (mix.count == 0) return 0;
+  detail::Pcg32 rng(detail::mix64(seed));
+
+  std::size_t filled = 0;
+  double cumulative = 0;
+  const double offset = rng.next_double();
+  for (int c = 0; c < mix.count; ++c) {
+    const double before = cumulative;
+    cumulative = c + 1 == mix.count ? 1.0 : cumulative + mix.weight[c];
+    const auto share = static_cast<std::size_t>(std::floor(cumulative * count + offset)) -
+                       static_cast<std::size_t>(std::floor(before * count + offset));
+    if (share == 0) continue;
+    const SliceState& s = m.slices[mix.slice[c]];
+    BsdfSample* slot = out + filled;
+    std::size_t made = 0, accepted = 0;
+
+    const double envelope = m.data->slices()->Get(mix.slice[c])->envelope();
+    const double expected_rate = s.integral / envelope;  // acceptances per trial
+    const double target = share - 4.0 * std::sqrt(double(share));
+    if (share >= 64 && target > 0) {
+      const double trials = std::floor(target / expected_rate);
+      const double stride = envelope / trials;
+      double next_at = rng.next_double() * stride, running = 0;
+      for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
+        const fb::Leaf& leaf = s.leaves[i];
+        running += double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
+        for (; next_at < running; next_at += stride) {
+          const double px = leaf.x0() + rng.next_double() * leaf.width();
+          const double py = leaf.y0() + rng.next_double() * leaf.height();
+          const double h = rng.next_double() * leaf.bound();
+          if (px * px + py * py >= 1.0) continue;
+          const Dir d = disk_to_direction(px, py);
+          if (!(h < 2.0 * d.z * m.brdf.eval_luminance(d, s.wo))) continue;
+          ++accepted;
+          if (made < share) {
+            slot[made++] = finish(m, mix, c, d, wo, 1);
+          } else {  // reservoir: keep a uniform subset of size `share`
+            const auto r = static_cast<std::size_t>(rng.next_double() * double(accepted));
+            if (r < share) slot[r] = finish(m, mix, c, d, wo, 1);
+          }
+        }
+      }
+    }
+    auto next = [&rng]() noexcept { return rng.next_double(); };
+    for (; made < share; ++made) {
+      Dir local;
+      const int trials = sample_in_slice(m, s, rng.next_double(), rng.next_double(), next, &local);
+      slot[made] = trials == 0 ? failure(SampleStatus::too_many_trials) : finish(m, mix, c, local, wo, trials);
+    }
+    filled += share;
+  }
+  return filled;
+}
+
+}  // namespace brdfbake

@@ -1,0 +1,47 @@
+// What an opened material keeps: views into its MaterialData and per-slice constants.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdfbake/baked_library_generated.h"
+#include "brdfbake/runtime.h"
+
+namespace brdfbake {
+
+namespace detail {
+
+// Constants of one slice, computed once at open so the hot path only multiplies.
+struct SliceState {
+  Dir wo;                    // the slice's incident direction
+  double cos_phi = 1, sin_phi = 0;
+  double integral = 0, inv_integral = 0;
+  const fb::Leaf* leaves = nullptr;
+  std::uint32_t leaf_count = 0;
+};
+
+// Up to four slices (two elevations × two azimuths) whose mixture serves one wo, each with the
+// rotation about the normal that carries the slice's incident azimuth onto wo's.
+struct SliceMixture {
+  int count = 0;
+  int slice[4] = {};
+  double weight[4] = {};
+  double cos_rot[4] = {}, sin_rot[4] = {};
+};
+
+}  // namespace detail
+
+struct Material::State {
+  std::string name;
+  BrdfModel brdf;
+  std::uint64_t content_hash = 0;
+  int theta_slices = 0, phi_slices = 1;
+  double theta_step = 0, phi_step = 0, phi_period = 0;
+  std::vector<detail::SliceState> slices;
+  const fb::MaterialData* data = nullptr;
+  const std::uint8_t* section = nullptr;
+  std::size_t section_size = 0;
+};
+
+}  // namespace brdfbake

@@ -1,0 +1,52 @@
+// Rejection sampling inside one slice: the hot path.
+//
+// Why samples are exactly ∝ g: a trial picks leaf i with probability V_i / ΣV (alias table,
+// V_i = area_i · M_i), a point uniform in its rectangle (density 1/area_i) and a height uniform
+// in [0, M_i); it accepts when height < g(p). The density of accepted points is therefore
+//   Σ_i [p ∈ R_i] (V_i/ΣV)(1/area_i)(g(p)/M_i) = g(p)/ΣV,
+// because the rectangles are disjoint and M_i ≥ g on R_i. A rejection restarts from the leaf
+// choice, so the result is g(p)/∫g whatever error the stored leaf integrals have: only the
+// bounds must be right. (The paper picks leaves by I_i and retries inside the leaf, which is
+// exact only where I_i is.) The mean number of trials is ΣV / ∫g.
+#pragma once
+
+#include <algorithm>
+
+#include "brdfbake/disk_map.h"
+#include "material_state.h"
+
+namespace brdfbake::detail {
+
+// Alias-table pick (Walker/Vose) from one uniform: returns the leaf and a fresh uniform in
+// [0, 1) recovered from the part of u the choice did not use.
+inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) {
+  const double scaled = u * s.leaf_count;
+  const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
+  const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
+  const fb::Leaf& leaf = s.leaves[i];
+  const double q = leaf.alias_probability();
+  if (frac < q) {
+    *u_rest = frac / q;
+    return leaf;
+  }
+  *u_rest = std::min((frac - q) / (1.0 - q), 0x1.fffffffffffffp-1);
+  return s.leaves[leaf.alias()];
+}
+
+// One trial with the uniforms (u_leaf, u_y, u_height). On acceptance writes the direction in
+// the slice's frame and f there (luminance) and returns true.
+inline bool rejection_trial(const SliceState& s, const BrdfModel& brdf, double u_leaf, double u_y,
+                            double u_height, Dir* d) {
+  double u_x;
+  const fb::Leaf& leaf = pick_leaf(s, u_leaf, &u_x);
+  const double px = leaf.x0() + u_x * leaf.width();
+  const double py = leaf.y0() + u_y * leaf.height();
+  if (px * px + py * py >= 1.0) return false;  // outside the disk: g = 0
+  *d = disk_to_direction(px, py);
+  const double g = 2.0 * d->z * brdf.eval_luminance(*d, s.wo);
+  return u_height * leaf.bound() < g;
+}
+
+inline Dir rotate_z(const Dir& v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
+
+}  // namespace brdfbake::detail
