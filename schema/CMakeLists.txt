@@ -6,7 +6,7 @@ set(BRDFBAKE_GENERATED_HEADER ${BRDFBAKE_GENERATED_DIR}/brdfbake/baked_library_g
 add_custom_command(
   OUTPUT ${BRDFBAKE_GENERATED_HEADER}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${BRDFBAKE_GENERATED_DIR}/brdfbake
-  COMMAND flatbuffers::flatc --cpp --scoped-enums -o ${BRDFBAKE_GENERATED_DIR}/brdfbake ${BRDFBAKE_SCHEMA}
+  COMMAND flatbuffers::flatc --cpp --scoped-enums --gen-mutable -o ${BRDFBAKE_GENERATED_DIR}/brdfbake ${BRDFBAKE_SCHEMA}
   DEPENDS ${BRDFBAKE_SCHEMA} flatbuffers::flatc
   COMMENT "flatc: baked_library.fbs")
 add_custom_target(brdfbake_schema_generate DEPENDS ${BRDFBAKE_GENERATED_HEADER})

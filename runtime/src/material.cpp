@@ -11,7 +11,7 @@
 
 #include "brdfbake/runtime.h"
 #include "material_state.h"
-#include "random.h"
+#include "brdfbake/random.h"
 #include "slice_sampler.h"
 
 namespace brdfbake {

@@ -1,4 +1,5 @@
-// Small deterministic generators used inside the runtime (and by tools for reproducible runs).
+// Small deterministic generators: PCG32 and a 64-bit mix, used by the runtime for the trials
+// after the first and by tools and tests for reproducible runs.
 #pragma once
 
 #include <cstdint>

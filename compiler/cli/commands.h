@@ -1,0 +1,36 @@
+// The subcommands of the `brdfbake` command line. Each returns the process exit code and
+// throws (InputError, std::runtime_error) on failure; main() turns that into one line.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "brdfbake/compiler/material_library.h"
+
+namespace brdfbake::cli {
+
+struct BakeArgs {
+  std::string library, output;
+  int threads = 0;
+  compiler::SettingOverrides overrides;
+};
+int run_bake(const BakeArgs& args);
+
+struct InspectArgs {
+  std::string file;
+  bool json = false;
+};
+int run_inspect(const InspectArgs& args);
+
+struct SampleArgs {
+  std::string file, material;
+  double theta_deg = 0, phi_deg = 0;
+  std::uint64_t count = 0, seed = 1;
+};
+int run_sample(const SampleArgs& args);
+
+// Where bake records the time it took per material (kept out of the baked file, which must be
+// byte-identical across runs): "<file>.timings.json".
+std::string timings_path(const std::string& baked_file);
+
+}  // namespace brdfbake::cli

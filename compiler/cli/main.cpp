@@ -1,0 +1,58 @@
+// brdfbake: bake material libraries into importance-sampling files, inspect them, sample them.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  using namespace brdfbake::cli;
+  auto log = spdlog::stderr_color_mt("brdfbake");
+  spdlog::set_default_logger(log);
+  spdlog::set_pattern("%^%l%$: %v");
+
+  CLI::App app{"brdfbake: bake BRDFs into quadtrees that sample f_r·cos exactly, and use them"};
+  app.require_subcommand(1);
+
+  BakeArgs bake;
+  auto* b = app.add_subcommand("bake", "Bake a material library (JSON) into one file");
+  b->add_option("library", bake.library, "Material library (JSON)")->required()->check(CLI::ExistingFile);
+  b->add_option("-o,--output", bake.output, "Baked file to write")->required();
+  b->add_option("--threads", bake.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  b->add_option("--slices", bake.overrides.theta_slices, "Incident elevations per material (overrides the library)")->check(CLI::Range(1, 1024));
+  b->add_option("--phi-slices", bake.overrides.phi_slices, "Incident azimuths for anisotropic materials")->check(CLI::Range(1, 256));
+  b->add_option("--max-depth", bake.overrides.max_depth, "Quadtree depth limit")->check(CLI::Range(0, 8));
+  b->add_option("--n-max", bake.overrides.n_max, "Split while n_max * I / V < 1 (mean trials bound)")->check(CLI::Range(1.0001, 1000.0));
+
+  InspectArgs inspect;
+  auto* i = app.add_subcommand("inspect", "Describe a baked file, per material");
+  i->add_option("file", inspect.file, "Baked file")->required();
+  i->add_flag("--json", inspect.json, "Print JSON instead of a table");
+
+  SampleArgs sample;
+  auto* s = app.add_subcommand("sample", "Print samples (CSV: x,y,z,pdf,weight) for one incident direction");
+  s->add_option("file", sample.file, "Baked file")->required();
+  s->add_option("--material", sample.material, "Material name")->required();
+  s->add_option("--theta", sample.theta_deg, "Incident elevation in degrees, [0, 90)")->required();
+  s->add_option("--phi", sample.phi_deg, "Incident azimuth in degrees");
+  s->add_option("--count", sample.count, "Number of samples")->required();
+  s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*b) return run_bake(bake);
+    if (*i) return run_inspect(inspect);
+    if (*s) return run_sample(sample);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "brdfbake: error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,38 @@
+// Baking: every slice of every material built over a thread pool, then one file written.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "brdfbake/compiler/material_library.h"
+
+namespace brdfbake::compiler {
+
+struct BakeOptions {
+  int threads = 0;  // 0: all hardware threads
+  // Called from worker threads as slices finish (done, total); may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct MaterialBakeSummary {
+  std::string name;
+  std::string model;
+  int theta_slices = 0, phi_slices = 0;
+  std::size_t nodes = 0, leaves = 0;
+  std::size_t stored_bytes = 0, raw_bytes = 0;
+  double mean_trials = 0, max_trials = 0;  // per-slice envelope / integral
+  double albedo_min = 0, albedo_max = 0;
+  double cpu_seconds = 0;                  // summed over the material's slices (one-core time)
+  std::uint64_t evaluations = 0;
+  std::uint32_t slices_over_n_max = 0;     // slices with a depth-limited leaf accepting < 1/n_max
+};
+
+// Bakes `materials` into `out_path` (written to a temporary file in the same folder, then
+// renamed). Byte-identical output for any thread count. Throws InputError on bad input
+// (f_r NaN/Inf/negative, ...) and std::runtime_error on I/O failure; no file is left then.
+std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& materials, const std::string& out_path,
+                                              const BakeOptions& options);
+
+}  // namespace brdfbake::compiler

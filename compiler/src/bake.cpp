@@ -1,0 +1,82 @@
+// Bake orchestration: one job per (material, slice), results in fixed slots, then the file.
+#include "brdfbake/compiler/bake.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <limits>
+
+#include "baked_file_writer.h"
+#include "brdfbake/random.h"
+#include "quadtree_builder.h"
+#include "thread_pool.h"
+
+namespace brdfbake::compiler {
+
+std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& materials, const std::string& out_path,
+                                              const BakeOptions& options) {
+  struct Job {
+    std::size_t material;
+    int theta_index, phi_index;
+  };
+  std::vector<Job> jobs;
+  std::vector<BrdfModel> brdfs;
+  std::vector<std::uint64_t> seeds;  // per material, from its content: probes are reproducible
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    brdfs.push_back(make_brdf(materials[m]));
+    seeds.push_back(content_hash(materials[m]));
+    for (int t = 0; t < materials[m].settings.theta_slices; ++t)
+      for (int p = 0; p < materials[m].settings.phi_slices; ++p) jobs.push_back({m, t, p});
+  }
+  std::vector<BuiltSlice> built(jobs.size());
+  std::vector<double> seconds(jobs.size());
+  std::atomic<std::size_t> done{0};
+  parallel_for(jobs.size(), options.threads, [&](std::size_t i) {
+    const Job& job = jobs[i];
+    const MaterialSpec& spec = materials[job.material];
+    const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t seed = detail::mix64(seeds[job.material] ^ (std::uint64_t(job.theta_index) << 32) ^ job.phi_index);
+    built[i] = build_slice(brdfs[job.material], slice_theta(job.theta_index, spec.settings.theta_slices),
+                           slice_phi(job.phi_index, spec.settings.phi_slices, spec.phi_period), spec.settings, seed,
+                           spec.label + " slice " + std::to_string(job.theta_index * spec.settings.phi_slices + job.phi_index));
+    seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.progress) options.progress(++done, jobs.size());
+  });
+
+  std::vector<MaterialSection> sections;
+  std::vector<MaterialBakeSummary> summaries;
+  std::size_t cursor = 0;
+  for (const MaterialSpec& spec : materials) {
+    const std::size_t count = std::size_t(spec.settings.theta_slices) * spec.settings.phi_slices;
+    std::vector<BuiltSlice> slices(std::make_move_iterator(built.begin() + cursor), std::make_move_iterator(built.begin() + cursor + count));
+    MaterialBakeSummary s;
+    s.name = spec.name;
+    s.model = spec.model_name;
+    s.theta_slices = spec.settings.theta_slices;
+    s.phi_slices = spec.settings.phi_slices;
+    s.albedo_min = std::numeric_limits<double>::infinity();
+    s.albedo_max = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const BuiltSlice& b = slices[k];
+      s.nodes += b.nodes.size();
+      s.leaves += b.leaves.size();
+      s.evaluations += b.evaluations;
+      s.cpu_seconds += seconds[cursor + k];
+      const double trials = b.integral > 0 ? b.envelope / b.integral : 0;
+      s.mean_trials += trials / double(count);
+      s.max_trials = std::max(s.max_trials, trials);
+      s.albedo_min = std::min(s.albedo_min, b.integral);
+      s.albedo_max = std::max(s.albedo_max, b.integral);
+      s.slices_over_n_max += b.leaves_over_n_max > 0;
+    }
+    sections.push_back(serialize_material(spec, slices, s.evaluations));
+    s.stored_bytes = sections.back().bytes.size();
+    s.raw_bytes = sections.back().raw_size;
+    summaries.push_back(s);
+    cursor += count;
+  }
+  write_library_file(out_path, std::move(sections));
+  return summaries;
+}
+
+}  // namespace brdfbake::compiler

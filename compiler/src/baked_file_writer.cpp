@@ -1,0 +1,116 @@
+#include "baked_file_writer.h"
+
+#include <unistd.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "brdfbake/baked_library_generated.h"
+#include "brdfbake/runtime.h"
+#include "evaluation_image.h"
+
+namespace brdfbake::compiler {
+namespace {
+
+class Fnv1a64 {
+ public:
+  void add(const void* data, std::size_t n) {
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 0x100000001b3ull;
+  }
+  template <class T>
+  void add_value(const T& v) { add(&v, sizeof v); }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ull;
+};
+
+// Small sections get a strong level; a measured table (megabytes) a fast one.
+int compression_level(std::size_t bytes) { return bytes > (4u << 20) ? 3 : 19; }
+
+}  // namespace
+
+std::uint64_t content_hash(const MaterialSpec& spec) {
+  Fnv1a64 h;
+  h.add_value(kFormatVersion);
+  h.add_value(static_cast<std::uint8_t>(spec.model));
+  for (double c : spec.coefficients) h.add_value(c);
+  h.add_value(spec.settings.theta_slices);
+  h.add_value(spec.settings.phi_slices);
+  h.add_value(spec.settings.max_depth);
+  h.add_value(spec.settings.n_max);
+  h.add_value(spec.phi_period);
+  h.add(spec.measured_rgb.data(), spec.measured_rgb.size() * sizeof(float));
+  return h.value();
+}
+
+MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<BuiltSlice>& slices, std::uint64_t evaluations) {
+  flatbuffers::FlatBufferBuilder b(1 << 16);
+  std::vector<flatbuffers::Offset<fb::Slice>> slice_offsets;
+  for (const BuiltSlice& s : slices) {
+    const auto nodes = b.CreateVectorOfStructs(s.nodes);
+    const auto leaves = b.CreateVectorOfStructs(s.leaves);
+    slice_offsets.push_back(fb::CreateSlice(b, s.theta, s.phi, s.integral, s.envelope, nodes, leaves));
+  }
+  std::vector<flatbuffers::Offset<fb::Parameter>> params;
+  for (const ParameterValue& p : spec.parameters)
+    params.push_back(fb::CreateParameterDirect(b, p.name.c_str(), &p.values, p.text.empty() ? nullptr : p.text.c_str(), p.defaulted));
+  const auto settings = fb::CreateBakeSettings(
+      b, static_cast<std::uint16_t>(spec.settings.theta_slices), static_cast<std::uint16_t>(spec.settings.phi_slices),
+      static_cast<float>(spec.phi_period), static_cast<std::uint8_t>(spec.settings.max_depth), static_cast<float>(spec.settings.n_max),
+      static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)));
+  const auto measured = spec.measured_rgb.empty() ? 0 : b.CreateVector(spec.measured_rgb);
+  const auto root = fb::CreateMaterialData(b, b.CreateString(spec.name), static_cast<fb::Model>(spec.model),
+                                           b.CreateVector(spec.coefficients), b.CreateVector(params), settings,
+                                           b.CreateVector(slice_offsets), measured, evaluations);
+  b.Finish(root);
+
+  MaterialSection out;
+  out.name = spec.name;
+  out.model = spec.model;
+  out.content_hash = content_hash(spec);
+  out.raw_size = b.GetSize();
+  std::vector<std::uint8_t> packed(ZSTD_compressBound(b.GetSize()));
+  const std::size_t n = ZSTD_compress(packed.data(), packed.size(), b.GetBufferPointer(), b.GetSize(), compression_level(b.GetSize()));
+  if (!ZSTD_isError(n) && n < b.GetSize() * 9 / 10) {
+    packed.resize(n);
+    out.bytes = std::move(packed);
+    out.compressed = true;
+  } else {
+    out.bytes.assign(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize());
+  }
+  return out;
+}
+
+void write_library_file(const std::string& path, std::vector<MaterialSection> sections) {
+  std::sort(sections.begin(), sections.end(), [](const auto& a, const auto& c) { return a.name < c.name; });
+  flatbuffers::FlatBufferBuilder b(1 << 20);
+  std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
+  for (const MaterialSection& s : sections) {
+    b.ForceVectorAlignment(s.bytes.size(), 1, 16);  // an uncompressed section is read in place
+    const auto bytes = b.CreateVector(s.bytes);
+    entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash,
+                                              s.compressed ? fb::Compression::zstd : fb::Compression::none, s.raw_size, bytes));
+  }
+  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString("brdfbake 0.1.0"), b.CreateVector(entries));
+  fb::FinishLibraryBuffer(b, lib);
+
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(path + ": cannot create temporary file " + tmp + ": " + std::strerror(errno));
+  const bool written = std::fwrite(b.GetBufferPointer(), 1, b.GetSize(), f) == b.GetSize() && std::fflush(f) == 0 &&
+                       ::fsync(::fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write: " + reason);
+  }
+}
+
+}  // namespace brdfbake::compiler

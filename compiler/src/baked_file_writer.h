@@ -1,0 +1,32 @@
+// Serialises baked materials into the FlatBuffers layout of schema/baked_library.fbs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdfbake/compiler/material_library.h"
+#include "quadtree_builder.h"
+
+namespace brdfbake::compiler {
+
+struct MaterialSection {
+  std::string name;
+  ModelId model = ModelId::lambert;
+  std::uint64_t content_hash = 0;
+  bool compressed = false;
+  std::uint64_t raw_size = 0;
+  std::vector<std::uint8_t> bytes;  // as stored in the file
+};
+
+// The MaterialData buffer of one material, compressed with zstd when that saves over 10 %.
+MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<BuiltSlice>& slices, std::uint64_t evaluations);
+
+// Hash of everything that determines a material's bake (for caches and diffs).
+std::uint64_t content_hash(const MaterialSpec& spec);
+
+// Writes the library (sections sorted by name) to `path` atomically: a temporary file in the
+// same folder, then rename. Throws std::runtime_error naming the path on failure.
+void write_library_file(const std::string& path, std::vector<MaterialSection> sections);
+
+}  // namespace brdfbake::compiler

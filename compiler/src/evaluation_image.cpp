@@ -1,0 +1,124 @@
+#include "evaluation_image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "brdfbake/compiler/material_library.h"
+#include "brdfbake/disk_map.h"
+#include "disk_geometry.h"
+
+namespace brdfbake::compiler {
+namespace {
+
+// How far a cell's bound reaches past what its corners show. The max of a C² function over a
+// cell exceeds its corner max by at most h²|f''|/8 per axis; the second differences measure
+// h²|f''|, and we take twice the theory. The neighbourhood max also covers steps (MERL bins)
+// within one cell of a sample, and a relative margin absorbs the rest; the random probes of
+// the quadtree builder check the result.
+constexpr double kCurvatureFactor = 0.25;
+constexpr double kRelativeMargin = 1.01;
+
+[[noreturn]] void bad_value(const std::string& label, const Dir& wi, const Dir& wo, double f) {
+  std::ostringstream s;
+  s.precision(9);
+  s << label << ": f_r is " << (std::isnan(f) ? "NaN" : std::isinf(f) ? "infinite" : "negative") << " (" << f << ") at wi = ("
+    << wi.x << ", " << wi.y << ", " << wi.z << ") for wo = (" << wo.x << ", " << wo.y << ", " << wo.z << ")";
+  throw InputError(s.str());
+}
+
+}  // namespace
+
+double disk_function(const BrdfModel& brdf, const Dir& wo, double px, double py, const std::string& label) {
+  const Dir wi = disk_to_direction(px, py);
+  const double f = brdf.eval_luminance(wi, wo);
+  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, wo, f);
+  return 2.0 * wi.z * f;
+}
+
+int EvaluationImage::resolution_for(int max_depth) { return std::max(256, 4 << max_depth); }
+
+EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resolution, const std::string& label)
+    : res_(resolution) {
+  const int n = res_ + 1;
+  const double h = 2.0 / res_;
+  // Vertex values; outside the disk g is continued by its value at the rim point in the same
+  // direction, so that cells cut by the circle see the function they cover.
+  std::vector<double> v(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      double px = -1 + i * h, py = -1 + j * h;
+      const double r2 = px * px + py * py;
+      if (r2 > 1.0) {
+        const double k = 1.0 / std::sqrt(r2);
+        px *= k, py *= k;
+      }
+      v[std::size_t(j) * n + i] = disk_function(brdf, wo, px, py, label);
+    }
+  }
+  evaluations_ = std::uint64_t(n) * n;
+  auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
+
+  std::vector<double> curvature(std::size_t(n) * n, 0.0);
+  for (int j = 1; j < res_; ++j)
+    for (int i = 1; i < res_; ++i) {
+      const double c = at(i, j);
+      curvature[std::size_t(j) * n + i] =
+          std::fabs(at(i + 1, j) - 2 * c + at(i - 1, j)) + std::fabs(at(i, j + 1) - 2 * c + at(i, j - 1));
+    }
+
+  levels_ = 0;
+  while ((res_ >> levels_) > 1) ++levels_;
+  level_offset_.resize(levels_ + 1);
+  std::size_t total = 0;
+  for (int l = 0; l <= levels_; ++l) level_offset_[l] = total, total += std::size_t(res_ >> l) * (res_ >> l);
+  bound_.assign(total, 0.0);
+  integral_.assign(total, 0.0);
+
+  for (int j = 0; j < res_; ++j) {
+    for (int i = 0; i < res_; ++i) {
+      const double x0 = -1 + i * h, y0 = -1 + j * h;
+      const double area = rect_disk_area(x0, y0, x0 + h, y0 + h);
+      if (!(area > 0)) continue;
+      double corner_max = 0, neighbour_max = 0, curv = 0, sum = 0;
+      for (int dj = 0; dj <= 1; ++dj)
+        for (int di = 0; di <= 1; ++di) {
+          corner_max = std::max(corner_max, at(i + di, j + dj));
+          sum += at(i + di, j + dj);
+          curv = std::max(curv, curvature[std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_)]);
+        }
+      for (int dj = -1; dj <= 2; ++dj)
+        for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
+      const std::size_t c = std::size_t(j) * res_ + i;
+      bound_[c] = kRelativeMargin * std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
+      integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
+    }
+  }
+  for (int l = 1; l <= levels_; ++l) {
+    const int side = res_ >> l, child_side = res_ >> (l - 1);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        double m = 0, s = 0;
+        for (int dy = 0; dy <= 1; ++dy)
+          for (int dx = 0; dx <= 1; ++dx) {
+            const std::size_t c = level_offset_[l - 1] + std::size_t(2 * y + dy) * child_side + (2 * x + dx);
+            m = std::max(m, bound_[c]);
+            s += integral_[c];
+          }
+        bound_[level_offset_[l] + std::size_t(y) * side + x] = m;
+        integral_[level_offset_[l] + std::size_t(y) * side + x] = s;
+      }
+  }
+}
+
+double EvaluationImage::node_bound(int depth, int ix, int iy) const {
+  const int l = levels_ - depth, side = res_ >> l;
+  return bound_[level_offset_[l] + std::size_t(iy) * side + ix];
+}
+
+double EvaluationImage::node_integral(int depth, int ix, int iy) const {
+  const int l = levels_ - depth, side = res_ >> l;
+  return integral_[level_offset_[l] + std::size_t(iy) * side + ix];
+}
+
+}  // namespace brdfbake::compiler

@@ -1,0 +1,40 @@
+// The dense evaluation image of one slice (§3.7): g = 2 cos θ f(wi, wo) sampled on a vertex
+// grid over [−1, 1]² of the equal-area disk, reduced to per-cell bounds and integrals, with
+// pyramids so the quadtree reads any node's max and sum in O(1).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdfbake/models.h"
+
+namespace brdfbake::compiler {
+
+class EvaluationImage {
+ public:
+  // Cells per side for a depth limit: at least 4 cells per finest leaf, never under 256.
+  static int resolution_for(int max_depth);
+
+  // Evaluates the model for incident direction `wo`; throws InputError (with `label`) when f is
+  // NaN, infinite or negative at some direction.
+  EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resolution, const std::string& label);
+
+  int resolution() const { return res_; }
+  std::uint64_t evaluations() const { return evaluations_; }
+  // Max bound and summed integral of the cells of node (ix, iy) at `depth`.
+  double node_bound(int depth, int ix, int iy) const;
+  double node_integral(int depth, int ix, int iy) const;
+
+ private:
+  int res_ = 0, levels_ = 0;
+  std::uint64_t evaluations_ = 0;
+  // level 0: res² cells; level L: (res >> L)² cells; stored back to back.
+  std::vector<double> bound_, integral_;
+  std::vector<std::size_t> level_offset_;
+};
+
+// g at disk point p for incident direction wo, with the model's checks (used by the probes).
+double disk_function(const BrdfModel& brdf, const Dir& wo, double px, double py, const std::string& label);
+
+}  // namespace brdfbake::compiler

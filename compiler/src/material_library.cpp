@@ -1,0 +1,206 @@
+// Material library reader: FlatBuffers' own JSON parser turns the file into a FlexBuffer (it
+// reports syntax errors with line numbers), then every entry is checked against the model
+// tables. Anything unknown, out of range or duplicated is an error, never a warning.
+#include "brdfbake/compiler/material_library.h"
+
+#include <flatbuffers/flexbuffers.h>
+#include <flatbuffers/idl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "brdfbake/compiler/merl_file.h"
+#include "model_parameters.h"
+
+namespace brdfbake::compiler {
+namespace {
+
+using flexbuffers::Map;
+using flexbuffers::Reference;
+
+std::vector<std::string> keys_of(const Map& m) {
+  std::vector<std::string> out;
+  const auto keys = m.Keys();
+  for (size_t i = 0; i < keys.size(); ++i) out.emplace_back(keys[i].AsKey());
+  return out;
+}
+
+void require_known_keys(const Map& m, const std::set<std::string>& allowed, const std::string& label, const char* what) {
+  for (const std::string& k : keys_of(m))
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(label + ": unknown " + what + " '" + k + "' (expected one of: " + list + ")");
+    }
+}
+
+bool has(const Map& m, const char* key) { return !m[key].IsNull(); }
+
+double number(const Reference& r, const std::string& label, const std::string& key) {
+  if (!r.IsNumeric()) throw InputError(label + ": '" + key + "' must be a number");
+  return r.AsDouble();
+}
+
+int integer_in(const Reference& r, const std::string& label, const std::string& key, int lo, int hi) {
+  const double v = number(r, label, key);
+  if (v != std::floor(v) || v < lo || v > hi)
+    throw InputError(label + ": '" + key + "' = " + r.ToString() + " must be a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+// Reads the settings keys present in `m` over `s`.
+void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
+  if (has(m, "slices")) s->theta_slices = integer_in(m["slices"], label, "slices", 1, 1024);
+  if (has(m, "phi_slices")) s->phi_slices = integer_in(m["phi_slices"], label, "phi_slices", 1, 256);
+  if (has(m, "max_depth")) s->max_depth = integer_in(m["max_depth"], label, "max_depth", 0, 8);
+  if (has(m, "n_max")) {
+    s->n_max = number(m["n_max"], label, "n_max");
+    if (!(s->n_max > 1 && s->n_max <= 1000)) throw InputError(label + ": 'n_max' must be in (1, 1000]");
+  }
+}
+
+void apply(const SettingOverrides& o, BakeSettings* s, bool anisotropic) {
+  if (o.theta_slices) s->theta_slices = *o.theta_slices;
+  if (o.max_depth) s->max_depth = *o.max_depth;
+  if (o.n_max) s->n_max = *o.n_max;
+  if (o.phi_slices) s->phi_slices = *o.phi_slices;
+  if (!anisotropic) s->phi_slices = 1;  // an isotropic model needs one azimuth
+}
+
+std::vector<ParameterValue> read_parameters(const ModelTable& table, const Map* params, const Map& entry,
+                                            const std::string& label) {
+  std::set<std::string> allowed;
+  for (const auto& p : table.numeric) allowed.insert(p.name);
+  for (const auto& p : table.text) allowed.insert(p.name);
+  if (params) require_known_keys(*params, allowed, label, ("parameter of model '" + table.id + "'").c_str());
+
+  std::vector<ParameterValue> out;
+  for (const NumericParameter& p : table.numeric) {
+    ParameterValue v{p.name, {}, {}, false};
+    if (params && has(*params, p.name.c_str())) {
+      const double x = number((*params)[p.name.c_str()], label, "params." + p.name);
+      check_range(p, x, label);
+      v.values = {x};
+    } else {
+      v.defaulted = true;
+      double d = p.default_value;
+      if (std::isnan(d) && p.name == "alpha_y") {
+        d = out[2].values[0];  // alpha_y defaults to alpha_x (isotropic)
+      } else if (std::isnan(d)) {
+        d = 0.04;              // f0 unused unless given
+      }
+      v.values = {d};
+    }
+    out.push_back(v);
+  }
+  for (const TextParameter& p : table.text) {
+    ParameterValue v{p.name, {}, p.default_value, true};
+    Reference r = params && has(*params, p.name.c_str()) ? (*params)[p.name.c_str()] : entry[p.name.c_str()];
+    if (!r.IsNull()) {
+      if (!r.IsString()) throw InputError(label + ": parameter '" + p.name + "' must be a string");
+      v.text = r.AsString().str();
+      v.defaulted = false;
+    }
+    if (!p.choices.empty()) {
+      bool ok = false;
+      std::string list;
+      for (const auto& c : p.choices) ok |= (c == v.text), list += (list.empty() ? "" : ", ") + c;
+      if (!ok) throw InputError(label + ": parameter '" + p.name + "' = '" + v.text + "' is not one of: " + list);
+    } else if (v.text.empty()) {
+      throw InputError(label + ": parameter '" + p.name + "' is required");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings& defaults, const SettingOverrides& overrides,
+                           const std::string& path) {
+  std::string label = path + ": materials[" + std::to_string(index) + "]";
+  if (!r.IsMap()) throw InputError(label + ": entry must be an object");
+  const Map m = r.AsMap();
+  if (!has(m, "name") || !m["name"].IsString() || m["name"].AsString().length() == 0)
+    throw InputError(label + ": entry needs a non-empty string 'name'");
+  MaterialSpec spec;
+  spec.name = m["name"].AsString().str();
+  label += " '" + spec.name + "'";
+  spec.label = label;
+  require_known_keys(m, {"name", "model", "params", "file", "slices", "phi_slices", "max_depth", "n_max"}, label, "key");
+  if (!has(m, "model") || !m["model"].IsString()) throw InputError(label + ": entry needs a string 'model'");
+  spec.model_name = m["model"].AsString().str();
+  const ModelTable* table = find_model_table(spec.model_name);
+  if (!table) throw InputError(label + ": unknown model '" + spec.model_name + "' (known: " + model_names() + ")");
+  spec.model = table->model;
+  if (has(m, "file") && spec.model != ModelId::merl) throw InputError(label + ": 'file' is only for merl materials");
+  Map params = Map::EmptyMap();
+  const bool has_params = has(m, "params");
+  if (has_params) {
+    if (!m["params"].IsMap()) throw InputError(label + ": 'params' must be an object");
+    params = m["params"].AsMap();
+  }
+  spec.parameters = read_parameters(*table, has_params ? &params : nullptr, m, label);
+  spec.coefficients = coefficients_for(*table, spec.parameters, label);
+  spec.phi_period = azimuthal_period(*table, spec.coefficients);
+  spec.settings = defaults;
+  read_settings(m, &spec.settings, label);
+  apply(overrides, &spec.settings, spec.phi_period < 2 * kPi);
+  if (spec.phi_period < 2 * kPi && !overrides.phi_slices && !has(m, "phi_slices") && spec.settings.phi_slices == 1)
+    spec.settings.phi_slices = 8;  // anisotropic default: 8 azimuths over the period
+  if (spec.model == ModelId::merl) {
+    const std::filesystem::path file(spec.parameters[0].text);
+    const std::filesystem::path base = std::filesystem::path(path).parent_path();
+    spec.measured_path = file.is_absolute() ? file.string() : (base / file).string();
+    spec.measured_rgb = read_merl_file(spec.measured_path, label);
+  }
+  return spec;
+}
+
+}  // namespace
+
+std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open material library");
+  std::stringstream text;
+  text << in.rdbuf();
+  flatbuffers::Parser parser;
+  flexbuffers::Builder fbb;
+  if (!parser.ParseFlexBuffer(text.str().c_str(), path.c_str(), &fbb)) throw InputError(path + ": invalid JSON: " + parser.error_);
+  if (fbb.HasDuplicateKeys()) throw InputError(path + ": an object has the same key twice");
+  const Reference root = flexbuffers::GetRoot(fbb.GetBuffer());
+  if (!root.IsMap()) throw InputError(path + ": the library must be a JSON object");
+  const Map top = root.AsMap();
+  require_known_keys(top, {"defaults", "materials"}, path, "top-level key");
+
+  BakeSettings defaults;
+  if (has(top, "defaults")) {
+    if (!top["defaults"].IsMap()) throw InputError(path + ": 'defaults' must be an object");
+    const Map d = top["defaults"].AsMap();
+    require_known_keys(d, {"slices", "phi_slices", "max_depth", "n_max"}, path + ": defaults", "key");
+    read_settings(d, &defaults, path + ": defaults");
+  }
+  if (!has(top, "materials") || !top["materials"].IsVector()) throw InputError(path + ": needs a 'materials' array");
+  const auto list = top["materials"].AsVector();
+  if (list.size() == 0) throw InputError(path + ": 'materials' is empty");
+  std::vector<MaterialSpec> specs;
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    MaterialSpec spec = read_material(list[i], i, defaults, overrides, path);
+    if (!names.insert(spec.name).second) throw InputError(spec.label + ": duplicate material name");
+    specs.push_back(std::move(spec));
+  }
+  return specs;
+}
+
+BrdfModel make_brdf(const MaterialSpec& spec) {
+  BrdfModel m;
+  if (!BrdfModel::from_coefficients(spec.model, spec.coefficients.data(), spec.coefficients.size(),
+                                    spec.measured_rgb.empty() ? nullptr : spec.measured_rgb.data(), &m))
+    throw InputError(spec.label + ": parameters do not make a valid model");
+  return m;
+}
+
+}  // namespace brdfbake::compiler

@@ -1,0 +1,47 @@
+#include "brdfbake/compiler/merl_file.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "brdfbake/compiler/material_library.h"
+#include "brdfbake/models/merl.h"
+
+namespace brdfbake::compiler {
+
+std::vector<float> read_merl_file(const std::string& path, const std::string& label) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(label + ": cannot open measured file '" + path + "'");
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  if (size != kMerlFileBytes)
+    throw InputError(label + ": measured file '" + path + "' has " + std::to_string(size) + " bytes, a MERL file has " +
+                     std::to_string(kMerlFileBytes));
+  in.seekg(0);
+  std::int32_t dims[3];
+  in.read(reinterpret_cast<char*>(dims), sizeof dims);
+  if (dims[0] != models::kMerlThetaH || dims[1] != models::kMerlThetaD || dims[2] != models::kMerlPhiD)
+    throw InputError(label + ": measured file '" + path + "' has dimensions " + std::to_string(dims[0]) + " x " +
+                     std::to_string(dims[1]) + " x " + std::to_string(dims[2]) + ", expected 90 x 90 x 180");
+  const std::size_t n = 3 * models::kMerlChannelSize;
+  std::vector<double> raw(n);
+  in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(n * sizeof(double)));
+  if (!in) throw InputError(label + ": cannot read measured file '" + path + "'");
+  std::vector<float> rgb(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(raw[i]))
+      throw InputError(label + ": measured file '" + path + "' has a non-finite value at entry " + std::to_string(i));
+    const double scaled = raw[i] * models::kMerlScale[i / models::kMerlChannelSize];
+    rgb[i] = raw[i] < 0 ? 0.0f : static_cast<float>(scaled);
+  }
+  return rgb;
+}
+
+void write_merl_file(const std::string& path, const std::vector<double>& unscaled_rgb) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const std::int32_t dims[3] = {models::kMerlThetaH, models::kMerlThetaD, models::kMerlPhiD};
+  out.write(reinterpret_cast<const char*>(dims), sizeof dims);
+  out.write(reinterpret_cast<const char*>(unscaled_rgb.data()), static_cast<std::streamsize>(unscaled_rgb.size() * sizeof(double)));
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace brdfbake::compiler

@@ -1,0 +1,122 @@
+#include "quadtree_builder.h"
+
+#include <cmath>
+#include <deque>
+
+#include "brdfbake/random.h"
+#include "alias_table.h"
+#include "disk_geometry.h"
+#include "evaluation_image.h"
+
+namespace brdfbake::compiler {
+namespace {
+
+constexpr std::uint32_t kLeafBit = 0x80000000u;
+constexpr int kProbesPerLeaf = 16;
+constexpr double kProbeRaise = 1.1;  // a probe above the bound lifts it to 1.1 × the probe
+
+struct PendingNode {
+  std::uint32_t index;
+  int depth, ix, iy;
+};
+
+float round_up(double v) {
+  float f = static_cast<float>(v);
+  if (double(f) < v) f = std::nextafter(f, INFINITY);
+  return f;
+}
+float round_down(double v) {
+  float f = static_cast<float>(v);
+  if (double(f) > v) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+
+// The leaf's fitted rectangle in float, never leaving the leaf's square (the squares are an
+// exact dyadic partition; keeping inside them keeps the rectangles disjoint).
+void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0, double fy0, double fx1, double fy1) {
+  const float x0 = std::max(round_down(fx0), static_cast<float>(cx0));
+  const float y0 = std::max(round_down(fy0), static_cast<float>(cy0));
+  const float x1 = std::min(round_up(fx1), static_cast<float>(cx0 + size));
+  const float y1 = std::min(round_up(fy1), static_cast<float>(cy0 + size));
+  leaf->mutate_x0(x0);
+  leaf->mutate_y0(y0);
+  leaf->mutate_width(round_down(double(x1) - double(x0)));   // x0 + width <= x1
+  leaf->mutate_height(round_down(double(y1) - double(y0)));
+}
+
+}  // namespace
+
+float slice_theta(int t, int theta_slices) { return static_cast<float>(t * (kPi / 2) / theta_slices); }
+float slice_phi(int p, int phi_slices, double phi_period) { return static_cast<float>(p * phi_period / phi_slices); }
+
+BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, const BakeSettings& settings, std::uint64_t seed,
+                       const std::string& label) {
+  BuiltSlice out;
+  out.theta = theta;
+  out.phi = phi;
+  const double st = std::sin(double(theta));
+  const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
+  const EvaluationImage image(brdf, wo, EvaluationImage::resolution_for(settings.max_depth), label);
+  out.evaluations = image.evaluations();
+
+  // Top-down subdivision in breadth-first order: the four children of a node are appended
+  // together, so they are adjacent and always after their parent.
+  std::vector<double> weights;
+  out.nodes.push_back(fb::Node(0));
+  std::deque<PendingNode> queue{{0, 0, 0, 0}};
+  while (!queue.empty()) {
+    const PendingNode n = queue.front();
+    queue.pop_front();
+    const double size = 2.0 / (1 << n.depth);
+    const double cx0 = -1 + n.ix * size, cy0 = -1 + n.iy * size;
+    double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
+    const bool in_disk = fit_rect_to_disk(cx0, cy0, cx0 + size, cy0 + size, &fx0, &fy0, &fx1, &fy1);
+    const double bound = in_disk ? image.node_bound(n.depth, n.ix, n.iy) : 0.0;
+    const double integral = in_disk ? image.node_integral(n.depth, n.ix, n.iy) : 0.0;
+    const double volume = in_disk ? (fx1 - fx0) * (fy1 - fy0) * bound : 0.0;
+    if (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < volume) {
+      const auto first = static_cast<std::uint32_t>(out.nodes.size());
+      out.nodes[n.index] = fb::Node(first);
+      for (int c = 0; c < 4; ++c) {
+        out.nodes.push_back(fb::Node(0));
+        queue.push_back({first + c, n.depth + 1, 2 * n.ix + (c & 1), 2 * n.iy + (c >> 1)});
+      }
+      continue;
+    }
+    const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
+    out.nodes[n.index] = fb::Node(kLeafBit | leaf_index);
+    fb::Leaf leaf(0, 0, 0, 0, 0, static_cast<float>(integral), 1.0f, leaf_index);
+    if (in_disk) store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
+
+    // Probe the stored rectangle at random points; a value above the bound raises it.
+    double safe = bound;
+    if (bound > 0) {
+      detail::Pcg32 rng(detail::mix64(seed ^ (std::uint64_t(leaf_index) << 20)));
+      for (int k = 0; k < kProbesPerLeaf; ++k) {
+        const double px = leaf.x0() + rng.next_double() * leaf.width();
+        const double py = leaf.y0() + rng.next_double() * leaf.height();
+        if (px * px + py * py >= 1.0) continue;
+        const double g = disk_function(brdf, wo, px, py, label);
+        if (g > safe) safe = kProbeRaise * g;
+      }
+      out.evaluations += kProbesPerLeaf;
+      if (safe > bound) ++out.probe_raises;
+    }
+    leaf.mutate_bound(round_up(safe));
+    const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
+    if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
+    out.integral += integral;
+    out.envelope += stored_volume;
+    weights.push_back(stored_volume);
+    out.leaves.push_back(leaf);
+  }
+
+  const std::vector<AliasEntry> alias = build_alias_table(weights);
+  for (std::size_t i = 0; i < out.leaves.size(); ++i) {
+    out.leaves[i].mutate_alias_probability(static_cast<float>(alias[i].probability));
+    out.leaves[i].mutate_alias(alias[i].alias);
+  }
+  return out;
+}
+
+}  // namespace brdfbake::compiler

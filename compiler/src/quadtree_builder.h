@@ -1,0 +1,33 @@
+// Builds one slice: the adaptive quadtree of §3.1 over the equal-area disk, with fitted
+// rejection rectangles (§3.8), safe bounds and the alias table of the leaves.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdfbake/baked_library_generated.h"
+#include "brdfbake/compiler/material_library.h"
+
+namespace brdfbake::compiler {
+
+struct BuiltSlice {
+  float theta = 0, phi = 0;
+  std::vector<fb::Node> nodes;
+  std::vector<fb::Leaf> leaves;
+  double integral = 0;       // Σ leaf integrals
+  double envelope = 0;       // Σ leaf area · bound (as stored, in float)
+  std::uint64_t evaluations = 0;
+  std::uint32_t leaves_over_n_max = 0;  // leaves at the depth limit still accepting < 1/n_max
+  std::uint32_t probe_raises = 0;       // leaves whose bound a probe had to raise
+};
+
+// Builds the slice for incident direction (theta, phi). `seed` drives the bound probes.
+BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, const BakeSettings& settings, std::uint64_t seed,
+                       const std::string& label);
+
+// Incident angles of slice (t, p) of a material.
+float slice_theta(int t, int theta_slices);
+float slice_phi(int p, int phi_slices, double phi_period);
+
+}  // namespace brdfbake::compiler
