@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   b->add_option("--slices", bake.overrides.theta_slices, "Incident elevations per material (overrides the library)")->check(CLI::Range(1, 1024));
   b->add_option("--phi-slices", bake.overrides.phi_slices, "Incident azimuths for anisotropic materials")->check(CLI::Range(1, 256));
   b->add_option("--max-depth", bake.overrides.max_depth, "Quadtree depth limit")->check(CLI::Range(0, 8));
+  b->add_option("--disk-map", bake.overrides.disk_map, "Disk parameterisation: equal_area (default) or projected (the paper's)")
+      ->check(CLI::IsMember({"projected", "equal_area"}));
   b->add_option("--n-max", bake.overrides.n_max, "Split while n_max * I / V < 1 (mean trials bound)")->check(CLI::Range(1.0001, 1000.0));
 
   InspectArgs inspect;

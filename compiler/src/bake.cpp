@@ -37,7 +37,7 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t seed = detail::mix64(seeds[job.material] ^ (std::uint64_t(job.theta_index) << 32) ^ job.phi_index);
     built[i] = build_slice(brdfs[job.material], slice_theta(job.theta_index, spec.settings.theta_slices),
-                           slice_phi(job.phi_index, spec.settings.phi_slices, spec.phi_period), spec.settings, seed,
+                           slice_phi(job.phi_index, spec.settings.phi_slices, spec.phi_period), spec.disk_map, spec.settings, seed,
                            spec.label + " slice " + std::to_string(job.theta_index * spec.settings.phi_slices + job.phi_index));
     seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.progress) options.progress(++done, jobs.size());

@@ -45,6 +45,7 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
   h.add_value(spec.settings.max_depth);
   h.add_value(spec.settings.n_max);
   h.add_value(spec.phi_period);
+  h.add_value(static_cast<std::uint8_t>(spec.disk_map));
   h.add(spec.measured_rgb.data(), spec.measured_rgb.size() * sizeof(float));
   return h.value();
 }
@@ -63,7 +64,7 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   const auto settings = fb::CreateBakeSettings(
       b, static_cast<std::uint16_t>(spec.settings.theta_slices), static_cast<std::uint16_t>(spec.settings.phi_slices),
       static_cast<float>(spec.phi_period), static_cast<std::uint8_t>(spec.settings.max_depth), static_cast<float>(spec.settings.n_max),
-      static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)));
+      static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)), static_cast<fb::DiskMap>(spec.disk_map));
   const auto measured = spec.measured_rgb.empty() ? 0 : b.CreateVector(spec.measured_rgb);
   const auto root = fb::CreateMaterialData(b, b.CreateString(spec.name), static_cast<fb::Model>(spec.model),
                                            b.CreateVector(spec.coefficients), b.CreateVector(params), settings,

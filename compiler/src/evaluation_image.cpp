@@ -13,9 +13,9 @@ namespace {
 
 // How far a cell's bound reaches past what its corners show. The max of a C² function over a
 // cell exceeds its corner max by at most h²|f''|/8 per axis; the second differences measure
-// h²|f''|, and we take twice the theory. The neighbourhood max also covers steps (MERL bins)
-// within one cell of a sample, and a relative margin absorbs the rest; the random probes of
-// the quadtree builder check the result.
+// h²|f''|, and we take twice the theory. For measured (piecewise-constant) data the max over
+// the cell's neighbours is taken too, which covers a bin step within one cell of a sample. A
+// relative margin absorbs the rest; the random probes of the quadtree builder check the result.
 constexpr double kCurvatureFactor = 0.25;
 constexpr double kRelativeMargin = 1.01;
 
@@ -27,39 +27,64 @@ constexpr double kRelativeMargin = 1.01;
   throw InputError(s.str());
 }
 
+// Area of the cell [x0, x0+h]² inside the disk; the exact formula only where the circle cuts it.
+double cell_disk_area(double x0, double y0, double h) {
+  const double nx = std::min(std::fabs(x0), std::fabs(x0 + h)), ny = std::min(std::fabs(y0), std::fabs(y0 + h));
+  const double fx = std::max(std::fabs(x0), std::fabs(x0 + h)), fy = std::max(std::fabs(y0), std::fabs(y0 + h));
+  const double near2 = (x0 < 0 && x0 + h > 0 ? 0 : nx * nx) + (y0 < 0 && y0 + h > 0 ? 0 : ny * ny);
+  if (near2 >= 1.0) return 0.0;
+  if (fx * fx + fy * fy <= 1.0) return h * h;
+  return rect_disk_area(x0, y0, x0 + h, y0 + h);
+}
+
 }  // namespace
 
-double disk_function(const BrdfModel& brdf, const Dir& wo, double px, double py, const std::string& label) {
-  const Dir wi = disk_to_direction(px, py);
+double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label) {
+  const Dir wi = disk_to_direction(map, px, py);
   const double f = brdf.eval_luminance(wi, wo);
   if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, wo, f);
-  return 2.0 * wi.z * f;
+  return disk_function_value(map, wi, f);
 }
+
+namespace {
+// Scratch reused by every image a thread builds: slices are built back to back, and fresh
+// multi-megabyte vectors per slice cost more in page faults than the evaluations.
+struct Scratch {
+  std::vector<double> vertices, curvature, bound, integral;
+};
+thread_local Scratch scratch;
+// Vertices outside the disk take the value just inside the rim in their direction (exactly
+// at the rim z = 0 and every model returns 0, which would hide the value next to it).
+constexpr double kRimRadius = 1.0 - 1e-7;
+}  // namespace
 
 int EvaluationImage::resolution_for(int max_depth) { return std::max(256, 4 << max_depth); }
 
-EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resolution, const std::string& label)
-    : res_(resolution) {
+EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label)
+    : res_(resolution), bound_(scratch.bound), integral_(scratch.integral) {
   const int n = res_ + 1;
   const double h = 2.0 / res_;
+  const bool piecewise_constant = brdf.id() == ModelId::merl;
   // Vertex values; outside the disk g is continued by its value at the rim point in the same
   // direction, so that cells cut by the circle see the function they cover.
-  std::vector<double> v(std::size_t(n) * n);
+  std::vector<double>& v = scratch.vertices;
+  v.resize(std::size_t(n) * n);
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       double px = -1 + i * h, py = -1 + j * h;
       const double r2 = px * px + py * py;
-      if (r2 > 1.0) {
-        const double k = 1.0 / std::sqrt(r2);
+      if (r2 > kRimRadius * kRimRadius) {
+        const double k = kRimRadius / std::sqrt(r2);
         px *= k, py *= k;
       }
-      v[std::size_t(j) * n + i] = disk_function(brdf, wo, px, py, label);
+      v[std::size_t(j) * n + i] = disk_function(brdf, wo, map, px, py, label);
     }
   }
   evaluations_ = std::uint64_t(n) * n;
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
 
-  std::vector<double> curvature(std::size_t(n) * n, 0.0);
+  std::vector<double>& curvature = scratch.curvature;
+  curvature.assign(std::size_t(n) * n, 0.0);
   for (int j = 1; j < res_; ++j)
     for (int i = 1; i < res_; ++i) {
       const double c = at(i, j);
@@ -78,7 +103,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resol
   for (int j = 0; j < res_; ++j) {
     for (int i = 0; i < res_; ++i) {
       const double x0 = -1 + i * h, y0 = -1 + j * h;
-      const double area = rect_disk_area(x0, y0, x0 + h, y0 + h);
+      const double area = cell_disk_area(x0, y0, h);
       if (!(area > 0)) continue;
       double corner_max = 0, neighbour_max = 0, curv = 0, sum = 0;
       for (int dj = 0; dj <= 1; ++dj)
@@ -87,8 +112,9 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resol
           sum += at(i + di, j + dj);
           curv = std::max(curv, curvature[std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_)]);
         }
-      for (int dj = -1; dj <= 2; ++dj)
-        for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
+      if (piecewise_constant)
+        for (int dj = -1; dj <= 2; ++dj)
+          for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
       bound_[c] = kRelativeMargin * std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk

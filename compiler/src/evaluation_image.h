@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "brdfbake/disk_map.h"
 #include "brdfbake/models.h"
 
 namespace brdfbake::compiler {
@@ -18,7 +19,7 @@ class EvaluationImage {
 
   // Evaluates the model for incident direction `wo`; throws InputError (with `label`) when f is
   // NaN, infinite or negative at some direction.
-  EvaluationImage(const BrdfModel& brdf, const Dir& wo, int resolution, const std::string& label);
+  EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label);
 
   int resolution() const { return res_; }
   std::uint64_t evaluations() const { return evaluations_; }
@@ -30,11 +31,12 @@ class EvaluationImage {
   int res_ = 0, levels_ = 0;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.
-  std::vector<double> bound_, integral_;
+  std::vector<double>& bound_;      // thread-local storage reused across slices
+  std::vector<double>& integral_;
   std::vector<std::size_t> level_offset_;
 };
 
 // g at disk point p for incident direction wo, with the model's checks (used by the probes).
-double disk_function(const BrdfModel& brdf, const Dir& wo, double px, double py, const std::string& label);
+double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label);
 
 }  // namespace brdfbake::compiler

@@ -57,6 +57,12 @@ void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
   if (has(m, "slices")) s->theta_slices = integer_in(m["slices"], label, "slices", 1, 1024);
   if (has(m, "phi_slices")) s->phi_slices = integer_in(m["phi_slices"], label, "phi_slices", 1, 256);
   if (has(m, "max_depth")) s->max_depth = integer_in(m["max_depth"], label, "max_depth", 0, 8);
+  if (has(m, "disk_map")) {
+    if (!m["disk_map"].IsString()) throw InputError(label + ": 'disk_map' must be a string");
+    s->disk_map = m["disk_map"].AsString().str();
+  }
+  if (s->disk_map != "projected" && s->disk_map != "equal_area")
+    throw InputError(label + ": 'disk_map' = '" + s->disk_map + "' is not one of: equal_area, projected");
   if (has(m, "n_max")) {
     s->n_max = number(m["n_max"], label, "n_max");
     if (!(s->n_max > 1 && s->n_max <= 1000)) throw InputError(label + ": 'n_max' must be in (1, 1000]");
@@ -68,6 +74,7 @@ void apply(const SettingOverrides& o, BakeSettings* s, bool anisotropic) {
   if (o.max_depth) s->max_depth = *o.max_depth;
   if (o.n_max) s->n_max = *o.n_max;
   if (o.phi_slices) s->phi_slices = *o.phi_slices;
+  if (o.disk_map) s->disk_map = *o.disk_map;
   if (!anisotropic) s->phi_slices = 1;  // an isotropic model needs one azimuth
 }
 
@@ -129,7 +136,7 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
   spec.name = m["name"].AsString().str();
   label += " '" + spec.name + "'";
   spec.label = label;
-  require_known_keys(m, {"name", "model", "params", "file", "slices", "phi_slices", "max_depth", "n_max"}, label, "key");
+  require_known_keys(m, {"name", "model", "params", "file", "slices", "phi_slices", "max_depth", "n_max", "disk_map"}, label, "key");
   if (!has(m, "model") || !m["model"].IsString()) throw InputError(label + ": entry needs a string 'model'");
   spec.model_name = m["model"].AsString().str();
   const ModelTable* table = find_model_table(spec.model_name);
@@ -156,6 +163,9 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
     spec.measured_path = file.is_absolute() ? file.string() : (base / file).string();
     spec.measured_rgb = read_merl_file(spec.measured_path, label);
   }
+  spec.disk_map = spec.settings.disk_map == "projected" ? DiskMap::projected : DiskMap::equal_area;
+  if (spec.disk_map == DiskMap::projected && unbounded_at_rim(make_brdf(spec)))
+    throw InputError(label + ": f_r is unbounded at the horizon; the projected disk map cannot bound it (use equal_area)");
   return spec;
 }
 
@@ -179,7 +189,7 @@ std::vector<MaterialSpec> load_material_library(const std::string& path, const S
   if (has(top, "defaults")) {
     if (!top["defaults"].IsMap()) throw InputError(path + ": 'defaults' must be an object");
     const Map d = top["defaults"].AsMap();
-    require_known_keys(d, {"slices", "phi_slices", "max_depth", "n_max"}, path + ": defaults", "key");
+    require_known_keys(d, {"slices", "phi_slices", "max_depth", "n_max", "disk_map"}, path + ": defaults", "key");
     read_settings(d, &defaults, path + ": defaults");
   }
   if (!has(top, "materials") || !top["materials"].IsVector()) throw InputError(path + ": needs a 'materials' array");
@@ -201,6 +211,25 @@ BrdfModel make_brdf(const MaterialSpec& spec) {
                                     spec.measured_rgb.empty() ? nullptr : spec.measured_rgb.data(), &m))
     throw InputError(spec.label + ": parameters do not make a valid model");
   return m;
+}
+
+bool unbounded_at_rim(const BrdfModel& brdf) {
+  // f at cos θi = 1e-8 against f at 1e-5, over a fan of wo and of azimuths: a smooth bounded f
+  // barely changes over that step, f ~ cos^-a grows by 10^(3a) (Ward a = 1/2: ×31;
+  // Minnaert k = 0.95: ×1.4).
+  for (double theta_o : {0.0, 0.5, 1.0, 1.3, 1.5}) {
+    const Dir wo{std::sin(theta_o), 0.0, std::cos(theta_o)};
+    for (int k = 0; k < 16; ++k) {
+      const double phi = k * kPi / 8;
+      auto at = [&](double z) {
+        const double r = std::sqrt(1 - z * z);
+        return brdf.eval_luminance(Dir{r * std::cos(phi), r * std::sin(phi), z}, wo);
+      };
+      const double near = at(1e-8), far = at(1e-5);
+      if (near > 1.1 * far + 1e-12) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace brdfbake::compiler

@@ -49,14 +49,14 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
 float slice_theta(int t, int theta_slices) { return static_cast<float>(t * (kPi / 2) / theta_slices); }
 float slice_phi(int p, int phi_slices, double phi_period) { return static_cast<float>(p * phi_period / phi_slices); }
 
-BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, const BakeSettings& settings, std::uint64_t seed,
-                       const std::string& label) {
+BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap map, const BakeSettings& settings,
+                       std::uint64_t seed, const std::string& label) {
   BuiltSlice out;
   out.theta = theta;
   out.phi = phi;
   const double st = std::sin(double(theta));
   const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
-  const EvaluationImage image(brdf, wo, EvaluationImage::resolution_for(settings.max_depth), label);
+  const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label);
   out.evaluations = image.evaluations();
 
   // Top-down subdivision in breadth-first order: the four children of a node are appended
@@ -96,7 +96,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, const Bake
         const double px = leaf.x0() + rng.next_double() * leaf.width();
         const double py = leaf.y0() + rng.next_double() * leaf.height();
         if (px * px + py * py >= 1.0) continue;
-        const double g = disk_function(brdf, wo, px, py, label);
+        const double g = disk_function(brdf, wo, map, px, py, label);
         if (g > safe) safe = kProbeRaise * g;
       }
       out.evaluations += kProbesPerLeaf;

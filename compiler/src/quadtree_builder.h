@@ -23,8 +23,8 @@ struct BuiltSlice {
 };
 
 // Builds the slice for incident direction (theta, phi). `seed` drives the bound probes.
-BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, const BakeSettings& settings, std::uint64_t seed,
-                       const std::string& label);
+BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap map, const BakeSettings& settings,
+                       std::uint64_t seed, const std::string& label);
 
 // Incident angles of slice (t, p) of a material.
 float slice_theta(int t, int theta_slices);

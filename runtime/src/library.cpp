@@ -76,6 +76,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   const fb::BakeSettings* set = d.settings();
   if (set == nullptr) return "has no bake settings";
   const int nt = set->theta_slices(), np = set->phi_slices();
+  if (set->disk_map() > fb::DiskMap::MAX) return "has an unknown disk map";
   if (nt < 1 || np < 1) return "has a slice count of zero";
   if (!(set->phi_period() > 0) || !std::isfinite(set->phi_period()) || set->phi_period() > 6.2832f) return "has an azimuthal period outside (0, 2π]";
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
@@ -112,6 +113,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
     ss.leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
     ss.leaf_count = s->leaves()->size();
+    ss.map = static_cast<DiskMap>(set->disk_map());
   }
   return {};
 }

@@ -230,8 +230,8 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
           const double py = leaf.y0() + rng.next_double() * leaf.height();
           const double h = rng.next_double() * leaf.bound();
           if (px * px + py * py >= 1.0) continue;
-          const Dir d = disk_to_direction(px, py);
-          if (!(h < 2.0 * d.z * m.brdf.eval_luminance(d, s.wo))) continue;
+          const Dir d = disk_to_direction(s.map, px, py);
+          if (!(h < disk_function_value(s.map, d, m.brdf.eval_luminance(d, s.wo)))) continue;
           ++accepted;
           if (made < share) {
             slot[made++] = finish(m, mix, c, d, wo, 1);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/disk_map.h"
 #include "brdfbake/runtime.h"
 
 namespace brdfbake {
@@ -19,6 +20,7 @@ struct SliceState {
   double integral = 0, inv_integral = 0;
   const fb::Leaf* leaves = nullptr;
   std::uint32_t leaf_count = 0;
+  DiskMap map = DiskMap::projected;
 };
 
 // Up to four slices (two elevations × two azimuths) whose mixture serves one wo, each with the

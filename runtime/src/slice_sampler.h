@@ -42,8 +42,8 @@ inline bool rejection_trial(const SliceState& s, const BrdfModel& brdf, double u
   const double px = leaf.x0() + u_x * leaf.width();
   const double py = leaf.y0() + u_y * leaf.height();
   if (px * px + py * py >= 1.0) return false;  // outside the disk: g = 0
-  *d = disk_to_direction(px, py);
-  const double g = 2.0 * d->z * brdf.eval_luminance(*d, s.wo);
+  *d = disk_to_direction(s.map, px, py);
+  const double g = disk_function_value(s.map, *d, brdf.eval_luminance(*d, s.wo));
   return u_height * leaf.bound() < g;
 }
 
