@@ -1,6 +1,7 @@
 # The offline compiler: material library parsing, quadtree building, file writing; and the
 # `brdfbake` command line.
 add_library(brdfbake_compiler
+  src/albedo_quadrature.cpp
   src/alias_table.cpp
   src/bake.cpp
   src/baked_file_writer.cpp

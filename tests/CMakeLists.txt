@@ -1,1 +1,18 @@
-
+include(GoogleTest)
+add_executable(brdfbake_tests
+  alias_table_test.cpp
+  bad_input_test.cpp
+  bake_determinism_test.cpp
+  chi_square_test.cpp
+  disk_geometry_test.cpp
+  material_library_test.cpp
+  merl_test.cpp
+  quadtree_bounds_test.cpp
+  sample_allocation_test.cpp
+  sample_consistency_test.cpp
+  chi_square.cpp
+  test_support.cpp)
+target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler GTest::gtest_main brdfbake_warnings)
+target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>")
+add_dependencies(brdfbake_tests brdfbake)
+gtest_discover_tests(brdfbake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -4,6 +4,7 @@
 #include <deque>
 
 #include "brdfbake/random.h"
+#include "albedo_quadrature.h"
 #include "alias_table.h"
 #include "disk_geometry.h"
 #include "evaluation_image.h"
@@ -105,12 +106,14 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     leaf.mutate_bound(round_up(safe));
     const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
     if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
-    out.integral += integral;
     out.envelope += stored_volume;
     weights.push_back(stored_volume);
     out.leaves.push_back(leaf);
   }
 
+  // The pdf's normalisation: an accurate quadrature, not the sum of the image's leaf estimates
+  // (those only steer the subdivision; sampling is exact whatever their error).
+  out.integral = out.envelope > 0 ? directional_albedo(brdf, wo, &out.evaluations) : 0.0;
   const std::vector<AliasEntry> alias = build_alias_table(weights);
   for (std::size_t i = 0; i < out.leaves.size(); ++i) {
     out.leaves[i].mutate_alias_probability(static_cast<float>(alias[i].probability));

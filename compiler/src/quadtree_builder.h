@@ -15,7 +15,7 @@ struct BuiltSlice {
   float theta = 0, phi = 0;
   std::vector<fb::Node> nodes;
   std::vector<fb::Leaf> leaves;
-  double integral = 0;       // Σ leaf integrals
+  double integral = 0;       // directional albedo (accurate quadrature): the pdf's normalisation
   double envelope = 0;       // Σ leaf area · bound (as stored, in float)
   std::uint64_t evaluations = 0;
   std::uint32_t leaves_over_n_max = 0;  // leaves at the depth limit still accepting < 1/n_max

@@ -1,0 +1,40 @@
+#include "albedo_quadrature.h"
+
+#include <cmath>
+
+namespace brdfbake::compiler {
+namespace {
+
+// 8-point Gauss–Legendre on [−1, 1].
+constexpr double kNodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                              0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+constexpr double kWeights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+constexpr int kPanels = 48;       // panels in s: 384 radii
+constexpr int kAzimuths = 384;
+
+}  // namespace
+
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations) {
+  double cos_phi[kAzimuths], sin_phi[kAzimuths];
+  for (int j = 0; j < kAzimuths; ++j) {
+    const double phi = (j + 0.5) * 2 * kPi / kAzimuths;
+    cos_phi[j] = std::cos(phi);
+    sin_phi[j] = std::sin(phi);
+  }
+  double total = 0;
+  for (int p = 0; p < kPanels; ++p) {
+    const double a = double(p) / kPanels, b = double(p + 1) / kPanels;
+    for (int k = 0; k < 8; ++k) {
+      const double s = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
+      const double z = 1 - s * s, r = s * std::sqrt(2 - s * s);
+      double ring = 0;
+      for (int j = 0; j < kAzimuths; ++j) ring += brdf.eval_luminance(Dir{r * cos_phi[j], r * sin_phi[j], z}, wo);
+      total += 0.5 * (b - a) * kWeights[k] * 2 * s * z * ring * (2 * kPi / kAzimuths);
+    }
+  }
+  *evaluations += std::uint64_t(kPanels) * 8 * kAzimuths;
+  return total;
+}
+
+}  // namespace brdfbake::compiler

@@ -1,0 +1,33 @@
+// Chi-square goodness-of-fit of a direction sampler against the pdf it reports, the way pbrt's
+// and Mitsuba's BSDF tests do it: equal-solid-angle cells (uniform in cos θ and φ, odd
+// resolution), expected counts by integrating pdf() over each cell, cells under 5 expected
+// pooled, p-value from the regularised incomplete gamma function.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "brdfbake/runtime.h"
+
+namespace brdfbake::test {
+
+struct ChiSquareResult {
+  double statistic = 0, p_value = 0;
+  int dof = 0;
+  double pdf_integral = 0;      // ∫ pdf dω over the hemisphere (should be 1)
+  std::uint64_t outside = 0;    // samples in cells whose expected count is 0
+  std::string detail;
+};
+
+// Histograms `directions` and compares with `pdf` integrated per cell.
+ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf);
+
+// Šidák-corrected significance for `tests` tests at overall level alpha.
+double sidak(double alpha, int tests);
+
+// 1 − P(dof/2, x/2): the upper tail of the chi-square distribution.
+double chi_square_upper_tail(double x, int dof);
+
+}  // namespace brdfbake::test

@@ -1,0 +1,93 @@
+// Chi-square goodness-of-fit for every model: the samples of sample(wo, u), sample(wo, generator)
+// and sample_batch must follow pdf(wo, ·), at normal incidence, at a slice angle, between two
+// slices and at grazing incidence. 500 000 samples a case; Šidák-corrected 1 % over all cases.
+#include <gtest/gtest.h>
+
+#include "brdfbake/random.h"
+#include "chi_square.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+constexpr int kSamples = 500000;
+constexpr double kAlpha = 0.01;
+// 8 materials × 4 directions (5 for the anisotropic one) × 3 entry points, plus the MERL cases.
+constexpr int kCasesInSuite = 8 * 4 * 3 + 3 + 12;
+
+enum class Entry { fixed_dimension, generator, batch };
+
+std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint64_t seed) {
+  std::vector<Vec3> out;
+  out.reserve(kSamples);
+  detail::Pcg32 rng(seed);
+  if (entry == Entry::batch) {
+    std::vector<BsdfSample> batch(5000);
+    for (int done = 0; done < kSamples; done += int(batch.size())) {
+      EXPECT_EQ(m.sample_batch(wo, rng.next_u32(), batch.data(), batch.size()), batch.size());
+      for (const auto& s : batch)
+        if (s.ok()) out.push_back(s.wi);
+    }
+    return out;
+  }
+  for (int i = 0; i < kSamples; ++i) {
+    const BsdfSample s = entry == Entry::generator ? m.sample(wo, UniformSource(rng))
+                                                   : m.sample(wo, float(rng.next_double()), float(rng.next_double()));
+    if (s.ok()) out.push_back(s.wi);
+  }
+  return out;
+}
+
+void expect_fits(const Material& m, const Vec3& wo, Entry entry, const std::string& what) {
+  const std::vector<Vec3> dirs = draw(m, wo, entry, 0x5eed + int(entry));
+  ASSERT_EQ(dirs.size(), std::size_t(kSamples)) << what << ": some samples failed";
+  const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
+  EXPECT_NEAR(r.pdf_integral, 1.0, 2e-3) << what << ": " << r.detail;
+  EXPECT_EQ(r.outside, 0u) << what << ": " << r.detail;
+  EXPECT_GE(r.p_value, sidak(kAlpha, kCasesInSuite)) << what << ": " << r.detail;
+}
+
+class ChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
+
+TEST_P(ChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
+  const CatalogueEntry& c = GetParam();
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({c.json})));
+  const Material* m = lib->find(c.name);
+  ASSERT_NE(m, nullptr);
+  // 90 slices: θ_k = k°. 30° is a slice, 30.5° is between two, 87° is grazing.
+  std::vector<std::pair<double, double>> angles = {{0, 0}, {30, 0}, {30.5, 10}, {87, 200}};
+  if (c.anisotropic) angles.push_back({60, 37});  // between two azimuth slices as well
+  for (const auto& [theta, phi] : angles)
+    for (Entry e : {Entry::fixed_dimension, Entry::generator, Entry::batch}) {
+      const std::string what = c.name + " θ=" + std::to_string(theta) + " φ=" + std::to_string(phi) + " entry " +
+                               std::to_string(int(e));
+      expect_fits(*m, incident(theta, phi), e, what);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, ChiSquare, ::testing::ValuesIn(analytic_catalogue()),
+                         [](const auto& info) { return info.param.name; });
+
+// The test has power: samples of Blinn n = 100 are rejected against the pdf of n = 80.
+TEST(ChiSquarePower, RejectsASlightlyWrongDistribution) {
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({
+      R"({"name": "a", "model": "blinn", "params": {"kd": 0.3, "ks": 0.7, "n": 100}})",
+      R"({"name": "b", "model": "blinn", "params": {"kd": 0.3, "ks": 0.7, "n": 80}})"})));
+  const Vec3 wo = incident(40);
+  const std::vector<Vec3> dirs = draw(*lib->find("a"), wo, Entry::generator, 7);
+  const Material& b = *lib->find("b");
+  const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(b.pdf(wo, wi)); });
+  EXPECT_LT(r.p_value, 1e-6) << r.detail;
+}
+
+TEST(ChiSquareMath, UpperTailMatchesKnownValues) {
+  // chi-square quantiles: P(X > 6.635) = 0.01 for 1 dof, P(X > 135.807) = 0.01 for 100 dof.
+  EXPECT_NEAR(chi_square_upper_tail(6.6349, 1), 0.01, 1e-4);
+  EXPECT_NEAR(chi_square_upper_tail(135.807, 100), 0.01, 1e-4);
+  EXPECT_NEAR(chi_square_upper_tail(2.0, 2), std::exp(-1.0), 1e-9);
+}
+
+}  // namespace
+}  // namespace brdfbake::test

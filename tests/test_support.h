@@ -1,0 +1,51 @@
+// Helpers shared by the tests: temporary folders, baking a library given as JSON text.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brdfbake/runtime.h"
+
+namespace brdfbake::test {
+
+// A fresh folder under the system temp dir, removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+ private:
+  std::string dir_;
+};
+
+void write_text(const std::string& path, const std::string& text);
+std::string read_bytes(const std::string& path);
+
+// Bakes `library_json` (written into `dir` as library.json) to `dir/out.brdfbake` with the
+// compiler API and returns the baked file's path.
+std::string bake_json(const TempDir& dir, const std::string& library_json, int threads = 2);
+
+// Opens a baked file or fails the test.
+std::unique_ptr<Library> open_library(const std::string& path);
+
+// Unit incident direction for angles in degrees.
+Vec3 incident(double theta_deg, double phi_deg = 0);
+
+}  // namespace brdfbake::test
+
+namespace brdfbake::test {
+
+// One material of the test catalogue: its library entry (JSON) and the angles worth testing.
+struct CatalogueEntry {
+  std::string name;
+  std::string json;       // a materials[] entry
+  bool anisotropic = false;
+};
+// Every model and variant of the first issue, at parameters from smooth to sharp.
+const std::vector<CatalogueEntry>& analytic_catalogue();
+// A library with just `entries` (and optional "defaults" JSON).
+std::string library_json(const std::vector<std::string>& entries, const std::string& defaults = "");
+
+}  // namespace brdfbake::test
