@@ -1,1 +1,87 @@
+// sample, pdf and eval agree sample by sample, and the mean weight is the albedo.
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brdfbake/random.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+// ∫ f cos dω by a midpoint rule in (sqrt(cos θ), φ), independent of the baked data. With
+// cos θ = t², dω = 2t dt dφ, and f ~ 1/sqrt(cos θ) at the rim (Ward) becomes smooth in t.
+double albedo_by_quadrature(const Material& m, const Vec3& wo) {
+  const int nz = 1500, np = 1500;
+  double sum = 0;
+  for (int i = 0; i < nz; ++i) {
+    const double t = (i + 0.5) / nz, z = t * t, r = std::sqrt(1 - z * z);
+    for (int j = 0; j < np; ++j) {
+      const double phi = (j + 0.5) * 2 * kPi / np;
+      sum += luminance(m.eval(wo, Vec3{float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)})) * z * 2 * t;
+    }
+  }
+  return sum * 2 * kPi / (double(nz) * np);
+}
+
+class Consistency : public ::testing::TestWithParam<CatalogueEntry> {};
+
+TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
+  const CatalogueEntry& c = GetParam();
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({c.json})));
+  const Material& m = *lib->find(c.name);
+  detail::Pcg32 rng(99);
+  for (double theta : {0.0, 30.0, 45.5, 75.25, 88.0}) {
+    const Vec3 wo = incident(theta, 23);
+    const int n = 100000;
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const BsdfSample s = m.sample(wo, float(rng.next_double()), float(rng.next_double()));
+      ASSERT_TRUE(s.ok()) << c.name << " θ=" << theta;
+      const double len = std::sqrt(double(s.wi.x) * s.wi.x + double(s.wi.y) * s.wi.y + double(s.wi.z) * s.wi.z);
+      ASSERT_NEAR(len, 1.0, 1e-5);
+      ASSERT_GT(s.wi.z, 0.0f);
+      ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0);
+      const float pdf = m.pdf(wo, s.wi);
+      // Single precision: Mitsuba allows 1e-2 here; near the horizon one ulp of wi moves the pdf ~1e-5.
+      ASSERT_NEAR(s.pdf, pdf, 2e-4 * pdf) << c.name << " θ=" << theta;
+      const Rgb f = m.eval(wo, s.wi);
+      const double expected_weight = luminance(f) * s.wi.z / pdf;
+      const double w = luminance(s.weight);
+      ASSERT_TRUE(std::isfinite(w) && w >= 0);
+      ASSERT_NEAR(w, expected_weight, 2e-4 * expected_weight) << c.name << " θ=" << theta;
+      sum += w;
+      sum2 += w * w;
+    }
+    const double mean = sum / n, stderr_ = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    const double albedo = albedo_by_quadrature(m, wo);
+    EXPECT_NEAR(mean, albedo, 4 * stderr_ + 3e-3 * albedo) << c.name << " θ=" << theta;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, Consistency, ::testing::ValuesIn(analytic_catalogue()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Sampling, BelowTheHorizonAndNonFiniteInputsAreReportedFailures) {
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({analytic_catalogue()[2].json})));
+  const Material& m = lib->material(0);
+  for (const Vec3 wo : {Vec3{0, 0, -1}, Vec3{1, 0, 0}, Vec3{NAN, 0, 1}, Vec3{0, 0, INFINITY}}) {
+    const BsdfSample s = m.sample(wo, 0.3f, 0.7f);
+    EXPECT_EQ(s.status, SampleStatus::below_horizon);
+    EXPECT_EQ(s.pdf, 0.0f);
+    EXPECT_EQ(m.pdf(wo, Vec3{0, 0, 1}), 0.0f);
+    BsdfSample batch[4];
+    EXPECT_EQ(m.sample_batch(wo, 1, batch, 4), 0u);
+  }
+  EXPECT_EQ(m.pdf(incident(30), Vec3{0, 0, -1}), 0.0f);
+  // The fixed-dimension entry is a deterministic function of (wo, u).
+  const BsdfSample a = m.sample(incident(33), 0.25f, 0.5f), b = m.sample(incident(33), 0.25f, 0.5f);
+  EXPECT_EQ(a.wi.x, b.wi.x);
+  EXPECT_EQ(a.wi.y, b.wi.y);
+  EXPECT_EQ(a.pdf, b.pdf);
+}
+
+}  // namespace
+}  // namespace brdfbake::test

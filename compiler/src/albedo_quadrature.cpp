@@ -1,5 +1,6 @@
 #include "albedo_quadrature.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace brdfbake::compiler {
@@ -16,21 +17,30 @@ constexpr int kAzimuths = 384;
 }  // namespace
 
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations) {
-  double cos_phi[kAzimuths], sin_phi[kAzimuths];
+  // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
+  // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
+  // φ = φc + 2 atan(k tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
+  // keeps its spectral accuracy; it is 1/k times denser at φc. Each node carries dφ/du.
+  const double k = std::clamp(2 * wo.z, 0.05, 1.0);
+  const double centre = std::atan2(wo.y, wo.x) + kPi;
+  double cos_phi[kAzimuths], sin_phi[kAzimuths], jacobian[kAzimuths];
   for (int j = 0; j < kAzimuths; ++j) {
-    const double phi = (j + 0.5) * 2 * kPi / kAzimuths;
+    const double u = -kPi + (j + 0.5) * 2 * kPi / kAzimuths;
+    const double tu = std::tan(0.5 * u);
+    const double phi = centre + 2 * std::atan(k * tu);
     cos_phi[j] = std::cos(phi);
     sin_phi[j] = std::sin(phi);
+    jacobian[j] = k * (1 + tu * tu) / (1 + k * k * tu * tu);
   }
   double total = 0;
   for (int p = 0; p < kPanels; ++p) {
     const double a = double(p) / kPanels, b = double(p + 1) / kPanels;
     for (int k = 0; k < 8; ++k) {
-      const double s = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
-      const double z = 1 - s * s, r = s * std::sqrt(2 - s * s);
+      const double t = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
+      const double z = t * t, r = std::sqrt(1 - z * z);
       double ring = 0;
-      for (int j = 0; j < kAzimuths; ++j) ring += brdf.eval_luminance(Dir{r * cos_phi[j], r * sin_phi[j], z}, wo);
-      total += 0.5 * (b - a) * kWeights[k] * 2 * s * z * ring * (2 * kPi / kAzimuths);
+      for (int j = 0; j < kAzimuths; ++j) ring += jacobian[j] * brdf.eval_luminance(Dir{r * cos_phi[j], r * sin_phi[j], z}, wo);
+      total += 0.5 * (b - a) * kWeights[k] * 2 * t * z * ring * (2 * kPi / kAzimuths);
     }
   }
   *evaluations += std::uint64_t(kPanels) * 8 * kAzimuths;

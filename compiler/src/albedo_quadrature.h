@@ -8,8 +8,9 @@
 
 namespace brdfbake::compiler {
 
-// Polar quadrature on the equal-area disk (dω = 2 s ds dφ, cos θ = 1 − s²): Gauss–Legendre
-// panels in s, the trapezoid rule in φ (spectrally accurate for a periodic integrand).
+// Polar quadrature in t = sqrt(cos θ) (dω = 2t dt dφ): Gauss–Legendre panels in t, the
+// trapezoid rule in φ (spectrally accurate for a periodic integrand). In t, f ~ 1/sqrt(cos θ)
+// at the rim (Ward) and f ~ 1/cos θ (Ward–Dür) leave a smooth integrand f cos θ 2t.
 // `evaluations` receives the number of BRDF evaluations spent.
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations);
 
