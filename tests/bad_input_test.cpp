@@ -1,1 +1,115 @@
+// Bad library entries and damaged baked files give one clear error and no crash, no output.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "brdfbake/compiler/bake.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+std::string load_error(const std::string& json) {
+  TempDir dir;
+  const std::string lib = dir.path("library.json");
+  write_text(lib, json);
+  try {
+    compiler::load_material_library(lib, {});
+  } catch (const compiler::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BadLibrary, EachKindOfBadEntryIsAnErrorNamingTheEntryAndTheProblem) {
+  struct Case {
+    std::string json, must_mention;
+  };
+  const std::vector<Case> cases = {
+      {R"({"materials": [{"name": "a", "model": "phong2"}]})", "unknown model 'phong2'"},
+      {R"({"materials": [{"name": "a", "model": "ward", "params": {"rho_d": 0.1, "alpha": 0.2}}]})", "unknown parameter of model 'ward' 'alpha'"},
+      {R"({"materials": [{"name": "a", "model": "ward", "params": {"alpha_x": -1}}]})", "'alpha_x' = -1 is out of range"},
+      {R"({"materials": [{"name": "a", "model": "lambert", "params": {"albedo": 1.5}}]})", "'albedo' = 1.5 is out of range"},
+      {R"({"materials": [{"name": "a", "model": "lambert"}, {"name": "a", "model": "blinn"}]})", "materials[1] 'a': duplicate material name"},
+      {R"({"materials": [{"name": "t", "model": "merl", "file": "missing.binary"}]})", "cannot open measured file"},
+      {R"({"materials": [{"name": "a", "model": "ward", "params": {"variant": "dur"}}]})", "'variant' = 'dur' is not one of"},
+      {R"({"materials": [{"name": "a", "model": "cook_torrance", "params": {"n": 1.5, "f0": 0.04}}]})", "either 'n' or 'f0'"},
+      {R"({"materials": [{"name": "a", "model": "lambert", "slices": 0}]})", "'slices'"},
+      {R"({"materials": [{"name": "a", "model": "lambert", "colour": 1}]})", "unknown key 'colour'"},
+      {R"({"materials": [{"model": "lambert"}]})", "materials[0]: entry needs a non-empty string 'name'"},
+      {R"({"materials": [{"name": "a", "model": "lambert", "params": {"albedo": "x"}}]})", "must be a number"},
+      {R"({"materials": [ {"name": "a", "model": "lambert" ]})", "invalid JSON"},
+      {R"({"materials": []})", "'materials' is empty"},
+      {R"({"materials": [{"name": "w", "model": "ward", "disk_map": "projected"}]})", "unbounded at the horizon"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = load_error(c.json);
+    EXPECT_NE(e.find(c.must_mention), std::string::npos) << "input: " << c.json << "\nerror: " << e;
+    EXPECT_NE(e.find("library.json"), std::string::npos) << "the error names the file: " << e;
+  }
+}
+
+TEST(BadLibrary, WrongMerlSizeIsAnError) {
+  TempDir dir;
+  write_text(dir.path("short.binary"), std::string(1000, '\0'));
+  write_text(dir.path("library.json"), R"({"materials": [{"name": "t", "model": "merl", "file": "short.binary"}]})");
+  try {
+    compiler::load_material_library(dir.path("library.json"), {});
+    FAIL() << "no error";
+  } catch (const compiler::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has 1000 bytes, a MERL file has 34992012"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
+  TempDir dir;
+  const std::string path = bake_json(dir, library_json({analytic_catalogue()[0].json, analytic_catalogue()[2].json}, R"({"slices": 4})"));
+  const std::string bytes = read_bytes(path);
+  const std::string cut = dir.path("cut.brdfbake");
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(path, &error)) << error;
+  // Every cut but the full length fails (step over long files to keep the test fast).
+  const std::size_t step = std::max<std::size_t>(1, bytes.size() / 3000);
+  for (std::size_t n = 0; n < bytes.size(); n += step) {
+    write_text(cut, bytes.substr(0, n));
+    EXPECT_FALSE(lib.open(cut, &error)) << "cut at " << n;
+    EXPECT_NE(error.find("cut.brdfbake"), std::string::npos) << error;
+  }
+  // Flipped bytes: open either fails with a message or yields a file that still samples finitely.
+  for (std::size_t i = 0; i < bytes.size(); i += std::max<std::size_t>(1, bytes.size() / 2000)) {
+    std::string damaged = bytes;
+    damaged[i] = char(damaged[i] ^ 0x5a);
+    write_text(cut, damaged);
+    if (!lib.open(cut, &error)) {
+      EXPECT_FALSE(error.empty());
+      continue;
+    }
+    for (std::size_t k = 0; k < lib.size(); ++k) {
+      const BsdfSample s = lib.material(k).sample(incident(35), 0.3f, 0.6f);
+      if (s.ok()) EXPECT_TRUE(std::isfinite(s.pdf) && std::isfinite(s.weight.r));
+    }
+  }
+  EXPECT_FALSE(lib.open(dir.path("does-not-exist"), &error));
+  EXPECT_NE(error.find("does-not-exist"), std::string::npos);
+}
+
+TEST(BadBake, ABakeThatFailsLeavesNoOutputFile) {
+  TempDir dir;
+  const std::string out = dir.path("out.brdfbake");
+  compiler::MaterialSpec spec;
+  spec.name = "broken";
+  spec.model = ModelId::blinn;
+  spec.coefficients = {NAN, 0.5, 10.0};  // kd NaN: f is NaN everywhere
+  spec.label = "test: 'broken'";
+  spec.settings.theta_slices = 4;
+  EXPECT_THROW(compiler::bake_library({spec}, out, {}), compiler::InputError);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& e : std::filesystem::directory_iterator(dir.path("")))
+    EXPECT_EQ(e.path().string().find("out.brdfbake"), std::string::npos) << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace brdfbake::test

@@ -1,1 +1,79 @@
+// MERL: a table written in the real binary layout reads back with the reference indexing, and
+// a measured material bakes and samples exactly (chi-square).
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brdfbake/compiler/merl_file.h"
+#include "brdfbake/random.h"
+#include "chi_square.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+// A plausible measured material: diffuse plus a θh lobe, channels differing, bin noise, and
+// unmeasured (negative) entries at θd > 86°.
+std::vector<double> synthetic_table() {
+  const std::size_t n = models::kMerlChannelSize;
+  std::vector<double> t(3 * n);
+  detail::Pcg32 rng(11);
+  for (int ih = 0; ih < 90; ++ih)
+    for (int id = 0; id < 90; ++id)
+      for (int ip = 0; ip < 180; ++ip) {
+        const double th = std::pow(ih / 90.0, 2) * kPi / 2, td = id / 90.0 * kPi / 2;
+        const std::size_t i = ip + id * 180 + std::size_t(ih) * 180 * 90;
+        for (int c = 0; c < 3; ++c) {
+          const double v = (0.2 + 0.1 * c) / kPi + 2.0 * std::exp(-th * th / 0.02) * (1 + 0.5 * td);
+          t[c * n + i] = id > 86 ? -1.0 : v * (0.97 + 0.06 * rng.next_double()) / models::kMerlScale[c];
+        }
+      }
+  return t;
+}
+
+TEST(Merl, ReadsTheBinaryLayoutWithTheReferenceIndexing) {
+  TempDir dir;
+  const std::vector<double> table = synthetic_table();
+  compiler::write_merl_file(dir.path("m.binary"), table);
+  const std::vector<float> rgb = compiler::read_merl_file(dir.path("m.binary"), "test");
+  ASSERT_EQ(rgb.size(), 3 * models::kMerlChannelSize);
+  models::Merl m{rgb.data()};
+  // At the mirror direction θh = 0 → bin 0; θd = θ → bin int(θ/(π/2)·90); φd folded.
+  const double t = 0.5;
+  const Dir wi{std::sin(t), 0, std::cos(t)}, wo{-std::sin(t), 0, std::cos(t)};
+  const std::size_t id = std::size_t(t / (kPi / 2) * 90);
+  const std::size_t expected = models::merl_index(wi, wo);
+  EXPECT_EQ(expected / (180 * 90), 0u);
+  EXPECT_EQ((expected / 180) % 90, id);
+  EXPECT_NEAR(m.eval_rgb(wi, wo).g, table[models::kMerlChannelSize + expected] * models::kMerlScale[1], 1e-6);
+  // Reciprocity of the index away from the φd = 0 / π fold, and unmeasured entries read as zero.
+  const Dir wo2{std::sin(0.9) * std::cos(2.5), std::sin(0.9) * std::sin(2.5), std::cos(0.9)};
+  EXPECT_EQ(models::merl_index(wi, wo2), models::merl_index(wo2, wi));
+  const Dir grazing_i{std::sin(1.56), 0.0, std::cos(1.56)}, grazing_o{std::sin(1.56) * std::cos(3.0), std::sin(1.56) * std::sin(3.0), std::cos(1.56)};
+  const std::size_t g = models::merl_index(grazing_i, grazing_o);
+  if ((g / 180) % 90 > 86) EXPECT_EQ(m.eval_rgb(grazing_i, grazing_o).r, 0.0f);
+}
+
+TEST(Merl, MeasuredMaterialSamplesItsPdf) {
+  TempDir dir;
+  compiler::write_merl_file(dir.path("m.binary"), synthetic_table());
+  auto lib = open_library(bake_json(dir, library_json({R"({"name": "m", "model": "merl", "file": "m.binary"})"}, R"({"slices": 30})")));
+  const Material& m = *lib->find("m");
+  EXPECT_EQ(m.model(), ModelId::merl);
+  for (double theta : {0.0, 30.0, 40.5, 86.0}) {
+    const Vec3 wo = incident(theta, 15);
+    std::vector<Vec3> dirs;
+    detail::Pcg32 rng(3);
+    for (int i = 0; i < 300000; ++i) {
+      const BsdfSample s = m.sample(wo, UniformSource(rng));
+      ASSERT_TRUE(s.ok());
+      dirs.push_back(s.wi);
+    }
+    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
+    EXPECT_GE(r.p_value, sidak(0.01, 8 * 4 * 3 + 3 + 12)) << "θ=" << theta << ": " << r.detail;
+    EXPECT_NEAR(r.pdf_integral, 1.0, 5e-3) << "θ=" << theta;
+  }
+}
+
+}  // namespace
+}  // namespace brdfbake::test

@@ -99,7 +99,7 @@ void write_library_file(const std::string& path, std::vector<MaterialSection> se
                                               s.compressed ? fb::Compression::zstd : fb::Compression::none, s.raw_size, bytes));
   }
   const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString("brdfbake 0.1.0"), b.CreateVector(entries));
-  fb::FinishLibraryBuffer(b, lib);
+  fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix lets a reader detect a cut file
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

@@ -140,11 +140,14 @@ bool Library::open(const std::string& path, std::string* error) noexcept {
     if (!impl->file.open(path, &problem)) return fail("cannot open: " + problem);
     const std::uint8_t* data = impl->file.data();
     const std::size_t size = impl->file.size();
-    if (size < 8 || !flatbuffers::BufferHasIdentifier(data, fb::LibraryIdentifier()))
+    if (size < 12 || !flatbuffers::BufferHasIdentifier(data, fb::LibraryIdentifier(), true))
       return fail("not a brdfbake file (missing the BRDB identifier)");
+    if (flatbuffers::GetPrefixedSize(data) != size - sizeof(flatbuffers::uoffset_t))
+      return fail("truncated or padded file: " + std::to_string(size) + " bytes, its header promises " +
+                  std::to_string(std::uint64_t(flatbuffers::GetPrefixedSize(data)) + sizeof(flatbuffers::uoffset_t)));
     flatbuffers::Verifier outer(data, size);
-    if (!fb::VerifyLibraryBuffer(outer)) return fail("corrupt or truncated file (FlatBuffers verification failed)");
-    const fb::Library* lib = fb::GetLibrary(data);
+    if (!fb::VerifySizePrefixedLibraryBuffer(outer)) return fail("corrupt file (FlatBuffers verification failed)");
+    const fb::Library* lib = fb::GetSizePrefixedLibrary(data);
     if (lib->format_version() != kFormatVersion)
       return fail("format version " + std::to_string(lib->format_version()) + ", this runtime reads version " +
                   std::to_string(kFormatVersion));
