@@ -89,7 +89,9 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
     }
     for (std::size_t k = 0; k < lib.size(); ++k) {
       const BsdfSample s = lib.material(k).sample(incident(35), 0.3f, 0.6f);
-      if (s.ok()) EXPECT_TRUE(std::isfinite(s.pdf) && std::isfinite(s.weight.r));
+      if (s.ok()) {
+        EXPECT_TRUE(std::isfinite(s.pdf) && std::isfinite(s.weight.r));
+      }
     }
   }
   EXPECT_FALSE(lib.open(dir.path("does-not-exist"), &error));

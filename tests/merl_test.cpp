@@ -51,7 +51,9 @@ TEST(Merl, ReadsTheBinaryLayoutWithTheReferenceIndexing) {
   EXPECT_EQ(models::merl_index(wi, wo2), models::merl_index(wo2, wi));
   const Dir grazing_i{std::sin(1.56), 0.0, std::cos(1.56)}, grazing_o{std::sin(1.56) * std::cos(3.0), std::sin(1.56) * std::sin(3.0), std::cos(1.56)};
   const std::size_t g = models::merl_index(grazing_i, grazing_o);
-  if ((g / 180) % 90 > 86) EXPECT_EQ(m.eval_rgb(grazing_i, grazing_o).r, 0.0f);
+  if ((g / 180) % 90 > 86) {
+    EXPECT_EQ(m.eval_rgb(grazing_i, grazing_o).r, 0.0f);
+  }
 }
 
 TEST(Merl, MeasuredMaterialSamplesItsPdf) {

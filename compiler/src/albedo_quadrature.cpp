@@ -19,18 +19,18 @@ constexpr int kAzimuths = 384;
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations) {
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
-  // φ = φc + 2 atan(k tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
-  // keeps its spectral accuracy; it is 1/k times denser at φc. Each node carries dφ/du.
-  const double k = std::clamp(2 * wo.z, 0.05, 1.0);
+  // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
+  // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
+  const double crowd = std::clamp(2 * wo.z, 0.05, 1.0);
   const double centre = std::atan2(wo.y, wo.x) + kPi;
   double cos_phi[kAzimuths], sin_phi[kAzimuths], jacobian[kAzimuths];
   for (int j = 0; j < kAzimuths; ++j) {
     const double u = -kPi + (j + 0.5) * 2 * kPi / kAzimuths;
     const double tu = std::tan(0.5 * u);
-    const double phi = centre + 2 * std::atan(k * tu);
+    const double phi = centre + 2 * std::atan(crowd * tu);
     cos_phi[j] = std::cos(phi);
     sin_phi[j] = std::sin(phi);
-    jacobian[j] = k * (1 + tu * tu) / (1 + k * k * tu * tu);
+    jacobian[j] = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
   }
   double total = 0;
   for (int p = 0; p < kPanels; ++p) {
