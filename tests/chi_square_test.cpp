@@ -67,7 +67,7 @@ TEST_P(ChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, ChiSquare, ::testing::ValuesIn(analytic_catalogue()),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& param_info) { return param_info.param.name; });
 
 // The test has power: samples of Blinn n = 100 are rejected against the pdf of n = 80.
 TEST(ChiSquarePower, RejectsASlightlyWrongDistribution) {

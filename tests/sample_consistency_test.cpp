@@ -61,7 +61,7 @@ TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, Consistency, ::testing::ValuesIn(analytic_catalogue()),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& param_info) { return param_info.param.name; });
 
 TEST(Sampling, BelowTheHorizonAndNonFiniteInputsAreReportedFailures) {
   TempDir dir;
