@@ -57,7 +57,9 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       }
     }
     const double trials = s->envelope() / s->integral();
-    if (!depth_limited) EXPECT_LE(trials, n_max * 1.01) << c.name << " θ=" << s->theta();
+    if (!depth_limited) {
+      EXPECT_LE(trials, n_max * 1.01) << c.name << " θ=" << s->theta();
+    }
   }
   EXPECT_GT(probes, 100000u);
 }
