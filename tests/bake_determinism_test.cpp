@@ -9,10 +9,8 @@ namespace {
 
 TEST(BakeDeterminism, OneAndTwoThreadsWriteTheSameBytes) {
   TempDir dir;
-  std::vector<std::string> entries;
-  for (const auto& c : analytic_catalogue()) entries.push_back(c.json);
   const std::string lib = dir.path("library.json");
-  write_text(lib, library_json(entries, R"({"slices": 20})"));
+  write_text(lib, library_json(catalogue_entries(), R"({"slices": 20})"));
   const auto specs = compiler::load_material_library(lib, {});
   compiler::BakeOptions one, two;
   one.threads = 1;

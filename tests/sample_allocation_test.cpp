@@ -29,9 +29,7 @@ namespace {
 
 TEST(SampleAllocation, SamplingCallsNeverAllocate) {
   TempDir dir;
-  std::vector<std::string> entries;
-  for (const auto& c : analytic_catalogue()) entries.push_back(c.json);
-  auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 20})")));
+  auto lib = open_library(bake_json(dir, library_json(catalogue_entries(), R"({"slices": 20})")));
   std::vector<BsdfSample> batch(256);
   detail::Pcg32 rng(5);
   const long before = g_allocations.load();

@@ -70,6 +70,12 @@ const std::vector<CatalogueEntry>& analytic_catalogue() {
   return all;
 }
 
+std::vector<std::string> catalogue_entries() {
+  std::vector<std::string> out;
+  for (const auto& c : analytic_catalogue()) out.push_back(c.json);
+  return out;
+}
+
 std::string library_json(const std::vector<std::string>& entries, const std::string& defaults) {
   std::string s = "{ ";
   if (!defaults.empty()) s += "\"defaults\": " + defaults + ", ";

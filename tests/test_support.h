@@ -45,6 +45,8 @@ struct CatalogueEntry {
 };
 // Every model and variant of the first issue, at parameters from smooth to sharp.
 const std::vector<CatalogueEntry>& analytic_catalogue();
+// The library JSON entries of the whole catalogue.
+std::vector<std::string> catalogue_entries();
 // A library with just `entries` (and optional "defaults" JSON).
 std::string library_json(const std::vector<std::string>& entries, const std::string& defaults = "");
 

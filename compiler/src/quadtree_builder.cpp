@@ -101,7 +101,6 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
         if (g > safe) safe = kProbeRaise * g;
       }
       out.evaluations += kProbesPerLeaf;
-      if (safe > bound) ++out.probe_raises;
     }
     leaf.mutate_bound(round_up(safe));
     const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());

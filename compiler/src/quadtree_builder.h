@@ -19,7 +19,6 @@ struct BuiltSlice {
   double envelope = 0;       // Σ leaf area · bound (as stored, in float)
   std::uint64_t evaluations = 0;
   std::uint32_t leaves_over_n_max = 0;  // leaves at the depth limit still accepting < 1/n_max
-  std::uint32_t probe_raises = 0;       // leaves whose bound a probe had to raise
 };
 
 // Builds the slice for incident direction (theta, phi). `seed` drives the bound probes.

@@ -110,6 +110,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.sin_phi = std::sin(double(s->phi()));
     ss.wo = {st_ * ss.cos_phi, st_ * ss.sin_phi, ct};
     ss.integral = s->integral();
+    ss.envelope = s->envelope();
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
     ss.leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
     ss.leaf_count = s->leaves()->size();

@@ -215,12 +215,11 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     BsdfSample* slot = out + filled;
     std::size_t made = 0, accepted = 0;
 
-    const double envelope = m.data->slices()->Get(mix.slice[c])->envelope();
-    const double expected_rate = s.integral / envelope;  // acceptances per trial
+    const double expected_rate = s.integral / s.envelope;  // acceptances per trial
     const double target = share - 4.0 * std::sqrt(double(share));
     if (share >= 64 && target > 0) {
       const double trials = std::floor(target / expected_rate);
-      const double stride = envelope / trials;
+      const double stride = s.envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
       for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
         const fb::Leaf& leaf = s.leaves[i];

@@ -17,7 +17,7 @@ namespace detail {
 struct SliceState {
   Dir wo;                    // the slice's incident direction
   double cos_phi = 1, sin_phi = 0;
-  double integral = 0, inv_integral = 0;
+  double integral = 0, inv_integral = 0, envelope = 0;
   const fb::Leaf* leaves = nullptr;
   std::uint32_t leaf_count = 0;
   DiskMap map = DiskMap::projected;
