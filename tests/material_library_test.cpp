@@ -14,8 +14,9 @@ TEST(MaterialLibrary, DefaultsOverridesAndAnisotropyAreApplied) {
   auto specs = compiler::load_material_library(dir.path("library.json"), {});
   ASSERT_EQ(specs.size(), 2u);
   EXPECT_EQ(specs[0].settings.theta_slices, 60);
-  EXPECT_EQ(specs[0].settings.phi_slices, 8);   // anisotropic: azimuth slices
-  EXPECT_DOUBLE_EQ(specs[0].phi_period, kPi);   // Ward is symmetric under a half turn
+  EXPECT_EQ(specs[0].settings.phi_slices, 16);  // anisotropic: 22.5° azimuth steps by default
+  EXPECT_EQ(specs[0].azimuths.count, 5);        // stored over [0, π/2]: Ward is mirror-symmetric
+  EXPECT_DOUBLE_EQ(specs[0].azimuths.symmetry.period, kPi);  // and symmetric under a half turn
   EXPECT_DOUBLE_EQ(specs[0].settings.n_max, 3);
   EXPECT_EQ(specs[1].settings.theta_slices, 12);
   EXPECT_EQ(specs[1].settings.phi_slices, 1);

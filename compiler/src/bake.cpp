@@ -26,7 +26,7 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
     brdfs.push_back(make_brdf(materials[m]));
     seeds.push_back(content_hash(materials[m]));
     for (int t = 0; t < materials[m].settings.theta_slices; ++t)
-      for (int p = 0; p < materials[m].settings.phi_slices; ++p) jobs.push_back({m, t, p});
+      for (int p = 0; p < materials[m].azimuths.count; ++p) jobs.push_back({m, t, p});
   }
   std::vector<BuiltSlice> built(jobs.size());
   std::vector<double> seconds(jobs.size());
@@ -37,8 +37,8 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t seed = detail::mix64(seeds[job.material] ^ (std::uint64_t(job.theta_index) << 32) ^ job.phi_index);
     built[i] = build_slice(brdfs[job.material], slice_theta(job.theta_index, spec.settings.theta_slices),
-                           slice_phi(job.phi_index, spec.settings.phi_slices, spec.phi_period), spec.disk_map, spec.settings, seed,
-                           spec.label + " slice " + std::to_string(job.theta_index * spec.settings.phi_slices + job.phi_index));
+                           static_cast<float>(spec.azimuths.azimuth(job.phi_index)), spec.disk_map, spec.settings, seed,
+                           spec.label + " slice " + std::to_string(job.theta_index * spec.azimuths.count + job.phi_index));
     seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.progress) options.progress(++done, jobs.size());
   });
@@ -47,13 +47,13 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
   std::vector<MaterialBakeSummary> summaries;
   std::size_t cursor = 0;
   for (const MaterialSpec& spec : materials) {
-    const std::size_t count = std::size_t(spec.settings.theta_slices) * spec.settings.phi_slices;
+    const std::size_t count = std::size_t(spec.settings.theta_slices) * spec.azimuths.count;
     std::vector<BuiltSlice> slices(std::make_move_iterator(built.begin() + cursor), std::make_move_iterator(built.begin() + cursor + count));
     MaterialBakeSummary s;
     s.name = spec.name;
     s.model = spec.model_name;
     s.theta_slices = spec.settings.theta_slices;
-    s.phi_slices = spec.settings.phi_slices;
+    s.phi_slices = spec.azimuths.count;
     s.albedo_min = std::numeric_limits<double>::infinity();
     s.albedo_max = 0;
     for (std::size_t k = 0; k < count; ++k) {

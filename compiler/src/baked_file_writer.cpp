@@ -44,7 +44,10 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
   h.add_value(spec.settings.phi_slices);
   h.add_value(spec.settings.max_depth);
   h.add_value(spec.settings.n_max);
-  h.add_value(spec.phi_period);
+  h.add_value(spec.azimuths.count);
+  h.add_value(spec.azimuths.symmetry.period);
+  h.add_value(spec.azimuths.symmetry.mirror);
+  h.add_value(spec.azimuths.symmetry.origin);
   h.add_value(static_cast<std::uint8_t>(spec.disk_map));
   h.add(spec.measured_rgb.data(), spec.measured_rgb.size() * sizeof(float));
   return h.value();
@@ -62,9 +65,10 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   for (const ParameterValue& p : spec.parameters)
     params.push_back(fb::CreateParameterDirect(b, p.name.c_str(), &p.values, p.text.empty() ? nullptr : p.text.c_str(), p.defaulted));
   const auto settings = fb::CreateBakeSettings(
-      b, static_cast<std::uint16_t>(spec.settings.theta_slices), static_cast<std::uint16_t>(spec.settings.phi_slices),
-      static_cast<float>(spec.phi_period), static_cast<std::uint8_t>(spec.settings.max_depth), static_cast<float>(spec.settings.n_max),
-      static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)), static_cast<fb::DiskMap>(spec.disk_map));
+      b, static_cast<std::uint16_t>(spec.settings.theta_slices), static_cast<std::uint16_t>(spec.azimuths.count),
+      static_cast<float>(spec.azimuths.symmetry.period), static_cast<std::uint8_t>(spec.settings.max_depth),
+      static_cast<float>(spec.settings.n_max), static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)),
+      static_cast<fb::DiskMap>(spec.disk_map), spec.azimuths.symmetry.mirror, static_cast<float>(spec.azimuths.symmetry.origin));
   const auto measured = spec.measured_rgb.empty() ? 0 : b.CreateVector(spec.measured_rgb);
   const auto root = fb::CreateMaterialData(b, b.CreateString(spec.name), static_cast<fb::Model>(spec.model),
                                            b.CreateVector(spec.coefficients), b.CreateVector(params), settings,

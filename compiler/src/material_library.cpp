@@ -6,6 +6,7 @@
 #include <flatbuffers/flexbuffers.h>
 #include <flatbuffers/idl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,9 @@
 
 namespace brdfbake::compiler {
 namespace {
+
+// Azimuth resolution of anisotropic materials when none is given: 22.5° steps.
+constexpr int kDefaultPhiSlices = 16;
 
 using flexbuffers::Map;
 using flexbuffers::Reference;
@@ -69,13 +73,61 @@ void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
   }
 }
 
-void apply(const SettingOverrides& o, BakeSettings* s, bool anisotropic) {
+void apply(const SettingOverrides& o, BakeSettings* s) {
   if (o.theta_slices) s->theta_slices = *o.theta_slices;
   if (o.max_depth) s->max_depth = *o.max_depth;
   if (o.n_max) s->n_max = *o.n_max;
   if (o.phi_slices) s->phi_slices = *o.phi_slices;
   if (o.disk_map) s->disk_map = *o.disk_map;
-  if (!anisotropic) s->phi_slices = 1;  // an isotropic model needs one azimuth
+}
+
+// A number or an RGB triple [r, g, b], each component in the parameter's range.
+std::vector<double> read_value(const Reference& r, const NumericParameter& p, const std::string& label, const std::string& name,
+                               bool rgb_allowed) {
+  if (r.IsNumeric()) {
+    const double x = r.AsDouble();
+    check_range(p, x, label, name, -1);
+    return {x};
+  }
+  if (rgb_allowed && r.IsVector()) {
+    const auto v = r.AsVector();
+    if (v.size() != 3) throw InputError(label + ": parameter '" + name + "' must be a number or an RGB triple [r, g, b]");
+    std::vector<double> out;
+    for (size_t k = 0; k < 3; ++k) {
+      if (!v[k].IsNumeric()) throw InputError(label + ": parameter '" + name + "'[" + std::to_string(k) + "] must be a number");
+      out.push_back(v[k].AsDouble());
+      check_range(p, out.back(), label, name, static_cast<int>(k));
+    }
+    return out;
+  }
+  throw InputError(label + ": parameter '" + name + "' must be a number" + (rgb_allowed ? " or an RGB triple [r, g, b]" : ""));
+}
+
+// Parameters that fix geometry shared by every channel (a tangent direction) stay scalar.
+bool rgb_allowed(const std::string& name) { return name != "tangent_deg"; }
+
+void read_lobes(const ModelTable& table, const Map* params, const std::string& label, std::vector<ParameterValue>* out) {
+  const bool given = params && has(*params, "lobes");
+  if (given && !(*params)["lobes"].IsVector()) throw InputError(label + ": parameter 'lobes' must be an array of lobe objects");
+  const size_t count = given ? (*params)["lobes"].AsVector().size() : 1;
+  std::set<std::string> allowed;
+  for (const auto& f : table.lobe) allowed.insert(f.name);
+  for (size_t i = 0; i < count; ++i) {
+    const std::string prefix = "lobes[" + std::to_string(i) + "]";
+    Map lobe = Map::EmptyMap();
+    if (given) {
+      const Reference r = (*params)["lobes"].AsVector()[i];
+      if (!r.IsMap()) throw InputError(label + ": parameter '" + prefix + "' must be an object {cx, cy, cz, n, rho_s}");
+      lobe = r.AsMap();
+      require_known_keys(lobe, allowed, label + ": " + prefix, "lobe field");
+    }
+    for (const NumericParameter& f : table.lobe) {
+      const std::string name = prefix + "." + f.name;
+      ParameterValue v{name, {f.default_value}, {}, true};
+      if (has(lobe, f.name.c_str())) v.values = read_value(lobe[f.name.c_str()], f, label, name, true), v.defaulted = false;
+      out->push_back(v);
+    }
+  }
 }
 
 std::vector<ParameterValue> read_parameters(const ModelTable& table, const Map* params, const Map& entry,
@@ -83,27 +135,34 @@ std::vector<ParameterValue> read_parameters(const ModelTable& table, const Map* 
   std::set<std::string> allowed;
   for (const auto& p : table.numeric) allowed.insert(p.name);
   for (const auto& p : table.text) allowed.insert(p.name);
+  if (!table.lobe.empty()) allowed.insert("lobes");
   if (params) require_known_keys(*params, allowed, label, ("parameter of model '" + table.id + "'").c_str());
 
   std::vector<ParameterValue> out;
+  auto given = [&](const std::string& name) -> const ParameterValue* {
+    for (const ParameterValue& p : out)
+      if (p.name == name) return &p;
+    return nullptr;
+  };
   for (const NumericParameter& p : table.numeric) {
     ParameterValue v{p.name, {}, {}, false};
     if (params && has(*params, p.name.c_str())) {
-      const double x = number((*params)[p.name.c_str()], label, "params." + p.name);
-      check_range(p, x, label);
-      v.values = {x};
+      v.values = read_value((*params)[p.name.c_str()], p, label, p.name, rgb_allowed(p.name));
     } else {
       v.defaulted = true;
-      double d = p.default_value;
-      if (std::isnan(d) && p.name == "alpha_y") {
-        d = out[2].values[0];  // alpha_y defaults to alpha_x (isotropic)
-      } else if (std::isnan(d)) {
-        d = 0.04;              // f0 unused unless given
+      if (!std::isnan(p.default_value)) {
+        v.values = {p.default_value};
+      } else if (p.name == "alpha_y") {
+        v.values = given("alpha_x")->values;  // isotropic unless given
+      } else if (p.name == "nv") {
+        v.values = given("nu")->values;
+      } else {
+        v.values = {0.04};  // cook_torrance f0: unused unless given
       }
-      v.values = {d};
     }
     out.push_back(v);
   }
+  if (!table.lobe.empty()) read_lobes(table, params, label, &out);
   for (const TextParameter& p : table.text) {
     ParameterValue v{p.name, {}, p.default_value, true};
     Reference r = params && has(*params, p.name.c_str()) ? (*params)[p.name.c_str()] : entry[p.name.c_str()];
@@ -151,20 +210,26 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
   }
   spec.parameters = read_parameters(*table, has_params ? &params : nullptr, m, label);
   spec.coefficients = coefficients_for(*table, spec.parameters, label);
-  spec.phi_period = azimuthal_period(*table, spec.coefficients);
   spec.settings = defaults;
   read_settings(m, &spec.settings, label);
-  apply(overrides, &spec.settings, spec.phi_period < 2 * kPi);
-  if (spec.phi_period < 2 * kPi && !overrides.phi_slices && !has(m, "phi_slices") && spec.settings.phi_slices == 1)
-    spec.settings.phi_slices = 8;  // anisotropic default: 8 azimuths over the period
+  apply(overrides, &spec.settings);
   if (spec.model == ModelId::merl) {
     const std::filesystem::path file(spec.parameters[0].text);
     const std::filesystem::path base = std::filesystem::path(path).parent_path();
     spec.measured_path = file.is_absolute() ? file.string() : (base / file).string();
     spec.measured_rgb = read_merl_file(spec.measured_path, label);
   }
+  const BrdfModel brdf = make_brdf(spec);
+  const AzimuthSymmetry symmetry = azimuth_symmetry(*table, spec.parameters, brdf);
+  if (symmetry.period < 2 * kPi || symmetry.mirror) {
+    if (!overrides.phi_slices && !has(m, "phi_slices") && spec.settings.phi_slices == 1)
+      spec.settings.phi_slices = kDefaultPhiSlices;
+  } else {
+    spec.settings.phi_slices = 1;  // an isotropic model needs one azimuth
+  }
+  spec.azimuths = AzimuthSlices::for_resolution(symmetry, spec.settings.phi_slices);
   spec.disk_map = spec.settings.disk_map == "projected" ? DiskMap::projected : DiskMap::equal_area;
-  if (spec.disk_map == DiskMap::projected && unbounded_at_rim(make_brdf(spec)))
+  if (spec.disk_map == DiskMap::projected && unbounded_at_rim(brdf))
     throw InputError(label + ": f_r is unbounded at the horizon; the projected disk map cannot bound it (use equal_area)");
   return spec;
 }
@@ -203,6 +268,23 @@ std::vector<MaterialSpec> load_material_library(const std::string& path, const S
     specs.push_back(std::move(spec));
   }
   return specs;
+}
+
+AzimuthSlices AzimuthSlices::for_resolution(const AzimuthSymmetry& s, int full_circle) {
+  AzimuthSlices out;
+  out.symmetry = s;
+  if (full_circle <= 1) return out;
+  // The same angular step as full_circle slices over 2π, over the cell the symmetry leaves.
+  const double cell = s.mirror ? s.period / 2 : s.period;
+  const int steps = static_cast<int>(std::ceil(full_circle * cell / (2 * kPi) - 1e-9));
+  out.count = s.mirror ? std::max(steps, 1) + 1 : std::max(steps, 1);
+  return out;
+}
+
+double AzimuthSlices::azimuth(int p) const {
+  if (count <= 1) return symmetry.origin;
+  const double step = symmetry.mirror ? symmetry.period / 2 / (count - 1) : symmetry.period / count;
+  return symmetry.origin + p * step;
 }
 
 BrdfModel make_brdf(const MaterialSpec& spec) {

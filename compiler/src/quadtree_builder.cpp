@@ -48,7 +48,6 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
 }  // namespace
 
 float slice_theta(int t, int theta_slices) { return static_cast<float>(t * (kPi / 2) / theta_slices); }
-float slice_phi(int p, int phi_slices, double phi_period) { return static_cast<float>(p * phi_period / phi_slices); }
 
 BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap map, const BakeSettings& settings,
                        std::uint64_t seed, const std::string& label) {

@@ -27,6 +27,5 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
 
 // Incident angles of slice (t, p) of a material.
 float slice_theta(int t, int theta_slices);
-float slice_phi(int p, int phi_slices, double phi_period);
 
 }  // namespace brdfbake::compiler

@@ -79,6 +79,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   if (set->disk_map() > fb::DiskMap::MAX) return "has an unknown disk map";
   if (nt < 1 || np < 1) return "has a slice count of zero";
   if (!(set->phi_period() > 0) || !std::isfinite(set->phi_period()) || set->phi_period() > 6.2832f) return "has an azimuthal period outside (0, 2π]";
+  if (!std::isfinite(set->phi_origin())) return "has a non-finite symmetry axis";
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
   const float* measured = nullptr;
   if (d.model() == fb::Model::merl) {
@@ -96,7 +97,11 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   st->phi_slices = np;
   st->theta_step = (kPi / 2) / nt;
   st->phi_period = set->phi_period();
-  st->phi_step = st->phi_period / np;
+  st->phi_mirror = set->phi_mirror();
+  st->phi_origin = set->phi_origin();
+  st->mirror_cos2 = std::cos(2 * st->phi_origin);
+  st->mirror_sin2 = std::sin(2 * st->phi_origin);
+  st->phi_step = st->phi_mirror ? (np > 1 ? st->phi_period / 2 / (np - 1) : 0.0) : st->phi_period / np;
   st->data = &d;
   st->slices.resize(d.slices()->size());
   for (flatbuffers::uoffset_t i = 0; i < d.slices()->size(); ++i) {

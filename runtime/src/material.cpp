@@ -22,8 +22,39 @@ using detail::SliceState;
 
 bool above_horizon(const Vec3& w) { return std::isfinite(w.x) && std::isfinite(w.y) && w.z > 0 && std::isfinite(w.z); }
 
-SliceMixture mixture_for(const Material::State& m, const Dir& wo) {
+// Mirror across the material's symmetry axis (an involution).
+Dir mirror(const Material::State& m, const Dir& w) {
+  return {m.mirror_cos2 * w.x + m.mirror_sin2 * w.y, m.mirror_sin2 * w.x - m.mirror_cos2 * w.y, w.z};
+}
+
+// Which azimuth slices serve wo's azimuth, and with which weights. Without a mirror the
+// slices repeat with the period; with one, an azimuth in the second half of the period is
+// served by its mirror image, which lies in the first half the slices cover.
+void azimuth_weights(const Material::State& m, double phi, int* j0, int* j1, double* t, bool* mirrored) {
+  *j0 = *j1 = 0, *t = 0, *mirrored = false;
+  if (m.phi_slices <= 1) return;
+  double rel = std::fmod(phi - m.phi_origin, m.phi_period);
+  if (rel < 0) rel += m.phi_period;
+  if (m.phi_mirror) {
+    if (rel > 0.5 * m.phi_period) rel = m.phi_period - rel, *mirrored = true;
+    const double px = rel / m.phi_step;
+    *j0 = std::min(static_cast<int>(px), m.phi_slices - 2);
+    *t = std::clamp(px - *j0, 0.0, 1.0);
+    *j1 = *j0 + 1;
+  } else {
+    const double px = rel / m.phi_step;
+    *j0 = std::min(static_cast<int>(px), m.phi_slices - 1);
+    *t = px - *j0;
+    *j1 = (*j0 + 1) % m.phi_slices;
+  }
+}
+
+SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
+  int j0, j1;
+  double tp;
+  azimuth_weights(m, std::atan2(wo_in.y, wo_in.x), &j0, &j1, &tp, &mix.mirrored);
+  const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
   const double theta = std::atan2(rho, wo.z);
   const double cos_phi = rho > 0 ? wo.x / rho : 1.0, sin_phi = rho > 0 ? wo.y / rho : 0.0;
@@ -33,16 +64,6 @@ SliceMixture mixture_for(const Material::State& m, const Dir& wo) {
   double t = tx - k;
   if (k >= m.theta_slices - 1) k = m.theta_slices - 1, t = 0;  // beyond the last slice: use it alone
 
-  int j0 = 0, j1 = 0;
-  double tp = 0;
-  if (m.phi_slices > 1) {
-    double phi = std::fmod(std::atan2(wo.y, wo.x), m.phi_period);
-    if (phi < 0) phi += m.phi_period;
-    const double px = phi / m.phi_step;
-    j0 = std::min(static_cast<int>(px), m.phi_slices - 1);
-    tp = px - j0;
-    j1 = (j0 + 1) % m.phi_slices;
-  }
   const int ks[4] = {k, std::min(k + 1, m.theta_slices - 1), k, std::min(k + 1, m.theta_slices - 1)};
   const int js[4] = {j0, j0, j1, j1};
   const double ws[4] = {(1 - t) * (1 - tp), t * (1 - tp), (1 - t) * tp, t * tp};
@@ -77,7 +98,8 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
   return mix.count - 1;
 }
 
-double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Dir& wi) {
+double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Dir& wi_in) {
+  const Dir wi = mix.mirrored ? mirror(m, wi_in) : wi_in;
   double pdf = 0;
   for (int c = 0; c < mix.count; ++c) {
     const SliceState& s = m.slices[mix.slice[c]];
@@ -93,8 +115,8 @@ Vec3 to_vec3(const Dir& d) { return {static_cast<float>(d.x), static_cast<float>
 BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Dir& local,
                   const Dir& wo, int trials) {
   BsdfSample out;
-  const Dir wi = detail::rotate_z(local, mix.cos_rot[component], mix.sin_rot[component]);
-  out.wi = to_vec3(wi);
+  const Dir turned = detail::rotate_z(local, mix.cos_rot[component], mix.sin_rot[component]);
+  out.wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
   const Dir wi_f = to_dir(out.wi);  // evaluate at the float direction the caller receives
   const double pdf = mixture_pdf(m, mix, wi_f);
   const Rgb f = m.brdf.eval_rgb(wi_f, wo);

@@ -25,8 +25,11 @@ struct SliceState {
 
 // Up to four slices (two elevations × two azimuths) whose mixture serves one wo, each with the
 // rotation about the normal that carries the slice's incident azimuth onto wo's.
+// With `mirrored`, the slices serve the mirror image of wo across the material's symmetry
+// axis: directions cross that mirror on the way in and out.
 struct SliceMixture {
   int count = 0;
+  bool mirrored = false;
   int slice[4] = {};
   double weight[4] = {};
   double cos_rot[4] = {}, sin_rot[4] = {};
@@ -40,6 +43,8 @@ struct Material::State {
   std::uint64_t content_hash = 0;
   int theta_slices = 0, phi_slices = 1;
   double theta_step = 0, phi_step = 0, phi_period = 0;
+  bool phi_mirror = false;
+  double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;  // the mirror across azimuth phi_origin
   std::vector<detail::SliceState> slices;
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;

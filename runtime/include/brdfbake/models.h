@@ -1,103 +1,200 @@
 // The BRDF models brdfbake can bake, behind one value type. Header-only: the compiler builds
 // the quadtrees from these evaluators and the runtime evaluates the same code while sampling.
-// Adding a model: a header in models/, an enum value here and in schema/baked_library.fbs, a
-// case in BrdfModel, and its parameter table in compiler/src/model_parameters.cpp.
+// Adding a model: a header in models/ (a struct with kCoefficients, load() and eval()), an
+// enum value here and in schema/baked_library.fbs, a member and a case in BrdfModel::visit,
+// and its parameter table in compiler/src/model_parameters.cpp.
+//
+// Colour: a model's coefficients are one block per channel, one block (grey) or three (RGB),
+// each evaluated by the same scalar code; the sampler follows the luminance of f.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
+#include <type_traits>
+#include <utility>
 
+#include "brdfbake/models/ashikhmin_shirley.h"
+#include "brdfbake/models/beard_maxwell.h"
 #include "brdfbake/models/blinn.h"
 #include "brdfbake/models/cook_torrance.h"
+#include "brdfbake/models/coupled.h"
+#include "brdfbake/models/htsg.h"
+#include "brdfbake/models/lafortune.h"
 #include "brdfbake/models/lambert.h"
 #include "brdfbake/models/lewis.h"
 #include "brdfbake/models/merl.h"
+#include "brdfbake/models/minnaert.h"
+#include "brdfbake/models/oren_nayar.h"
+#include "brdfbake/models/phong.h"
+#include "brdfbake/models/poulin_fournier.h"
+#include "brdfbake/models/schlick.h"
+#include "brdfbake/models/strauss.h"
 #include "brdfbake/models/ward.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake {
 
 // Model ids; the values are those of the file format (brdfbake::fb::Model).
-enum class ModelId : std::uint8_t { lambert = 0, lewis = 1, blinn = 2, ward = 3, cook_torrance = 4, merl = 5 };
-inline constexpr int kModelCount = 6;
+enum class ModelId : std::uint8_t {
+  lambert = 0, lewis = 1, blinn = 2, ward = 3, cook_torrance = 4, merl = 5,
+  ashikhmin_shirley = 6, beard_maxwell = 7, coupled = 8, htsg = 9, lafortune = 10, minnaert = 11,
+  oren_nayar = 12, phong = 13, poulin_fournier = 14, schlick_single = 15, schlick_double = 16, strauss = 17
+};
+inline constexpr int kModelCount = 18;
 
-// One material's BRDF: a model id and its coefficients. Small, copyable, no allocation; a
-// merl model borrows its table (the baked file's, or the compiler's).
+namespace models {
+
+// Models whose f can depend on the azimuth of wo declare anisotropic(); the others cannot.
+template <class M, class = void>
+struct HasAnisotropic : std::false_type {};
+template <class M>
+struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotropic())>> : std::true_type {};
+
+// One scalar model per channel: grey materials evaluate once, RGB ones three times.
+template <class M>
+struct Channels {
+  M channel[3];
+  int count = 1;
+
+  bool load(const double* c, std::size_t n) {
+    std::size_t block = 0;
+    if constexpr (std::is_same_v<M, Lafortune>) {
+      block = Lafortune::block_size(c, n);
+    } else {
+      block = M::kCoefficients;
+    }
+    if (block == 0 || n % block != 0 || (n / block != 1 && n / block != 3)) return false;
+    count = static_cast<int>(n / block);
+    for (int k = 0; k < count; ++k)
+      if (!channel[k].load(c + k * block)) return false;
+    return true;
+  }
+  double luminance(const Dir& wi, const Dir& wo) const {
+    if (count == 1) return channel[0].eval(wi, wo);
+    return brdfbake::luminance(channel[0].eval(wi, wo), channel[1].eval(wi, wo), channel[2].eval(wi, wo));
+  }
+  Rgb rgb(const Dir& wi, const Dir& wo) const {
+    if (count == 1) {
+      const float v = static_cast<float>(channel[0].eval(wi, wo));
+      return {v, v, v};
+    }
+    return {static_cast<float>(channel[0].eval(wi, wo)), static_cast<float>(channel[1].eval(wi, wo)),
+            static_cast<float>(channel[2].eval(wi, wo))};
+  }
+  bool anisotropic() const {
+    if constexpr (HasAnisotropic<M>::value) {
+      for (int k = 0; k < count; ++k)
+        if (channel[k].anisotropic()) return true;
+    }
+    return false;
+  }
+};
+
+// The measured table is RGB by itself.
+struct MerlChannels {
+  Merl table;
+  double luminance(const Dir& wi, const Dir& wo) const { return table.eval(wi, wo); }
+  Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
+  bool anisotropic() const { return false; }
+};
+
+}  // namespace models
+
+// One material's BRDF: a model id and its coefficients. Small, copyable, no allocation; merl
+// and lafortune borrow their tables (the baked file's, or the compiler's).
 class BrdfModel {
+ private:
+  // Calls fn with the member of the model named by id_ (const or not, as self is).
+  template <class Self, class Fn>
+  static decltype(auto) visit(Self& self, Fn&& fn) {
+    switch (self.id_) {
+      case ModelId::lambert: return fn(self.lambert_);
+      case ModelId::lewis: return fn(self.lewis_);
+      case ModelId::blinn: return fn(self.blinn_);
+      case ModelId::ward: return fn(self.ward_);
+      case ModelId::cook_torrance: return fn(self.cook_torrance_);
+      case ModelId::merl: return fn(self.merl_);
+      case ModelId::ashikhmin_shirley: return fn(self.ashikhmin_shirley_);
+      case ModelId::beard_maxwell: return fn(self.beard_maxwell_);
+      case ModelId::coupled: return fn(self.coupled_);
+      case ModelId::htsg: return fn(self.htsg_);
+      case ModelId::lafortune: return fn(self.lafortune_);
+      case ModelId::minnaert: return fn(self.minnaert_);
+      case ModelId::oren_nayar: return fn(self.oren_nayar_);
+      case ModelId::phong: return fn(self.phong_);
+      case ModelId::poulin_fournier: return fn(self.poulin_fournier_);
+      case ModelId::schlick_single: return fn(self.schlick_single_);
+      case ModelId::schlick_double: return fn(self.schlick_double_);
+      case ModelId::strauss: return fn(self.strauss_);
+    }
+    return fn(self.lambert_);
+  }
  public:
   BrdfModel() = default;
 
   // Builds the model from the coefficient vector stored in a baked file (layout documented in
   // each models/*.h). Returns false when the count or a value does not fit the model.
-  static bool from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,
-                                BrdfModel* out);
+  static bool from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb, BrdfModel* out);
 
   ModelId id() const { return id_; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
-  bool anisotropic() const { return id_ == ModelId::ward && ward_.alpha_x != ward_.alpha_y; }
-
+  bool anisotropic() const {
+    return visit(*this, [](const auto& m) { return m.anisotropic(); });
+  }
   // f_r(wi, wo) (RGB) and its luminance, the function the sampler follows. Zero below the horizon.
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
-    if (id_ == ModelId::merl) return merl_.eval_rgb(wi, wo);
-    const float v = static_cast<float>(eval_luminance(wi, wo));
-    return {v, v, v};
+    return visit(*this, [&](const auto& m) { return m.rgb(wi, wo); });
   }
   double eval_luminance(const Dir& wi, const Dir& wo) const {
-    switch (id_) {
-      case ModelId::lambert: return lambert_.eval(wi, wo);
-      case ModelId::lewis: return lewis_.eval(wi, wo);
-      case ModelId::blinn: return blinn_.eval(wi, wo);
-      case ModelId::ward: return ward_.eval(wi, wo);
-      case ModelId::cook_torrance: return cook_torrance_.eval(wi, wo);
-      case ModelId::merl: return merl_.eval(wi, wo);
-    }
-    return 0.0;
+    return visit(*this, [&](const auto& m) { return m.luminance(wi, wo); });
   }
 
  private:
   ModelId id_ = ModelId::lambert;
-  // One member per model (only the one named by id_ is meaningful): a few hundred bytes,
-  // trivially copyable, and no variant dispatch beyond the switch above.
-  models::Lambert lambert_;
-  models::Lewis lewis_;
-  models::Blinn blinn_;
-  models::Ward ward_;
-  models::CookTorrance cook_torrance_;
-  models::Merl merl_;
+  // One member per model (only the one named by id_ is meaningful): a few kilobytes,
+  // trivially copyable, and no dispatch beyond the switch above.
+  models::Channels<models::Lambert> lambert_;
+  models::Channels<models::Lewis> lewis_;
+  models::Channels<models::Blinn> blinn_;
+  models::Channels<models::Ward> ward_;
+  models::Channels<models::CookTorrance> cook_torrance_;
+  models::MerlChannels merl_;
+  models::Channels<models::AshikhminShirley> ashikhmin_shirley_;
+  models::Channels<models::BeardMaxwell> beard_maxwell_;
+  models::Channels<models::Coupled> coupled_;
+  models::Channels<models::Htsg> htsg_;
+  models::Channels<models::Lafortune> lafortune_;
+  models::Channels<models::Minnaert> minnaert_;
+  models::Channels<models::OrenNayar> oren_nayar_;
+  models::Channels<models::Phong> phong_;
+  models::Channels<models::PoulinFournier> poulin_fournier_;
+  models::Channels<models::SchlickSingle> schlick_single_;
+  models::Channels<models::SchlickDouble> schlick_double_;
+  models::Channels<models::Strauss> strauss_;
 };
 
 inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,
                                          BrdfModel* out) {
+  if (static_cast<int>(id) >= kModelCount) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(c[i])) return false;
   BrdfModel m;
   m.id_ = id;
-  auto need = [&](std::size_t k) { return n == k; };
-  switch (id) {
-    case ModelId::lambert:
-      if (!need(1)) return false;
-      m.lambert_ = models::Lambert{c[0]};
-      break;
-    case ModelId::lewis:
-      if (!need(3)) return false;
-      m.lewis_ = models::Lewis{c[0], c[1], c[2]};
-      break;
-    case ModelId::blinn:
-      if (!need(3)) return false;
-      m.blinn_ = models::Blinn{c[0], c[1], c[2]};
-      break;
-    case ModelId::ward:
-      if (!need(5) || !(c[2] > 0) || !(c[3] > 0) || !(c[4] == 0 || c[4] == 1 || c[4] == 2)) return false;
-      m.ward_ = models::Ward{c[0], c[1], c[2], c[3], static_cast<models::WardVariant>(static_cast<int>(c[4]))};
-      break;
-    case ModelId::cook_torrance:
-      if (!need(6) || !(c[2] > 0)) return false;
-      m.cook_torrance_ = models::CookTorrance{c[0], c[1], c[2], c[3], c[4], c[5] != 0};
-      break;
-    case ModelId::merl:
-      if (!need(0) || measured_rgb == nullptr) return false;
-      m.merl_ = models::Merl{measured_rgb};
-      break;
-    default: return false;
+  bool ok = false;
+  if (id == ModelId::merl) {
+    ok = n == 0 && measured_rgb != nullptr;
+    m.merl_.table = models::Merl{measured_rgb};
+  } else {
+    ok = visit(m, [&](auto& channels) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(channels)>, models::MerlChannels>) {
+        return false;
+      } else {
+        return channels.load(c, n);
+      }
+    });
   }
+  if (!ok) return false;
   *out = m;
   return true;
 }

@@ -21,7 +21,8 @@ class InputError : public std::runtime_error {
 
 struct BakeSettings {
   int theta_slices = 90;   // incident elevations (the paper: 60 or 90)
-  int phi_slices = 1;      // incident azimuths (anisotropic materials only)
+  int phi_slices = 1;      // incident azimuths over the full circle (anisotropic materials only;
+                           // the model's symmetry divides what is stored, see AzimuthSlices)
   int max_depth = 5;       // quadtree depth limit (paper default 5)
   double n_max = 2.0;      // split while n_max · I / V < 1 (paper default 2)
   std::string disk_map = "equal_area";  // or "projected", the paper's map (runtime/.../disk_map.h)
@@ -42,6 +43,23 @@ struct ParameterValue {
   bool defaulted = false;
 };
 
+// How f depends on wo's azimuth φ: unchanged when both directions turn by `period`, and with
+// `mirror` also when both are mirrored across the azimuth `origin`.
+struct AzimuthSymmetry {
+  double period = 2 * kPi;
+  bool mirror = false;
+  double origin = 0;
+};
+
+// The incident azimuths a material's slices are baked for: `count` of them over one
+// symmetry cell — [0, period) without a mirror, [0, period/2] (both ends) with one — from origin.
+struct AzimuthSlices {
+  AzimuthSymmetry symmetry;
+  int count = 1;
+  static AzimuthSlices for_resolution(const AzimuthSymmetry& s, int full_circle);
+  double azimuth(int p) const;
+};
+
 struct MaterialSpec {
   std::string name;
   std::string model_name;
@@ -49,7 +67,7 @@ struct MaterialSpec {
   std::vector<double> coefficients;   // evaluator layout (runtime/include/brdfbake/models/*.h)
   std::vector<ParameterValue> parameters;
   BakeSettings settings;
-  double phi_period = 2 * kPi;        // azimuthal period of the model's anisotropy
+  AzimuthSlices azimuths;             // incident azimuths baked (one for isotropic materials)
   DiskMap disk_map = DiskMap::equal_area;  // resolved from settings.disk_map
   std::string measured_path;          // merl: resolved path of the measured file
   std::vector<float> measured_rgb;    // merl: the loaded table

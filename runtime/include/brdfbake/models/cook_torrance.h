@@ -3,30 +3,22 @@
 // eta, or Schlick's F_s(f0, cd) when f0 was given.
 // Coefficients: [kd, ks, m, eta, f0, use_f0 (0 or 1)].
 #pragma once
+#include <cstddef>
 #include <algorithm>
 #include <cmath>
+#include "brdfbake/models/fresnel.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
 
-// Unpolarised Fresnel reflectance of a dielectric of relative index eta at cosine c.
-inline double fresnel_dielectric(double c, double eta) {
-  const double g2 = eta * eta - 1 + c * c;
-  if (g2 <= 0) return 1.0;  // total internal reflection (eta < 1 only)
-  const double g = std::sqrt(g2);
-  const double a = (g - c) / (g + c);
-  const double b = (c * (g + c) - 1) / (c * (g - c) + 1);
-  return 0.5 * a * a * (1 + b * b);
-}
-
-inline double fresnel_schlick(double f0, double c) {
-  const double m = 1 - c, m2 = m * m;
-  return f0 + (1 - f0) * m2 * m2 * m;
-}
-
 struct CookTorrance {
   double kd = 0.2, ks = 0.8, m = 0.2, eta = 1.5, f0 = 0.04;
   bool use_f0 = false;
+  static constexpr std::size_t kCoefficients = 6;
+  bool load(const double* c) {
+    kd = c[0], ks = c[1], m = c[2], eta = c[3], f0 = c[4], use_f0 = c[5] != 0;
+    return m > 0;
+  }
 
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;

@@ -1,6 +1,7 @@
 // Lewis 1993, normalised Phong: f = kd/π + ks (n+2)/(2π) max(0, reflect(wo)·wi)^n.
 // Coefficients: [kd, ks, n].
 #pragma once
+#include <cstddef>
 #include <cmath>
 #include "brdfbake/vec.h"
 
@@ -8,6 +9,11 @@ namespace brdfbake::models {
 
 struct Lewis {
   double kd = 0.5, ks = 0.5, n = 100;
+  static constexpr std::size_t kCoefficients = 3;
+  bool load(const double* c) {
+    kd = c[0], ks = c[1], n = c[2];
+    return n >= 0;
+  }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const double c = dot(reflect_about_normal(wo), wi);

@@ -1,0 +1,87 @@
+// Kelemen & Szirmay-Kalos 2001, coupled specular–matte:
+//   specular F_s(f0, cd) D(h) / (4 cd²), Beckmann D of roughness m,
+//   matte rd (1 − E(ci)) (1 − E(co)) / (π (1 − Ē)),
+// E(c) the directional albedo of the specular part at cosine c and Ē = 2∫ E(c) c dc its
+// cosine-weighted mean. E is tabulated when the material is baked (tabulate(), below) and
+// stored with the coefficients, then read by linear interpolation: bake and runtime evaluate
+// the same f.
+// Coefficients: [rd, f0, roughness, Ē, E(c_0) … E(c_32)], c_j = j/32.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/models/fresnel.h"
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct Coupled {
+  static constexpr int kTable = 33;
+  static constexpr std::size_t kCoefficients = 4 + kTable;
+  double rd = 0.5, f0 = 0.05, m = 0.2, matte_scale = 0;
+  double albedo[kTable] = {};
+
+  bool load(const double* c) {
+    rd = c[0], f0 = c[1], m = c[2];
+    const double mean = c[3];
+    for (int j = 0; j < kTable; ++j) albedo[j] = c[4 + j];
+    matte_scale = rd * kInvPi / (1 - mean);
+    return m > 0 && mean < 1;
+  }
+  double specular(const Dir& wi, const Dir& wo) const {
+    const Dir h = normalize(wi + wo);
+    const double ch2 = h.z * h.z, m2 = m * m, cd = std::max(dot(h, wi), 1e-12);
+    const double d = std::exp((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
+    return fresnel_schlick(f0, cd) * d / (4 * cd * cd);
+  }
+  double table(double c) const {
+    const double x = std::clamp(c, 0.0, 1.0) * (kTable - 1);
+    const int j = std::min(static_cast<int>(x), kTable - 2);
+    const double t = x - j;
+    return albedo[j] * (1 - t) + albedo[j + 1] * t;
+  }
+  double eval(const Dir& wi, const Dir& wo) const {
+    if (wi.z <= 0 || wo.z <= 0) return 0.0;
+    return specular(wi, wo) + matte_scale * (1 - table(wi.z)) * (1 - table(wo.z));
+  }
+
+  // Fills out[0] = Ē and out[1 …] = E(c_j) for f0 and roughness m. E(c) = ∫ F D ci / (cd ch)
+  // · D ch dω_h over the microfacet normals: with tan²θh = −m² ln(1 − u) the measure D ch dω_h
+  // is du dφ / 2π, so E is a plain average of F ci / (cd ch) over (u, φ) (Gauss–Legendre in u,
+  // trapezoid in the periodic φ).
+  static void tabulate(double f0, double m, double* out) {
+    static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                     0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+    static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                     0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    constexpr int kPanels = 16, kAzimuths = 128;
+    for (int j = 0; j < kTable; ++j) {
+      const double c = std::max(double(j) / (kTable - 1), 1e-4);
+      const Dir wo{std::sqrt(1 - c * c), 0, c};
+      double sum = 0;
+      for (int p = 0; p < kPanels; ++p)
+        for (int q = 0; q < 8; ++q) {
+          const double u = (p + 0.5 + 0.5 * kX[q]) / kPanels, wu = kW[q] * 0.5 / kPanels;
+          const double t = m * std::sqrt(-std::log1p(-u));
+          const double ch = 1 / std::sqrt(1 + t * t), sh = t * ch;
+          for (int a = 0; a < kAzimuths; ++a) {
+            const double phi = (a + 0.5) * 2 * kPi / kAzimuths;
+            const Dir h{sh * std::cos(phi), sh * std::sin(phi), ch};
+            const double cd = dot(h, wo);
+            const double ci = 2 * cd * h.z - wo.z;
+            if (cd <= 0 || ci <= 0) continue;
+            sum += wu * fresnel_schlick(f0, cd) * ci / (cd * ch) / kAzimuths;
+          }
+        }
+      out[1 + j] = sum;
+    }
+    double mean = 0;  // 2 ∫ E(c) c dc, trapezoid over the table
+    for (int j = 0; j + 1 < kTable; ++j) {
+      const double c0 = double(j) / (kTable - 1), c1 = double(j + 1) / (kTable - 1);
+      mean += (out[1 + j] * c0 + out[2 + j] * c1) * (c1 - c0);
+    }
+    out[0] = mean;
+  }
+};
+
+}  // namespace brdfbake::models

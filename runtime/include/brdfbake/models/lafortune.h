@@ -1,0 +1,49 @@
+// Lafortune 1997 generalised cosine lobes:
+//   f = rho_d/π + Σ_lobes rho_s · max(0, cx wi.x wo.x + cy wi.y wo.y + cz wi.z wo.z)^n.
+// Coefficients: [rho_d, lobe count L, then per lobe cx, cy, cz, n, rho_s]; the lobes are
+// read in place (borrowed from the coefficient array, like merl's table).
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct Lafortune {
+  static constexpr std::size_t kLobeCoefficients = 5;
+  double rho_d = 0.1;
+  const double* lobes = nullptr;
+  std::size_t lobe_count = 0;
+
+  // Coefficients of one channel block starting at c (0 when the count is malformed).
+  static std::size_t block_size(const double* c, std::size_t n) {
+    if (n < 2 || !(c[1] >= 0) || c[1] != std::floor(c[1]) || c[1] > 1e6) return 0;
+    return 2 + kLobeCoefficients * static_cast<std::size_t>(c[1]);
+  }
+  bool load(const double* c) {
+    rho_d = c[0];
+    lobe_count = static_cast<std::size_t>(c[1]);
+    lobes = c + 2;
+    for (std::size_t i = 0; i < lobe_count; ++i)
+      if (!(lobes[i * kLobeCoefficients + 3] >= 0)) return false;
+    return true;
+  }
+  bool anisotropic() const {
+    for (std::size_t i = 0; i < lobe_count; ++i)
+      if (lobes[i * kLobeCoefficients] != lobes[i * kLobeCoefficients + 1]) return true;
+    return false;
+  }
+  double eval(const Dir& wi, const Dir& wo) const {
+    if (wi.z <= 0 || wo.z <= 0) return 0.0;
+    const double px = wi.x * wo.x, py = wi.y * wo.y, pz = wi.z * wo.z;
+    double f = rho_d * kInvPi;
+    for (std::size_t i = 0; i < lobe_count; ++i) {
+      const double* l = lobes + i * kLobeCoefficients;
+      const double d = l[0] * px + l[1] * py + l[2] * pz;
+      if (d > 0) f += l[4] * std::pow(d, l[3]);
+    }
+    return f;
+  }
+};
+
+}  // namespace brdfbake::models

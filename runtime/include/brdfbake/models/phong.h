@@ -1,0 +1,27 @@
+// Phong 1975, classic and un-normalised: f = kd/π + ks max(0, reflect(wo)·wi)^n.
+// Not energy-conserving (kept as the paper has it). reflect(wo)·wi = wo·reflect(wi), so this
+// form is reciprocal: wo and wi may swap.
+// Coefficients: [kd, ks, n].
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct Phong {
+  static constexpr std::size_t kCoefficients = 3;
+  double kd = 0.5, ks = 0.5, n = 100;
+
+  bool load(const double* c) {
+    kd = c[0], ks = c[1], n = c[2];
+    return n >= 0;
+  }
+  double eval(const Dir& wi, const Dir& wo) const {
+    if (wi.z <= 0 || wo.z <= 0) return 0.0;
+    const double c = dot(reflect_about_normal(wo), wi);
+    return kd * kInvPi + (c > 0 ? ks * std::pow(c, n) : 0.0);
+  }
+};
+
+}  // namespace brdfbake::models

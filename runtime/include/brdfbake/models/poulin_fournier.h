@@ -1,0 +1,127 @@
+// Poulin–Fournier 1990: a surface of parallel cylinders of radius 1 along the tangent t
+// (rotated by tangent_deg from x), axes 2 + spacing apart and at height `height` above the
+// floor between them (0: half-cylinders standing on the floor; −1: flat floor; towards 1:
+// nearly whole cylinders). Every point of a cylinder or of the floor reflects with the
+// normalised Phong lobe kd/π + ks (n+2)/(2π) max(0, reflect(wo, n_s)·wi)^n about its own
+// normal n_s. The BRDF is the mean over one period P of the cross-section:
+//   f = [∫_{lit ∩ seen} f_s (n_s·wi)(n_s·wo) ds] / (P ci co),
+// counting only points both lit from wi and seen from wo, with blocking by the neighbouring
+// cylinders; the floor gets the shadows the cylinders cast on it.
+// In the cross-section (u across the cylinders, z up) a cylinder point is p(ψ) = (sin ψ,
+// height + cos ψ) with normal (sin ψ, cos ψ). For a direction with cross-section angle ψ_w
+// (tan ψ_w = w_u / w_z), the point is lit when δ = ψ − ψ_w ∈ (−π/2, π/2) and the ray misses
+// the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
+// The Lambert part of the arc integral is closed-form; the lobe is integrated with 8-point
+// Gauss–Legendre on pieces split at its peak and at ±4 widths.
+// Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct PoulinFournier {
+  static constexpr std::size_t kCoefficients = 6;
+  double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
+  double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
+
+  bool load(const double* c) {
+    kd = c[0], ks = c[1], n = c[2], period = 2 + c[3], height = c[4], tangent = c[5];
+    tx = std::cos(tangent), ty = std::sin(tangent);
+    psi_max = std::acos(std::clamp(-height, -1.0, 1.0));
+    floor_half = std::sqrt(std::max(0.0, 1 - height * height));
+    lobe_norm = ks * (n + 2) / (2 * kPi);
+    return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
+  }
+  bool anisotropic() const { return height > -1; }
+
+  struct Interval {
+    double lo, hi;
+  };
+  // Cylinder points lit along a direction of cross-section angle psi_w.
+  Interval arc_lit(double psi_w) const {
+    const double reach = period * std::cos(psi_w) - 1;  // sin δ beyond this hits the neighbour
+    const double limit = reach >= 1 ? kPi / 2 : std::asin(std::max(reach, -1.0));
+    double lo = -kPi / 2, hi = kPi / 2;
+    if (psi_w > 0) hi = std::min(hi, limit);
+    if (psi_w < 0) lo = std::max(lo, -limit);
+    return {std::max(psi_w + lo, -psi_max), std::min(psi_w + hi, psi_max)};
+  }
+  // Floor points (u in [floor_half, P − floor_half]) outside the shadows of the cylinders at
+  // 0 and P, for a direction with tan ψ_w = t. The shadow of a cylinder's above-floor part
+  // is the range of u − z t over it; its ends are the tangent points if above the floor.
+  Interval floor_lit(double t) const {
+    const double a = std::fabs(t), sec = std::sqrt(1 + a * a), sn = a / sec;
+    const double right = height - sn >= 0 ? sec - height * a : floor_half;  // cylinder 0's shadow end
+    const double left = height + sn >= 0 ? -sec - height * a : -floor_half;  // cylinder P's, minus P
+    Interval r{std::max(floor_half, right), std::min(period - floor_half, period + left)};
+    if (t < 0) r = {period - r.hi, period - r.lo};
+    return r;
+  }
+
+  double eval(const Dir& wi, const Dir& wo) const {
+    const double ci = wi.z, co = wo.z;
+    if (ci <= 0 || co <= 0) return 0.0;
+    const double iu = -wi.x * ty + wi.y * tx, ou = -wo.x * ty + wo.y * tx;
+    const double psi_i = std::atan2(iu, ci), psi_o = std::atan2(ou, co);
+    const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
+    const double cosio = dot(wi, wo);
+    double total = 0;
+
+    const Interval li = arc_lit(psi_i), lo = arc_lit(psi_o);
+    const double a = std::max(li.lo, lo.lo), b = std::min(li.hi, lo.hi);
+    if (b > a) {
+      // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2]
+      const double s = psi_i + psi_o;
+      const double cosine = 0.5 * ri * ro * ((b - a) * std::cos(psi_i - psi_o) + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
+      total += kd * kInvPi * cosine;
+      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, psi_o, ri, ro, cosio);
+    }
+
+    const Interval fi = floor_lit(iu / ci), fo = floor_lit(ou / co);
+    const double seen = std::min(fi.hi, fo.hi) - std::max(fi.lo, fo.lo);
+    if (seen > 0) {
+      const double r = dot(reflect_about_normal(wo), wi);
+      const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * std::pow(r, n) : 0.0);
+      total += seen * floor_brdf * ci * co;
+    }
+    return total / (period * ci * co);
+  }
+
+ private:
+  // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B.
+  double lobe_integral(double a, double b, double psi_i, double psi_o, double ri, double ro, double cosio) const {
+    static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                     0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+    static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                     0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
+    const double peak = big_a + big_b;
+    if (!(peak > 0)) return 0.0;
+    const double centre = 0.5 * (psi_i + psi_o);
+    const double half = 0.5 * std::acos(std::clamp(-big_b / big_a, -1.0, 1.0));  // support of r·wi > 0
+    const double lo = std::max(a, centre - half), hi = std::min(b, centre + half);
+    if (!(hi > lo)) return 0.0;
+    // Near the peak the lobe is ≈ exp(−(ψ − ψ*)² / (2 w²)), w² = peak / (4 n A).
+    const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
+    const double cuts[5] = {lo, centre - 4 * width, centre, centre + 4 * width, hi};
+    double sum = 0, from = lo;
+    for (double to : cuts) {
+      to = std::clamp(to, from, hi);
+      if (to <= from) continue;
+      const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
+      for (int q = 0; q < 8; ++q) {
+        const double psi = mid + rad * kX[q];
+        const double ni = ri * std::cos(psi - psi_i), no = ro * std::cos(psi - psi_o);
+        const double r = 2 * ni * no - cosio;
+        if (r > 0) sum += rad * kW[q] * std::pow(r, n) * ni * no;
+      }
+      from = to;
+    }
+    return sum;
+  }
+};
+
+}  // namespace brdfbake::models

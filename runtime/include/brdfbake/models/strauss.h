@@ -1,0 +1,53 @@
+// Strauss 1990, the shading model read as a BRDF. Not reciprocal: wo is the view direction
+// (Strauss' V, the direction the renderer samples from) and wi the light direction (L).
+//   f = d r_d color / π + max(0, reflect(wo)·wi)^h r_j C_s / ci,
+//   d = 1 − m s, r_d = 1 − s³, r_n = 1 − r_d, h = 3 / (1 − s),
+//   r_j = min(1, r_n + (r_n + 0.1) F(α) G(α) G(γ)),  C_s = 1 + m (1 − F(α)) (color − 1),
+//   α = angle(n, wi), γ = angle(n, wo), with Strauss' F (k_f = 1.12) and G (k_g = 1.01) of
+//   the angle over π/2. Smoothness s is clamped to 0.999 (h = 3000): s = 1 is a mirror.
+// Coefficients: [color, smoothness, metalness].
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include "brdfbake/vec.h"
+
+namespace brdfbake::models {
+
+struct Strauss {
+  static constexpr std::size_t kCoefficients = 3;
+  static constexpr double kMaxSmoothness = 0.999;
+  double color = 0.8, s = 0.7, m = 0.3, h = 10, rd = 0.657, rn = 0.343;
+
+  bool load(const double* c) {
+    color = c[0], s = std::min(c[1], kMaxSmoothness), m = c[2];
+    h = 3 / (1 - s);
+    rd = 1 - s * s * s;
+    rn = 1 - rd;
+    return c[1] >= 0;
+  }
+  static double fresnel(double x) {
+    constexpr double kf = 1.12;
+    auto q = [](double v) { return 1 / (v * v); };
+    return (q(x - kf) - q(kf)) / (q(1 - kf) - q(kf));
+  }
+  static double shadow(double x) {
+    constexpr double kg = 1.01;
+    auto q = [](double v) { return 1 / (v * v); };
+    return (q(1 - kg) - q(x - kg)) / (q(1 - kg) - q(kg));
+  }
+  double eval(const Dir& wi, const Dir& wo) const {
+    const double ci = wi.z, co = wo.z;
+    if (ci <= 0 || co <= 0) return 0.0;
+    const double diffuse = (1 - m * s) * rd * color * kInvPi;
+    const double c = dot(reflect_about_normal(wo), wi);
+    if (c <= 0) return diffuse;
+    const double a = std::acos(std::min(ci, 1.0)) / (kPi / 2), g = std::acos(std::min(co, 1.0)) / (kPi / 2);
+    const double fa = fresnel(a);
+    const double rj = std::min(1.0, rn + (rn + 0.1) * fa * shadow(a) * shadow(g));
+    const double cs = 1 + m * (1 - fa) * (color - 1);
+    return diffuse + std::pow(c, h) * rj * cs / ci;
+  }
+};
+
+}  // namespace brdfbake::models
