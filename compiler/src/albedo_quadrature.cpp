@@ -11,8 +11,17 @@ constexpr double kNodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.52553
                               0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
 constexpr double kWeights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
                                 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-constexpr int kPanels = 48;       // panels in s: 384 radii
-constexpr int kAzimuths = 384;
+constexpr int kPanels = 48;          // panels in t: 384 radii
+constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
+constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
+constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
+
+// Azimuth nodes of the finest ring, u_j = −π + 2πj/kMaxAzimuths; coarser rings take every
+// 2^k-th, so each doubling adds only the midpoints.
+struct AzimuthNodes {
+  double cos_phi[kMaxAzimuths], sin_phi[kMaxAzimuths], jacobian[kMaxAzimuths];
+};
+thread_local AzimuthNodes nodes;
 
 }  // namespace
 
@@ -23,27 +32,67 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* e
   // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
   const double crowd = std::clamp(2 * wo.z, 0.05, 1.0);
   const double centre = std::atan2(wo.y, wo.x) + kPi;
-  double cos_phi[kAzimuths], sin_phi[kAzimuths], jacobian[kAzimuths];
-  for (int j = 0; j < kAzimuths; ++j) {
-    const double u = -kPi + (j + 0.5) * 2 * kPi / kAzimuths;
-    const double tu = std::tan(0.5 * u);
-    const double phi = centre + 2 * std::atan(crowd * tu);
-    cos_phi[j] = std::cos(phi);
-    sin_phi[j] = std::sin(phi);
-    jacobian[j] = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
+  for (int j = 0; j < kMaxAzimuths; ++j) {
+    const double u = -kPi + j * 2 * kPi / kMaxAzimuths;
+    double phi, jac;
+    if (j == 0) {  // u = −π: tan(u/2) is infinite; the map's limit
+      phi = centre - kPi, jac = 1 / crowd;
+    } else {
+      const double tu = std::tan(0.5 * u);
+      phi = centre + 2 * std::atan(crowd * tu);
+      jac = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
+    }
+    nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
   }
+  std::uint64_t spent = 0;
+  auto ring_sum = [&](double r, double z, int first, int stride) {
+    double sum = 0;
+    for (int j = first; j < kMaxAzimuths; j += stride)
+      sum += nodes.jacobian[j] * brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
+    spent += (kMaxAzimuths - first + stride - 1) / stride;
+    return sum;
+  };
+
+  // Every ring (a Gauss–Legendre radius) starts with two nested trapezoids in u; their
+  // difference estimates the coarser one's error. Rings are then doubled until that estimate,
+  // weighted by the ring's share of the integral, is within an equal slice of the tolerance:
+  // the total error stays ≤ kTolerance · albedo, and smooth rings stop early.
+  struct Ring {
+    double r, z, weight, sum, value, change;
+    int stride;
+  };
+  Ring rings[kPanels * 8];
   double total = 0;
   for (int p = 0; p < kPanels; ++p) {
     const double a = double(p) / kPanels, b = double(p + 1) / kPanels;
     for (int k = 0; k < 8; ++k) {
       const double t = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
-      const double z = t * t, r = std::sqrt(1 - z * z);
-      double ring = 0;
-      for (int j = 0; j < kAzimuths; ++j) ring += jacobian[j] * brdf.eval_luminance(Dir{r * cos_phi[j], r * sin_phi[j], z}, wo);
-      total += 0.5 * (b - a) * kWeights[k] * 2 * t * z * ring * (2 * kPi / kAzimuths);
+      Ring& g = rings[p * 8 + k];
+      g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
+      g.weight = 0.5 * (b - a) * kWeights[k] * 2 * t * g.z;
+      g.stride = kMaxAzimuths / kMinAzimuths;
+      g.sum = ring_sum(g.r, g.z, 0, g.stride);
+      const double coarse = g.sum * 2 * kPi / kMinAzimuths;
+      g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
+      g.stride /= 2;
+      g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
+      g.change = std::fabs(g.value - coarse);
+      total += g.weight * g.value;
     }
   }
-  *evaluations += std::uint64_t(kPanels) * 8 * kAzimuths;
+  const double budget = std::max(kTolerance * std::fabs(total), 1e-14) / (kPanels * 8);  // 1e-14: an albedo of ~0
+  total = 0;
+  for (Ring& g : rings) {
+    while (g.stride > 1 && g.weight * g.change > budget) {
+      g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
+      g.stride /= 2;
+      const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
+      g.change = std::fabs(finer - g.value);
+      g.value = finer;
+    }
+    total += g.weight * g.value;
+  }
+  *evaluations += spent;
   return total;
 }
 

@@ -9,7 +9,8 @@
 namespace brdfbake::compiler {
 
 // Polar quadrature in t = sqrt(cos θ) (dω = 2t dt dφ): Gauss–Legendre panels in t, the
-// trapezoid rule in φ (spectrally accurate for a periodic integrand). In t, f ~ 1/sqrt(cos θ)
+// trapezoid rule in φ (spectrally accurate for a periodic integrand), each ring's azimuths
+// doubled until the ring's error estimate fits its share of a 1e-5 relative tolerance. In t, f ~ 1/sqrt(cos θ)
 // at the rim (Ward) and f ~ 1/cos θ (Ward–Dür) leave a smooth integrand f cos θ 2t.
 // `evaluations` receives the number of BRDF evaluations spent.
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations);
