@@ -19,5 +19,5 @@ target_link_libraries(brdfbake_compiler
   PUBLIC brdfbake::runtime flatbuffers::flatbuffers
   PRIVATE zstd::libzstd_shared Threads::Threads brdfbake_warnings)
 
-add_executable(brdfbake cli/main.cpp cli/inspect_command.cpp cli/sample_command.cpp cli/bake_command.cpp)
+add_executable(brdfbake cli/main.cpp cli/inspect_command.cpp cli/sample_command.cpp cli/bake_command.cpp cli/models_command.cpp)
 target_link_libraries(brdfbake PRIVATE brdfbake::compiler CLI11::CLI11 spdlog::spdlog brdfbake_warnings)

@@ -7,6 +7,7 @@ add_executable(brdfbake_tests
   disk_geometry_test.cpp
   material_library_test.cpp
   merl_test.cpp
+  model_stress_test.cpp
   quadtree_bounds_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp

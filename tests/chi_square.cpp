@@ -8,7 +8,38 @@ namespace brdfbake::test {
 namespace {
 
 constexpr int kCosBins = 41, kPhiBins = 81;  // odd, "to prevent issues at sharp boundaries"
-constexpr int kSub = 8;                      // midpoint sub-grid per cell for the expected counts
+constexpr int kPieces = 8;                   // each cell side starts as 8 adaptive Simpson pieces
+constexpr double kAbsoluteTolerance = 1e-8;  // per cell: 0.002 expected samples at 2·10⁵ …
+constexpr double kRelativeTolerance = 1e-5;  // … or 10⁻⁵ of the cell's mass, whichever is larger
+constexpr int kMaxDepth = 10;                // 1/8192 of a cell side
+
+// Adaptive Simpson on [a, b] given f at a, (a+b)/2, b and the Simpson estimate `whole`.
+template <class F>
+double adaptive_simpson(const F& f, double a, double b, double fa, double fm, double fb, double whole, double eps, int depth) {
+  const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
+  const double delta = left + right - whole;
+  if (depth >= kMaxDepth || std::fabs(delta) <= 15 * eps) return left + right + delta / 15;
+  return adaptive_simpson(f, a, m, fa, flm, fm, left, 0.5 * eps, depth + 1) +
+         adaptive_simpson(f, m, b, fm, frm, fb, right, 0.5 * eps, depth + 1);
+}
+
+// ∫_a^b f with the interval cut into kPieces, each refined where its estimate is unsettled:
+// a lobe far narrower than a cell (exponents of 10⁴) is integrated as well as a smooth pdf.
+template <class F>
+double integrate(const F& f, double a, double b, double eps) {
+  double sum = 0;
+  const double h = (b - a) / kPieces;
+  double fa = f(a);
+  for (int k = 0; k < kPieces; ++k) {
+    const double x0 = a + k * h, x1 = k + 1 == kPieces ? b : x0 + h;
+    const double fm = f(0.5 * (x0 + x1)), fb = f(x1);
+    sum += adaptive_simpson(f, x0, x1, fa, fm, fb, (x1 - x0) / 6 * (fa + 4 * fm + fb), eps / kPieces, 0);
+    fa = fb;
+  }
+  return sum;
+}
 
 // Regularised lower incomplete gamma P(a, x): series for x < a + 1, continued fraction above.
 double regularized_gamma_p(double a, double x) {
@@ -65,14 +96,20 @@ ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::funct
   ChiSquareResult r;
   for (int iz = 0; iz < kCosBins; ++iz)
     for (int ip = 0; ip < kPhiBins; ++ip) {
-      double sum = 0;
-      for (int a = 0; a < kSub; ++a)
-        for (int b = 0; b < kSub; ++b) {
-          const double z = (iz + (a + 0.5) / kSub) * dz, phi = (ip + (b + 0.5) / kSub) * dphi;
-          const double s = std::sqrt(std::max(0.0, 1 - z * z));
-          sum += pdf(Vec3{float(s * std::cos(phi)), float(s * std::sin(phi)), float(z)});
-        }
-      const double integral = sum * dz * dphi / (kSub * kSub);
+      // ∫∫ pdf d(cos θ) dφ over the cell: adaptive in φ of adaptive in cos θ, to a tolerance set
+      // from a first midpoint estimate of the cell's mass.
+      const double z0 = iz * dz, z1 = (iz + 1) * dz, p0 = ip * dphi, p1 = (ip + 1) * dphi;
+      auto at = [&](double z, double phi) {
+        const double rho = std::sqrt(std::max(0.0, 1 - z * z));
+        return pdf(Vec3{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)});
+      };
+      double rough = 0;
+      for (int a = 0; a < kPieces; ++a)
+        for (int b = 0; b < kPieces; ++b) rough += at(z0 + (a + 0.5) * dz / kPieces, p0 + (b + 0.5) * dphi / kPieces);
+      rough *= dz * dphi / (kPieces * kPieces);
+      const double eps = std::max(kAbsoluteTolerance, kRelativeTolerance * rough);
+      auto over_z = [&](double phi) { return integrate([&](double z) { return at(z, phi); }, z0, z1, eps / dphi); };
+      const double integral = integrate(over_z, p0, p1, eps);
       expected[iz * kPhiBins + ip] = integral * double(directions.size());
       r.pdf_integral += integral;
     }

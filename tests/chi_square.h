@@ -1,7 +1,7 @@
 // Chi-square goodness-of-fit of a direction sampler against the pdf it reports, the way pbrt's
 // and Mitsuba's BSDF tests do it: equal-solid-angle cells (uniform in cos θ and φ, odd
-// resolution), expected counts by integrating pdf() over each cell, cells under 5 expected
-// pooled, p-value from the regularised incomplete gamma function.
+// resolution), expected counts by integrating pdf() over each cell (nested adaptive Simpson,
+// so that lobes much narrower than a cell are integrated too), cells under 5 expected pooled, p-value from the regularised incomplete gamma function.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,7 @@
 // Chi-square goodness-of-fit for every model: the samples of sample(wo, u), sample(wo, generator)
 // and sample_batch must follow pdf(wo, ·), at normal incidence, at a slice angle, between two
-// slices and at grazing incidence. 500 000 samples a case; Šidák-corrected 1 % over all cases.
+// slices and at grazing incidence. 500 000 samples a case (100 000 for the two models that cost
+// a microsecond per evaluation); Šidák-corrected 1 % over all cases.
 #include <gtest/gtest.h>
 
 #include "brdfbake/random.h"
@@ -10,27 +11,33 @@
 namespace brdfbake::test {
 namespace {
 
-constexpr int kSamples = 500000;
+constexpr int kSamples = 500000, kExpensiveSamples = 100000;
 constexpr double kAlpha = 0.01;
-// 8 materials × 4 directions (5 for the anisotropic one) × 3 entry points, plus the MERL cases.
-constexpr int kCasesInSuite = 8 * 4 * 3 + 3 + 12;
+constexpr int kEntryPoints = 3;
+
+// Every catalogue material × its directions × the entry points, plus the power check.
+int cases_in_suite() {
+  int n = 0;
+  for (const CatalogueEntry& c : analytic_catalogue()) n += (c.anisotropic ? 5 : 4) * kEntryPoints;
+  return n + 1;  // the power check
+}
 
 enum class Entry { fixed_dimension, generator, batch };
 
-std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint64_t seed) {
+std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint64_t seed, int samples) {
   std::vector<Vec3> out;
-  out.reserve(kSamples);
+  out.reserve(samples);
   detail::Pcg32 rng(seed);
   if (entry == Entry::batch) {
     std::vector<BsdfSample> batch(5000);
-    for (int done = 0; done < kSamples; done += int(batch.size())) {
+    for (int done = 0; done < samples; done += int(batch.size())) {
       EXPECT_EQ(m.sample_batch(wo, rng.next_u32(), batch.data(), batch.size()), batch.size());
       for (const auto& s : batch)
         if (s.ok()) out.push_back(s.wi);
     }
     return out;
   }
-  for (int i = 0; i < kSamples; ++i) {
+  for (int i = 0; i < samples; ++i) {
     const BsdfSample s = entry == Entry::generator ? m.sample(wo, UniformSource(rng))
                                                    : m.sample(wo, float(rng.next_double()), float(rng.next_double()));
     if (s.ok()) out.push_back(s.wi);
@@ -38,13 +45,13 @@ std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint
   return out;
 }
 
-void expect_fits(const Material& m, const Vec3& wo, Entry entry, const std::string& what) {
-  const std::vector<Vec3> dirs = draw(m, wo, entry, 0x5eed + int(entry));
-  ASSERT_EQ(dirs.size(), std::size_t(kSamples)) << what << ": some samples failed";
+void expect_fits(const Material& m, const Vec3& wo, Entry entry, int samples, const std::string& what) {
+  const std::vector<Vec3> dirs = draw(m, wo, entry, 0x5eed + int(entry), samples);
+  ASSERT_EQ(dirs.size(), std::size_t(samples)) << what << ": some samples failed";
   const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
   EXPECT_NEAR(r.pdf_integral, 1.0, 2e-3) << what << ": " << r.detail;
   EXPECT_EQ(r.outside, 0u) << what << ": " << r.detail;
-  EXPECT_GE(r.p_value, sidak(kAlpha, kCasesInSuite)) << what << ": " << r.detail;
+  EXPECT_GE(r.p_value, sidak(kAlpha, cases_in_suite())) << what << ": " << r.detail;
 }
 
 class ChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
@@ -55,14 +62,14 @@ TEST_P(ChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
   auto lib = open_library(bake_json(dir, library_json({c.json})));
   const Material* m = lib->find(c.name);
   ASSERT_NE(m, nullptr);
-  // 90 slices: θ_k = k°. 30° is a slice, 30.5° is between two, 87° is grazing.
+  // 90 slices: θ_k = k° (30 slices: 3k°). 30° is a slice, 30.5° is between two, 87° is grazing.
   std::vector<std::pair<double, double>> angles = {{0, 0}, {30, 0}, {30.5, 10}, {87, 200}};
   if (c.anisotropic) angles.push_back({60, 37});  // between two azimuth slices as well
   for (const auto& [theta, phi] : angles)
     for (Entry e : {Entry::fixed_dimension, Entry::generator, Entry::batch}) {
       const std::string what = c.name + " θ=" + std::to_string(theta) + " φ=" + std::to_string(phi) + " entry " +
                                std::to_string(int(e));
-      expect_fits(*m, incident(theta, phi), e, what);
+      expect_fits(*m, incident(theta, phi), e, c.expensive ? kExpensiveSamples : kSamples, what);
     }
 }
 
@@ -76,7 +83,7 @@ TEST(ChiSquarePower, RejectsASlightlyWrongDistribution) {
       R"({"name": "a", "model": "blinn", "params": {"kd": 0.3, "ks": 0.7, "n": 100}})",
       R"({"name": "b", "model": "blinn", "params": {"kd": 0.3, "ks": 0.7, "n": 80}})"})));
   const Vec3 wo = incident(40);
-  const std::vector<Vec3> dirs = draw(*lib->find("a"), wo, Entry::generator, 7);
+  const std::vector<Vec3> dirs = draw(*lib->find("a"), wo, Entry::generator, 7, kSamples);
   const Material& b = *lib->find("b");
   const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(b.pdf(wo, wi)); });
   EXPECT_LT(r.p_value, 1e-6) << r.detail;

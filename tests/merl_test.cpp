@@ -72,7 +72,7 @@ TEST(Merl, MeasuredMaterialSamplesItsPdf) {
       dirs.push_back(s.wi);
     }
     const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
-    EXPECT_GE(r.p_value, sidak(0.01, 8 * 4 * 3 + 3 + 12)) << "θ=" << theta << ": " << r.detail;
+    EXPECT_GE(r.p_value, sidak(0.01, 4)) << "θ=" << theta << ": " << r.detail;
     EXPECT_NEAR(r.pdf_integral, 1.0, 5e-3) << "θ=" << theta;
   }
 }

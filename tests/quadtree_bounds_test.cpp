@@ -1,6 +1,7 @@
 // Bounds never undercut g, and the mean trials stay below n_max where the depth allows it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "brdfbake/baked_library_generated.h"
@@ -46,7 +47,9 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
         depth_limited = true;
       }
       if (double(leaf->width()) * leaf->height() == 0) continue;  // an empty leaf is never picked
-      for (int k = 0; k < 64; ++k) {
+      // 64 probes a leaf, and at least 4096 a slice however few leaves it has.
+      const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
+      for (int k = 0; k < count; ++k) {
         const double px = leaf->x0() + rng.next_double() * leaf->width();
         const double py = leaf->y0() + rng.next_double() * leaf->height();
         if (px * px + py * py >= 1) continue;
@@ -61,10 +64,12 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       EXPECT_LE(trials, n_max * 1.01) << c.name << " θ=" << s->theta();
     }
   }
-  EXPECT_GT(probes, 100000u);
+  EXPECT_GT(probes, 3000u * data->slices()->size());
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, Bounds, ::testing::ValuesIn(analytic_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Stress, Bounds, ::testing::ValuesIn(stress_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace

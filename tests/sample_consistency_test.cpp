@@ -11,8 +11,7 @@ namespace {
 
 // ∫ f cos dω by a midpoint rule in (sqrt(cos θ), φ), independent of the baked data. With
 // cos θ = t², dω = 2t dt dφ, and f ~ 1/sqrt(cos θ) at the rim (Ward) becomes smooth in t.
-double albedo_by_quadrature(const Material& m, const Vec3& wo) {
-  const int nz = 1500, np = 1500;
+double albedo_by_quadrature(const Material& m, const Vec3& wo, int nz, int np) {
   double sum = 0;
   for (int i = 0; i < nz; ++i) {
     const double t = (i + 0.5) / nz, z = t * t, r = std::sqrt(1 - z * z);
@@ -55,7 +54,8 @@ TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
       sum2 += w * w;
     }
     const double mean = sum / n, stderr_ = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
-    const double albedo = albedo_by_quadrature(m, wo);
+    const int grid = c.expensive ? 600 : 1500;  // the µs-per-evaluation models get a coarser grid
+    const double albedo = albedo_by_quadrature(m, wo, grid, grid);
     EXPECT_NEAR(mean, albedo, 4 * stderr_ + 3e-3 * albedo) << c.name << " θ=" << theta;
   }
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -42,9 +43,15 @@ struct CatalogueEntry {
   std::string name;
   std::string json;       // a materials[] entry
   bool anisotropic = false;
+  bool expensive = false; // seconds per 10⁵ evaluations (htsg, poulin_fournier): fewer samples
 };
-// Every model and variant of the first issue, at parameters from smooth to sharp.
+// gtest prints a parameter by its name.
+inline void PrintTo(const CatalogueEntry& c, std::ostream* os) { *os << c.name; }
+// Every analytic model (and Ward's variants) at typical parameters.
 const std::vector<CatalogueEntry>& analytic_catalogue();
+// Every analytic model at the ends of its ranges: smooth and rough, exponents up to 10⁴,
+// Ward α = 0.01, rim-unbounded models, RGB parameters, anisotropy.
+const std::vector<CatalogueEntry>& stress_catalogue();
 // The library JSON entries of the whole catalogue.
 std::vector<std::string> catalogue_entries();
 // A library with just `entries` (and optional "defaults" JSON).

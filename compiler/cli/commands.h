@@ -29,6 +29,9 @@ struct SampleArgs {
 };
 int run_sample(const SampleArgs& args);
 
+// Lists the models, their parameters, defaults and valid ranges.
+int run_models();
+
 // Where bake records the time it took per material (kept out of the baked file, which must be
 // byte-identical across runs): "<file>.timings.json".
 std::string timings_path(const std::string& baked_file);

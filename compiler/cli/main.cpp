@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   s->add_option("--count", sample.count, "Number of samples")->required();
   s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)");
 
+  auto* models = app.add_subcommand("models", "List the models, their parameters, defaults and valid ranges");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
     if (*b) return run_bake(bake);
     if (*i) return run_inspect(inspect);
     if (*s) return run_sample(sample);
+    if (*models) return run_models();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake: error: %s\n", e.what());
     return 1;

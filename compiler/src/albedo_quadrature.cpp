@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace brdfbake::compiler {
 namespace {
@@ -11,7 +12,8 @@ constexpr double kNodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.52553
                               0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
 constexpr double kWeights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
                                 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-constexpr int kPanels = 48;          // panels in t: 384 radii
+constexpr int kPanels = 32;          // uniform panels in t (8 radii each), plus the graded ones
+constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
 constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
@@ -22,6 +24,13 @@ struct AzimuthNodes {
   double cos_phi[kMaxAzimuths], sin_phi[kMaxAzimuths], jacobian[kMaxAzimuths];
 };
 thread_local AzimuthNodes nodes;
+// One Gauss–Legendre radius: its azimuth sum so far, value, last change and current stride.
+struct Ring {
+  double r, z, weight, sum, value, change;
+  int stride;
+};
+thread_local std::vector<double> scratch_cuts;
+thread_local std::vector<Ring> scratch_rings;
 
 }  // namespace
 
@@ -57,17 +66,30 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* e
   // difference estimates the coarser one's error. Rings are then doubled until that estimate,
   // weighted by the ring's share of the integral, is within an equal slice of the tolerance:
   // the total error stays ≤ kTolerance · albedo, and smooth rings stop early.
-  struct Ring {
-    double r, z, weight, sum, value, change;
-    int stride;
-  };
-  Ring rings[kPanels * 8];
+  // Panels in t: uniform, plus panels graded geometrically towards the mirror elevation
+  // t_m = sqrt(cos θo) and towards t = 1 (the normal), where lobes concentrate, down to
+  // 2^-kGrading of a panel: a lobe far narrower than a panel (exponents of 10⁴) is resolved.
+  std::vector<double>& cuts = scratch_cuts;
+  cuts.clear();
+  for (int p = 0; p <= kPanels; ++p) cuts.push_back(double(p) / kPanels);
+  const double tm = std::sqrt(std::max(wo.z, 0.0));
+  for (int k = 0; k <= kGrading; ++k) {
+    const double d = std::ldexp(1.0 / kPanels, -k);
+    for (double c : {tm - d, tm + d, 1 - d})
+      if (c > 0 && c < 1) cuts.push_back(c);
+  }
+  cuts.push_back(tm);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < 1e-12; }), cuts.end());
+
+  std::vector<Ring>& rings = scratch_rings;
+  rings.clear();
   double total = 0;
-  for (int p = 0; p < kPanels; ++p) {
-    const double a = double(p) / kPanels, b = double(p + 1) / kPanels;
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+    const double a = cuts[p], b = cuts[p + 1];
     for (int k = 0; k < 8; ++k) {
       const double t = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
-      Ring& g = rings[p * 8 + k];
+      Ring g;
       g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
       g.weight = 0.5 * (b - a) * kWeights[k] * 2 * t * g.z;
       g.stride = kMaxAzimuths / kMinAzimuths;
@@ -78,9 +100,10 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* e
       g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(g.value - coarse);
       total += g.weight * g.value;
+      rings.push_back(g);
     }
   }
-  const double budget = std::max(kTolerance * std::fabs(total), 1e-14) / (kPanels * 8);  // 1e-14: an albedo of ~0
+  const double budget = std::max(kTolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
   total = 0;
   for (Ring& g : rings) {
     while (g.stride > 1 && g.weight * g.change > budget) {

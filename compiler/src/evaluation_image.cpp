@@ -56,9 +56,13 @@ thread_local Scratch scratch;
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
 // at the rim z = 0 and every model returns 0, which would hide the value next to it).
 constexpr double kRimRadius = 1.0 - 1e-7;
+constexpr int kRimSubgrid = 4;
+constexpr int kMirrorRing = 32;
 }  // namespace
 
-int EvaluationImage::resolution_for(int max_depth) { return std::max(256, 4 << max_depth); }
+// At least 8 cells across a finest leaf for shallow trees, 256 cells from depth 5 (the paper's
+// default) on, 4 per finest leaf beyond.
+int EvaluationImage::resolution_for(int max_depth) { return max_depth < 5 ? 8 << max_depth : std::max(256, 4 << max_depth); }
 
 EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label)
     : res_(resolution), bound_(scratch.bound), integral_(scratch.integral) {
@@ -81,6 +85,21 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     }
   }
   evaluations_ = std::uint64_t(n) * n;
+  auto rim_cell_bound = [&](const BrdfModel& b, const Dir& w, DiskMap mp, double x0, double y0, double hh, double curv,
+                            const std::string& l) {
+    // A cell cut by the rim sees continued values at its outer corners, which say nothing of
+    // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
+    // inside the disk, with the curvature term of that 4× finer spacing.
+    double m = 0;
+    for (int b2 = 0; b2 < kRimSubgrid; ++b2)
+      for (int a2 = 0; a2 < kRimSubgrid; ++a2) {
+        const double px = x0 + (a2 + 0.5) * hh / kRimSubgrid, py = y0 + (b2 + 0.5) * hh / kRimSubgrid;
+        if (px * px + py * py >= kRimRadius * kRimRadius) continue;
+        m = std::max(m, disk_function(b, w, mp, px, py, l));
+        ++evaluations_;
+      }
+    return m + kCurvatureFactor * curv / (kRimSubgrid * kRimSubgrid);
+  };
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
 
   std::vector<double>& curvature = scratch.curvature;
@@ -116,10 +135,13 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
         for (int dj = -1; dj <= 2; ++dj)
           for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
-      bound_[c] = kRelativeMargin * std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
+      double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
+      if (area < h * h) bound = std::max(bound, rim_cell_bound(brdf, wo, map, x0, y0, h, curv, label));
+      bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
   }
+  raise_around_mirror(brdf, wo, map, label);
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
     for (int y = 0; y < side; ++y)
@@ -135,6 +157,41 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
         integral_[level_offset_[l] + std::size_t(y) * side + x] = s;
       }
   }
+}
+
+// The mirror direction is where most lobes peak, and where a model may be discontinuous
+// (Schlick's anisotropy at h = n, where its convention gives the sup of the nearby values): the
+// largest value at and right around it bounds the cells around it, whatever the vertices show.
+void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label) {
+  const Dir mirror = reflect_about_normal(wo);
+  double px, py;
+  direction_to_disk(map, mirror, &px, &py);
+  const double r2 = px * px + py * py;
+  if (r2 > kRimRadius * kRimRadius) {
+    const double k = kRimRadius / std::sqrt(r2);
+    px *= k, py *= k;
+  }
+  // The exact mirror direction (h = n exactly: a model's convention there holds) and a tiny
+  // ring around it: a point discontinuity takes its sup along some direction of approach.
+  const double f = brdf.eval_luminance(mirror, wo);
+  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, mirror, wo, f);
+  double g = disk_function_value(map, mirror, f);
+  for (int k = 0; k < kMirrorRing; ++k) {
+    const double a = 2 * kPi * k / kMirrorRing;
+    double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
+    const double q2 = qx * qx + qy * qy;
+    if (q2 > kRimRadius * kRimRadius) qx *= kRimRadius / std::sqrt(q2), qy *= kRimRadius / std::sqrt(q2);
+    g = std::max(g, disk_function(brdf, wo, map, qx, qy, label));
+  }
+  g *= kRelativeMargin;
+  evaluations_ += 1 + kMirrorRing;
+  const double h = 2.0 / res_;
+  const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
+  for (int j = std::max(cj - 1, 0); j <= std::min(cj + 1, res_ - 1); ++j)
+    for (int i = std::max(ci - 1, 0); i <= std::min(ci + 1, res_ - 1); ++i) {
+      double& b = bound_[std::size_t(j) * res_ + i];
+      if (b > 0) b = std::max(b, g);  // cells outside the disk stay empty
+    }
 }
 
 double EvaluationImage::node_bound(int depth, int ix, int iy) const {

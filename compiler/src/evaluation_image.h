@@ -14,7 +14,8 @@ namespace brdfbake::compiler {
 
 class EvaluationImage {
  public:
-  // Cells per side for a depth limit: at least 4 cells per finest leaf, never under 256.
+  // Cells per side for a depth limit: 8 cells per finest leaf up to depth 4, 256 at depth 5,
+  // 4 per finest leaf beyond.
   static int resolution_for(int max_depth);
 
   // Evaluates the model for incident direction `wo`; throws InputError (with `label`) when f is
@@ -28,6 +29,8 @@ class EvaluationImage {
   double node_integral(int depth, int ix, int iy) const;
 
  private:
+  void raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
+
   int res_ = 0, levels_ = 0;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.

@@ -55,7 +55,7 @@ std::vector<ModelTable> build_tables() {
        {reflectance("kd", 0.5, "diffuse of the cylinder surface"), reflectance("ks", 0.5, "specular of the cylinder surface"),
         exponent("n", 50, "Phong exponent of the cylinder surface"), {"spacing", 0.5, 0, 100, "gap between cylinders (radii)"},
         {"height", 0, -1, 0.99, "axis height above the floor (radii; 0: half cylinders)"},
-        {"tangent_deg", 0, -360, 360, "cylinder direction from x (degrees)"}},
+        {"tangent_deg", 0, -360, 360, "cylinder direction from x (degrees; a number, not RGB)"}},
        {}, {}},
       {"schlick_single", ModelId::schlick_single, "Schlick 1994 single material",
        {reflectance("c", 0.8, "Fresnel reflectance at normal incidence"), {"r", 0.2, 0.001, 1, "roughness"},

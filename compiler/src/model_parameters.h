@@ -1,38 +1,15 @@
-// Per-model parameter tables (names, defaults, ranges) and the coefficient layouts.
+// From named parameters to the evaluators' coefficient layouts (the tables themselves are in
+// brdfbake/compiler/model_catalogue.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "brdfbake/compiler/material_library.h"
+#include "brdfbake/compiler/model_catalogue.h"
 
 namespace brdfbake::compiler {
 
-struct NumericParameter {
-  std::string name;
-  double default_value;  // NaN: no plain default (alpha_y and nv copy alpha_x and nu; f0 means "use n")
-  double lo, hi;         // inclusive valid range
-  std::string doc;       // one line: what it is, in which unit
-};
-
-struct TextParameter {
-  std::string name;
-  std::string default_value;
-  std::vector<std::string> choices;  // empty: any text (a path)
-  std::string doc;
-};
-
-struct ModelTable {
-  std::string id;
-  ModelId model;
-  std::string doc;                          // the model in one line
-  std::vector<NumericParameter> numeric;
-  std::vector<TextParameter> text;
-  std::vector<NumericParameter> lobe;       // lafortune: the fields of each entry of "lobes"
-};
-
-const std::vector<ModelTable>& model_tables();
-const ModelTable* find_model_table(const std::string& id);
 std::string model_names();
 std::string range_text(const NumericParameter& p);
 // Throws naming the parameter (and the RGB component, when `component` >= 0).

@@ -1,5 +1,6 @@
 #include "quadtree_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -14,7 +15,9 @@ namespace {
 
 constexpr std::uint32_t kLeafBit = 0x80000000u;
 constexpr int kProbesPerLeaf = 16;
-constexpr double kProbeRaise = 1.1;  // a probe above the bound lifts it to 1.1 × the probe
+constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
+constexpr int kClimbSteps = 512;          // followed by a local search from the best one
+constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
 
 struct PendingNode {
   std::uint32_t index;
@@ -88,18 +91,40 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     fb::Leaf leaf(0, 0, 0, 0, 0, static_cast<float>(integral), 1.0f, leaf_index);
     if (in_disk) store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
 
-    // Probe the stored rectangle at random points; a value above the bound raises it.
+    // Probe the stored rectangle at random points. A value above the bound means the image
+    // missed something in this leaf (a peak between vertices, a discontinuity such as Schlick's
+    // anisotropy at h = n): the leaf is then probed densely and bounded by 1.1 × the largest
+    // value seen.
     double safe = bound;
     if (bound > 0) {
       detail::Pcg32 rng(detail::mix64(seed ^ (std::uint64_t(leaf_index) << 20)));
-      for (int k = 0; k < kProbesPerLeaf; ++k) {
-        const double px = leaf.x0() + rng.next_double() * leaf.width();
-        const double py = leaf.y0() + rng.next_double() * leaf.height();
-        if (px * px + py * py >= 1.0) continue;
+      double seen = 0, best_x = 0, best_y = 0;
+      auto try_point = [&](double px, double py) {
+        if (px < leaf.x0() || py < leaf.y0() || px > leaf.x0() + leaf.width() || py > leaf.y0() + leaf.height()) return;
+        if (px * px + py * py >= 1.0) return;
         const double g = disk_function(brdf, wo, map, px, py, label);
-        if (g > safe) safe = kProbeRaise * g;
+        ++out.evaluations;
+        if (g > seen) seen = g, best_x = px, best_y = py;
+      };
+      for (int k = 0; k < kProbesPerLeaf; ++k)
+        try_point(leaf.x0() + rng.next_double() * leaf.width(), leaf.y0() + rng.next_double() * leaf.height());
+      if (seen > bound) {
+        for (int k = 0; k < kDenseProbesPerLeaf; ++k)
+          try_point(leaf.x0() + rng.next_double() * leaf.width(), leaf.y0() + rng.next_double() * leaf.height());
+        // Then climb from the best probe with a shrinking step: a narrow peak, or the sup of a
+        // discontinuity approached from one side, is found far closer than random probes get.
+        double step = 0.25 * std::max(leaf.width(), leaf.height());
+        for (int k = 0, stale = 0; k < kClimbSteps && step > 1e-9; ++k) {
+          const double before = seen;
+          try_point(best_x + (2 * rng.next_double() - 1) * step, best_y + (2 * rng.next_double() - 1) * step);
+          if (seen > before) {
+            stale = 0;
+          } else if (++stale == 16) {
+            step *= 0.5, stale = 0;
+          }
+        }
+        safe = kProbeRaise * seen;
       }
-      out.evaluations += kProbesPerLeaf;
     }
     leaf.mutate_bound(round_up(safe));
     const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());

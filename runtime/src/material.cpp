@@ -49,7 +49,11 @@ void azimuth_weights(const Material::State& m, double phi, int* j0, int* j1, dou
   }
 }
 
-SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
+// sample() and pdf() must report the same density bit for bit. Both hand mixture_pdf the float
+// direction itself (not a Dir converted by the caller: at -O2 GCC's vectorised conversion in
+// finish() gave densities up to 3e-4 relative apart for an n = 10⁴ lobe), and both run the
+// same out-of-line code.
+[[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
   int j0, j1;
   double tp;
@@ -98,8 +102,8 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
   return mix.count - 1;
 }
 
-double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Dir& wi_in) {
-  const Dir wi = mix.mirrored ? mirror(m, wi_in) : wi_in;
+[[gnu::noinline]] double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi_in) {
+  const Dir wi = mix.mirrored ? mirror(m, to_dir(wi_in)) : to_dir(wi_in);
   double pdf = 0;
   for (int c = 0; c < mix.count; ++c) {
     const SliceState& s = m.slices[mix.slice[c]];
@@ -118,7 +122,7 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
   const Dir turned = detail::rotate_z(local, mix.cos_rot[component], mix.sin_rot[component]);
   out.wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
   const Dir wi_f = to_dir(out.wi);  // evaluate at the float direction the caller receives
-  const double pdf = mixture_pdf(m, mix, wi_f);
+  const double pdf = mixture_pdf(m, mix, out.wi);
   const Rgb f = m.brdf.eval_rgb(wi_f, wo);
   out.trials = static_cast<std::uint16_t>(trials);
   if (!(pdf > 0) || !std::isfinite(pdf)) {  // float rounding put wi where the density vanishes
@@ -201,7 +205,7 @@ BsdfSample Material::sample(Vec3 wo, UniformSource uniform) const noexcept {
 float Material::pdf(Vec3 wo, Vec3 wi) const noexcept {
   if (!above_horizon(wo) || !above_horizon(wi)) return 0.0f;
   const SliceMixture mix = mixture_for(*state_, normalize(to_dir(wo)));
-  return static_cast<float>(mixture_pdf(*state_, mix, to_dir(wi)));
+  return static_cast<float>(mixture_pdf(*state_, mix, wi));
 }
 
 Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {

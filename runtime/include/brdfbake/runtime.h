@@ -61,7 +61,7 @@ struct SliceInfo {
 
 class Material {
  public:
-  static constexpr int kMaxTrials = 4096;
+  static constexpr int kMaxTrials = 65535;
 
   std::string_view name() const noexcept;
   ModelId model() const noexcept;

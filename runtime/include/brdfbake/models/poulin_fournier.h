@@ -11,8 +11,8 @@
 // height + cos ψ) with normal (sin ψ, cos ψ). For a direction with cross-section angle ψ_w
 // (tan ψ_w = w_u / w_z), the point is lit when δ = ψ − ψ_w ∈ (−π/2, π/2) and the ray misses
 // the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
-// The Lambert part of the arc integral is closed-form; the lobe is integrated with 8-point
-// Gauss–Legendre on pieces split at its peak and at ±4 widths.
+// The Lambert part of the arc integral is closed-form; the lobe is integrated by Gauss–Legendre
+// on pieces split at its peak and at ±4 widths (8 points within, 4 in the tails).
 // Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
 #pragma once
 #include <algorithm>
@@ -77,7 +77,7 @@ struct PoulinFournier {
       const double s = psi_i + psi_o;
       const double cosine = 0.5 * ri * ro * ((b - a) * std::cos(psi_i - psi_o) + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
       total += kd * kInvPi * cosine;
-      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, psi_o, ri, ro, cosio);
+      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, psi_o, iu, ci, ou, co, cosio);
     }
 
     const Interval fi = floor_lit(iu / ci), fo = floor_lit(ou / co);
@@ -92,11 +92,17 @@ struct PoulinFournier {
 
  private:
   // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B.
-  double lobe_integral(double a, double b, double psi_i, double psi_o, double ri, double ro, double cosio) const {
-    static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                     0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-    static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                     0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+  // (iu, ci) and (ou, co): the cross-section components of wi and wo.
+  double lobe_integral(double a, double b, double psi_i, double psi_o, double iu, double ci, double ou, double co,
+                       double cosio) const {
+    const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
+    // Gauss–Legendre nodes and weights on [−1, 1]: 8 points near the peak, 4 in the tails.
+    static constexpr double kX8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                      0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+    static constexpr double kW8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                      0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    static constexpr double kX4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+    static constexpr double kW4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
     const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
@@ -108,15 +114,19 @@ struct PoulinFournier {
     const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
     const double cuts[5] = {lo, centre - 4 * width, centre, centre + 4 * width, hi};
     double sum = 0, from = lo;
-    for (double to : cuts) {
-      to = std::clamp(to, from, hi);
+    for (int piece = 0; piece < 5; ++piece) {
+      const double to = std::clamp(cuts[piece], from, hi);
       if (to <= from) continue;
+      const bool tail = piece == 1 || piece == 4;  // [lo, ψ* − 4w] and [ψ* + 4w, hi]
+      const double* x = tail ? kX4 : kX8;
+      const double* w = tail ? kW4 : kW8;
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
-      for (int q = 0; q < 8; ++q) {
-        const double psi = mid + rad * kX[q];
-        const double ni = ri * std::cos(psi - psi_i), no = ro * std::cos(psi - psi_o);
+      for (int q = 0; q < (tail ? 4 : 8); ++q) {
+        const double psi = mid + rad * x[q];
+        const double sn = std::sin(psi), cs = std::cos(psi);
+        const double ni = iu * sn + ci * cs, no = ou * sn + co * cs;  // n(ψ)·wi, n(ψ)·wo
         const double r = 2 * ni * no - cosio;
-        if (r > 0) sum += rad * kW[q] * std::pow(r, n) * ni * no;
+        if (r > 0) sum += rad * w[q] * std::pow(r, n) * ni * no;
       }
       from = to;
     }

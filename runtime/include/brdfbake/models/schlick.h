@@ -1,7 +1,8 @@
 // Schlick 1994 (tangent = x). One layer of slope roughness r, isotropy p and Fresnel c:
 //   D = Z(t) A(w) G(ci) G(co) / (4π ci co) + (1 − G(ci) G(co)) A(w) / π,
 //   Z(t) = r / (1 + r t² − t²)²  (t = ch),   A(w) = sqrt(p / (p² − p² w² + w²))
-//   (w = cos of h's azimuth to the tangent; w := 1 at h = n, where that azimuth is undefined),
+//   (w = cos of h's azimuth to the tangent; at h = n, where that azimuth is undefined, w := 0,
+//   the largest of its limits, so that f there is the sup of f around it),
 //   G(v) = v / (r − r v + v),   S(u) = c + (1 − c)(1 − u)^5,  u = cd.
 // single: f = S(cd) D;  double: f = S(cd) D + (1 − S(cd)) S2(cd) D2 (upper c, r, p over lower
 // c2, r2, p2). G(v)/v = 1/(r − r v + v) is used directly: finite at the horizon.
@@ -27,7 +28,7 @@ struct SchlickLayer {
     double a = 1.0;
     if (p != 1) {
       const double s2 = h.x * h.x + h.y * h.y;
-      const double w2 = s2 > 0 ? h.x * h.x / s2 : 1.0;
+      const double w2 = s2 > 0 ? h.x * h.x / s2 : 0.0;
       a = std::sqrt(p / (p * p - p * p * w2 + w2));
     }
     const double gi = 1 / (r - r * ci + ci), go = 1 / (r - r * co + co);  // G(v) / v
