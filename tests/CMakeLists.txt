@@ -8,6 +8,8 @@ add_executable(brdfbake_tests
   material_library_test.cpp
   merl_test.cpp
   model_stress_test.cpp
+  model_fuzz_test.cpp
+  energy_test.cpp
   quadtree_bounds_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp

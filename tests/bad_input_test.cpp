@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "brdfbake/compiler/bake.h"
+#include "quadtree_builder.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -111,6 +112,38 @@ TEST(BadBake, ABakeThatFailsLeavesNoOutputFile) {
   EXPECT_FALSE(std::filesystem::exists(out));
   for (const auto& e : std::filesystem::directory_iterator(dir.path("")))
     EXPECT_EQ(e.path().string().find("out.brdfbake"), std::string::npos) << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace brdfbake::test
+
+namespace brdfbake::test {
+namespace {
+
+// f evaluated to something no sampler can use: the bake stops with the material and the
+// direction. The models reject such values through their parameter ranges, so the
+// coefficients are built here by hand, below those checks.
+std::string bake_slice_error(ModelId id, const std::vector<double>& coefficients) {
+  BrdfModel brdf;
+  EXPECT_TRUE(BrdfModel::from_coefficients(id, coefficients.data(), coefficients.size(), nullptr, &brdf));
+  compiler::BakeSettings settings;
+  try {
+    compiler::build_slice(brdf, 0.3f, 0.0f, DiskMap::equal_area, settings, 1, "lib.json: materials[0] 'broken' slice 7");
+  } catch (const compiler::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BadModelValue, NegativeOrInfiniteValuesFailTheBakeNamingTheMaterialAndTheDirection) {
+  const std::string negative = bake_slice_error(ModelId::lambert, {-0.5});
+  EXPECT_NE(negative.find("'broken' slice 7"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("negative"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("wi = ("), std::string::npos) << negative;
+  // Two lobes of 1e308 each overflow to +inf wherever the lobes are positive.
+  const std::string infinite = bake_slice_error(ModelId::lafortune, {0, 2, 1, 1, 1, 0, 1e308, 1, 1, 1, 0, 1e308});
+  EXPECT_NE(infinite.find("infinite"), std::string::npos) << infinite;
+  EXPECT_NE(infinite.find("wo = ("), std::string::npos) << infinite;
 }
 
 }  // namespace

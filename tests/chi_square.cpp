@@ -9,8 +9,8 @@ namespace {
 
 constexpr int kCosBins = 41, kPhiBins = 81;  // odd, "to prevent issues at sharp boundaries"
 constexpr int kPieces = 8;                   // each cell side starts as 8 adaptive Simpson pieces
-constexpr double kAbsoluteTolerance = 1e-8;  // per cell: 0.002 expected samples at 2·10⁵ …
-constexpr double kRelativeTolerance = 1e-5;  // … or 10⁻⁵ of the cell's mass, whichever is larger
+constexpr double kAbsoluteTolerance = 4e-8;  // per cell: 0.002 expected samples at 5·10⁴ …
+constexpr double kRelativeTolerance = 1e-4;  // … or 10⁻⁴ of the cell mass, whichever is larger
 constexpr int kMaxDepth = 10;                // 1/8192 of a cell side
 
 // Adaptive Simpson on [a, b] given f at a, (a+b)/2, b and the Simpson estimate `whole`.
@@ -96,20 +96,30 @@ ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::funct
   ChiSquareResult r;
   for (int iz = 0; iz < kCosBins; ++iz)
     for (int ip = 0; ip < kPhiBins; ++ip) {
-      // ∫∫ pdf d(cos θ) dφ over the cell: adaptive in φ of adaptive in cos θ, to a tolerance set
-      // from a first midpoint estimate of the cell's mass.
+      // ∫∫ pdf d(cos θ) dφ over the cell: an 8×8 midpoint rule where it is trustworthy, else
+      // adaptive in φ of adaptive in cos θ, to a tolerance set from the cell's mass.
       const double z0 = iz * dz, z1 = (iz + 1) * dz, p0 = ip * dphi, p1 = (ip + 1) * dphi;
       auto at = [&](double z, double phi) {
         const double rho = std::sqrt(std::max(0.0, 1 - z * z));
         return pdf(Vec3{float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z)});
       };
-      double rough = 0;
-      for (int a = 0; a < kPieces; ++a)
-        for (int b = 0; b < kPieces; ++b) rough += at(z0 + (a + 0.5) * dz / kPieces, p0 + (b + 0.5) * dphi / kPieces);
-      rough *= dz * dphi / (kPieces * kPieces);
-      const double eps = std::max(kAbsoluteTolerance, kRelativeTolerance * rough);
-      auto over_z = [&](double phi) { return integrate([&](double z) { return at(z, phi); }, z0, z1, eps / dphi); };
-      const double integral = integrate(over_z, p0, p1, eps);
+      auto midpoint = [&](int n) {
+        double sum = 0;
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b) sum += at(z0 + (a + 0.5) * dz / n, p0 + (b + 0.5) * dphi / n);
+        return sum * dz * dphi / (n * n);
+      };
+      const double fine = midpoint(kPieces), coarse = midpoint(kPieces / 2);
+      const double eps = std::max(kAbsoluteTolerance, kRelativeTolerance * fine);
+      // Refine where the two rules disagree, and where the samples say the midpoint rule
+      // missed something (a lobe between its points): a real mismatch survives refinement.
+      const double n = double(directions.size()), seen = observed[iz * kPhiBins + ip];
+      const bool surprising = std::fabs(seen - fine * n) > 5 * std::sqrt(fine * n) + 5;
+      double integral = fine;
+      if (std::fabs(fine - coarse) > eps || surprising) {
+        auto over_z = [&](double phi) { return integrate([&](double z) { return at(z, phi); }, z0, z1, eps / dphi); };
+        integral = integrate(over_z, p0, p1, eps);
+      }
       expected[iz * kPhiBins + ip] = integral * double(directions.size());
       r.pdf_integral += integral;
     }

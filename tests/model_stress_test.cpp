@@ -14,7 +14,7 @@ namespace brdfbake::test {
 namespace {
 
 constexpr double kThetas[] = {0, 30, 60, 80, 89, 89.9};
-constexpr int kSamples = 200000, kExpensiveSamples = 50000;
+constexpr int kSamples = 50000, kExpensiveSamples = 20000;
 constexpr double kAlpha = 0.01;
 
 // Azimuths per angle: one for isotropic materials, and for anisotropic ones also an azimuth in

@@ -34,7 +34,7 @@ thread_local std::vector<Ring> scratch_rings;
 
 }  // namespace
 
-double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* evaluations) {
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive, std::uint64_t* evaluations) {
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
@@ -103,7 +103,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, std::uint64_t* e
       rings.push_back(g);
     }
   }
-  const double budget = std::max(kTolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
+  const double budget = exhaustive ? 0.0 : std::max(kTolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
   total = 0;
   for (Ring& g : rings) {
     while (g.stride > 1 && g.weight * g.change > budget) {

@@ -142,6 +142,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     }
   }
   raise_around_mirror(brdf, wo, map, label);
+  if (brdf.has_ridge()) raise_along_ridge(brdf, wo, map, label);
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
     for (int y = 0; y < side; ++y)
@@ -191,6 +192,59 @@ void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const Dir& wo, 
     for (int i = std::max(ci - 1, 0); i <= std::min(ci + 1, res_ - 1); ++i) {
       double& b = bound_[std::size_t(j) * res_ + i];
       if (b > 0) b = std::max(b, g);  // cells outside the disk stay empty
+    }
+}
+
+// A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
+// ridge() changes sign along a cell edge, its crossing is found by bisection and g there
+// (on the ridge's crest) bounds the cells on both sides of that edge.
+void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label) {
+  const int n = res_ + 1;
+  const double h = 2.0 / res_;
+  auto vertex = [&](int i, int j, double* px, double* py) {
+    *px = -1 + i * h, *py = -1 + j * h;
+    const double r2 = *px * *px + *py * *py;
+    if (r2 > kRimRadius * kRimRadius) {
+      const double k = kRimRadius / std::sqrt(r2);
+      *px *= k, *py *= k;
+    }
+  };
+  std::vector<double> side(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double px, py;
+      vertex(i, j, &px, &py);
+      side[std::size_t(j) * n + i] = brdf.ridge(disk_to_direction(map, px, py), wo);
+    }
+  auto crest = [&](int i0, int j0, int i1, int j1) {
+    double ax, ay, bx, by;
+    vertex(i0, j0, &ax, &ay);
+    vertex(i1, j1, &bx, &by);
+    double sa = side[std::size_t(j0) * n + i0];
+    for (int k = 0; k < 40; ++k) {
+      const double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
+      const double sm = brdf.ridge(disk_to_direction(map, mx, my), wo);
+      if ((sm < 0) == (sa < 0)) ax = mx, ay = my, sa = sm; else bx = mx, by = my;
+    }
+    ++evaluations_;
+    return kRelativeMargin * disk_function(brdf, wo, map, 0.5 * (ax + bx), 0.5 * (ay + by), label);
+  };
+  auto raise = [&](int ci, int cj, double g) {
+    if (ci < 0 || cj < 0 || ci >= res_ || cj >= res_) return;
+    double& b = bound_[std::size_t(cj) * res_ + ci];
+    if (b > 0) b = std::max(b, g);
+  };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double s0 = side[std::size_t(j) * n + i];
+      if (i + 1 < n && (s0 < 0) != (side[std::size_t(j) * n + i + 1] < 0)) {  // horizontal edge
+        const double g = crest(i, j, i + 1, j);
+        raise(i, j, g), raise(i, j - 1, g);
+      }
+      if (j + 1 < n && (s0 < 0) != (side[std::size_t(j + 1) * n + i] < 0)) {  // vertical edge
+        const double g = crest(i, j, i, j + 1);
+        raise(i, j, g), raise(i - 1, j, g);
+      }
     }
 }
 

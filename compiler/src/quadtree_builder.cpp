@@ -15,9 +15,11 @@ namespace {
 
 constexpr std::uint32_t kLeafBit = 0x80000000u;
 constexpr int kProbesPerLeaf = 16;
+constexpr int kClimbSteps = 48;           // every leaf: a short local search from the best probe
 constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
-constexpr int kClimbSteps = 512;          // followed by a local search from the best one
+constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
+constexpr double kAlbedoCrossCheck = 0.01;
 
 struct PendingNode {
   std::uint32_t index;
@@ -46,6 +48,52 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
   leaf->mutate_y0(y0);
   leaf->mutate_width(round_down(double(x1) - double(x0)));   // x0 + width <= x1
   leaf->mutate_height(round_down(double(y1) - double(y0)));
+}
+
+// The leaf's bound after probing its rectangle at random points. A value above the image's
+// bound means the image missed something in this leaf (a peak between vertices, a
+// discontinuity such as Schlick's anisotropy at h = n): the leaf is then probed densely, then
+// searched locally from the best probe with a shrinking step, and bounded by 1.1 × the largest
+// value seen.
+double probed_bound(const BrdfModel& brdf, const Dir& wo, DiskMap map, const fb::Leaf& leaf, double bound, std::uint64_t seed,
+                    const std::string& label, std::uint64_t* evaluations) {
+  if (!(bound > 0)) return bound;
+  detail::Pcg32 rng(detail::mix64(seed));
+  double seen = 0, best_x = 0, best_y = 0;
+  auto try_point = [&](double px, double py) {
+    if (px < leaf.x0() || py < leaf.y0() || px > leaf.x0() + leaf.width() || py > leaf.y0() + leaf.height()) return;
+    if (px * px + py * py >= 1.0) return;
+    const double g = disk_function(brdf, wo, map, px, py, label);
+    ++*evaluations;
+    if (g > seen) seen = g, best_x = px, best_y = py;
+  };
+  auto random_point = [&]() {
+    const double px = leaf.x0() + rng.next_double() * leaf.width();
+    const double py = leaf.y0() + rng.next_double() * leaf.height();
+    try_point(px, py);
+  };
+  // Local search from the best point so far with a shrinking step: it follows g uphill to a
+  // narrow peak or ridge (Schlick's anisotropy at small p) that random points step over.
+  auto climb = [&](int steps) {
+    double step = 0.25 * std::max(leaf.width(), leaf.height());
+    for (int k = 0, stale = 0; k < steps && step > 1e-9; ++k) {
+      const double before = seen;
+      const double dx = (2 * rng.next_double() - 1) * step;
+      const double dy = (2 * rng.next_double() - 1) * step;
+      try_point(best_x + dx, best_y + dy);
+      if (seen > before) {
+        stale = 0;
+      } else if (++stale == 8) {
+        step *= 0.5, stale = 0;
+      }
+    }
+  };
+  for (int k = 0; k < kProbesPerLeaf; ++k) random_point();
+  if (seen > 0) climb(kClimbSteps);
+  if (seen <= bound) return bound;
+  for (int k = 0; k < kDenseProbesPerLeaf; ++k) random_point();
+  climb(kDenseClimbSteps);
+  return kProbeRaise * seen;
 }
 
 }  // namespace
@@ -77,7 +125,18 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     const double bound = in_disk ? image.node_bound(n.depth, n.ix, n.iy) : 0.0;
     const double integral = in_disk ? image.node_integral(n.depth, n.ix, n.iy) : 0.0;
     const double volume = in_disk ? (fx1 - fx0) * (fy1 - fy0) * bound : 0.0;
-    if (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < volume) {
+    const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
+    fb::Leaf leaf(0, 0, 0, 0, 0, static_cast<float>(integral), 1.0f, leaf_index);
+    double safe = bound;
+    const bool split_by_image = n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < volume;
+    if (!split_by_image && in_disk) {
+      store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
+      safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
+    }
+    // The test again on what would be stored (float rectangle, rounded-up bound): a bound the
+    // probes had to raise may call for the split the image did not ask for.
+    const double stored = double(leaf.width()) * double(leaf.height()) * double(round_up(safe));
+    if (split_by_image || (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < stored)) {
       const auto first = static_cast<std::uint32_t>(out.nodes.size());
       out.nodes[n.index] = fb::Node(first);
       for (int c = 0; c < 4; ++c) {
@@ -86,46 +145,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
       }
       continue;
     }
-    const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
     out.nodes[n.index] = fb::Node(kLeafBit | leaf_index);
-    fb::Leaf leaf(0, 0, 0, 0, 0, static_cast<float>(integral), 1.0f, leaf_index);
-    if (in_disk) store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
-
-    // Probe the stored rectangle at random points. A value above the bound means the image
-    // missed something in this leaf (a peak between vertices, a discontinuity such as Schlick's
-    // anisotropy at h = n): the leaf is then probed densely and bounded by 1.1 × the largest
-    // value seen.
-    double safe = bound;
-    if (bound > 0) {
-      detail::Pcg32 rng(detail::mix64(seed ^ (std::uint64_t(leaf_index) << 20)));
-      double seen = 0, best_x = 0, best_y = 0;
-      auto try_point = [&](double px, double py) {
-        if (px < leaf.x0() || py < leaf.y0() || px > leaf.x0() + leaf.width() || py > leaf.y0() + leaf.height()) return;
-        if (px * px + py * py >= 1.0) return;
-        const double g = disk_function(brdf, wo, map, px, py, label);
-        ++out.evaluations;
-        if (g > seen) seen = g, best_x = px, best_y = py;
-      };
-      for (int k = 0; k < kProbesPerLeaf; ++k)
-        try_point(leaf.x0() + rng.next_double() * leaf.width(), leaf.y0() + rng.next_double() * leaf.height());
-      if (seen > bound) {
-        for (int k = 0; k < kDenseProbesPerLeaf; ++k)
-          try_point(leaf.x0() + rng.next_double() * leaf.width(), leaf.y0() + rng.next_double() * leaf.height());
-        // Then climb from the best probe with a shrinking step: a narrow peak, or the sup of a
-        // discontinuity approached from one side, is found far closer than random probes get.
-        double step = 0.25 * std::max(leaf.width(), leaf.height());
-        for (int k = 0, stale = 0; k < kClimbSteps && step > 1e-9; ++k) {
-          const double before = seen;
-          try_point(best_x + (2 * rng.next_double() - 1) * step, best_y + (2 * rng.next_double() - 1) * step);
-          if (seen > before) {
-            stale = 0;
-          } else if (++stale == 16) {
-            step *= 0.5, stale = 0;
-          }
-        }
-        safe = kProbeRaise * seen;
-      }
-    }
     leaf.mutate_bound(round_up(safe));
     const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
     if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
@@ -136,7 +156,15 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
 
   // The pdf's normalisation: an accurate quadrature, not the sum of the image's leaf estimates
   // (those only steer the subdivision; sampling is exact whatever their error).
-  out.integral = out.envelope > 0 ? directional_albedo(brdf, wo, &out.evaluations) : 0.0;
+  // The image's own estimate is a check on it: a lobe narrower than the first azimuth spacing
+  // can pass unseen by the adaptive pass, never by the image. When they disagree by more than
+  // 1 %, every ring is taken to the finest spacing.
+  if (out.envelope > 0) {
+    const double image_estimate = image.node_integral(0, 0, 0);
+    out.integral = directional_albedo(brdf, wo, false, &out.evaluations);
+    if (std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
+      out.integral = directional_albedo(brdf, wo, true, &out.evaluations);
+  }
   const std::vector<AliasEntry> alias = build_alias_table(weights);
   for (std::size_t i = 0; i < out.leaves.size(); ++i) {
     out.leaves[i].mutate_alias_probability(static_cast<float>(alias[i].probability));

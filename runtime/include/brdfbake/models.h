@@ -51,6 +51,13 @@ struct HasAnisotropic : std::false_type {};
 template <class M>
 struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotropic())>> : std::true_type {};
 
+// Models with a ridge thinner than any grid near some locus declare has_ridge() and ridge(),
+// a function whose zero set is that locus (used by the bake's bounds only).
+template <class M, class = void>
+struct HasRidge : std::false_type {};
+template <class M>
+struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().has_ridge())>> : std::true_type {};
+
 // One scalar model per channel: grey materials evaluate once, RGB ones three times.
 template <class M>
 struct Channels {
@@ -82,6 +89,20 @@ struct Channels {
     return {static_cast<float>(channel[0].eval(wi, wo)), static_cast<float>(channel[1].eval(wi, wo)),
             static_cast<float>(channel[2].eval(wi, wo))};
   }
+  bool has_ridge() const {
+    if constexpr (HasRidge<M>::value) {
+      for (int k = 0; k < count; ++k)
+        if (channel[k].has_ridge()) return true;
+    }
+    return false;
+  }
+  double ridge(const Dir& wi, const Dir& wo) const {
+    if constexpr (HasRidge<M>::value) {
+      return M::ridge(wi, wo);
+    } else {
+      return 1.0;
+    }
+  }
   bool anisotropic() const {
     if constexpr (HasAnisotropic<M>::value) {
       for (int k = 0; k < count; ++k)
@@ -97,6 +118,8 @@ struct MerlChannels {
   double luminance(const Dir& wi, const Dir& wo) const { return table.eval(wi, wo); }
   Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
   bool anisotropic() const { return false; }
+  bool has_ridge() const { return false; }
+  double ridge(const Dir&, const Dir&) const { return 1.0; }
 };
 
 }  // namespace models
@@ -141,6 +164,13 @@ class BrdfModel {
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
   bool anisotropic() const {
     return visit(*this, [](const auto& m) { return m.anisotropic(); });
+  }
+  // For the bake's bounds: whether f has a ridge narrower than any grid, along the zero set of ridge().
+  bool has_ridge() const {
+    return visit(*this, [](const auto& m) { return m.has_ridge(); });
+  }
+  double ridge(const Dir& wi, const Dir& wo) const {
+    return visit(*this, [&](const auto& m) { return m.ridge(wi, wo); });
   }
   // f_r(wi, wo) (RGB) and its luminance, the function the sampler follows. Zero below the horizon.
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {

@@ -6,6 +6,8 @@
 //   G(v) = v / (r − r v + v),   S(u) = c + (1 − c)(1 − u)^5,  u = cd.
 // single: f = S(cd) D;  double: f = S(cd) D + (1 − S(cd)) S2(cd) D2 (upper c, r, p over lower
 // c2, r2, p2). G(v)/v = 1/(r − r v + v) is used directly: finite at the horizon.
+// With p < 1, A(w) is a ridge along w = 0 (h.x = 0) whose width shrinks to nothing at h = n:
+// ridge() gives the bake a function whose zero set is that ridge, so that bounds look there.
 // Coefficients: single [c, r, p]; double [c, r, p, c2, r2, p2].
 #pragma once
 #include <cmath>
@@ -47,6 +49,8 @@ struct SchlickSingle {
     return upper.valid();
   }
   bool anisotropic() const { return upper.p != 1; }
+  bool has_ridge() const { return upper.p != 1; }
+  static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);
@@ -64,6 +68,8 @@ struct SchlickDouble {
     return upper.valid() && lower.valid();
   }
   bool anisotropic() const { return upper.p != 1 || lower.p != 1; }
+  bool has_ridge() const { return anisotropic(); }
+  static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);

@@ -1,0 +1,127 @@
+// Random parameter fuzzing: for every model, random valid parameter sets (uniform in each
+// range, log-uniform for exponents, RGB triples at random, Lafortune with 1–3 lobes) load,
+// bake and sample finitely and consistently; values outside a range are rejected naming the
+// parameter. Fixed seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "brdfbake/compiler/material_library.h"
+#include "brdfbake/compiler/model_catalogue.h"
+#include "brdfbake/random.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+using compiler::ModelTable;
+using compiler::NumericParameter;
+
+constexpr int kSets = 200, kExpensiveSets = 60;  // per model; htsg and poulin_fournier cost 1 µs an evaluation
+
+bool expensive(const ModelTable& t) { return t.model == ModelId::htsg || t.model == ModelId::poulin_fournier; }
+
+double draw(const NumericParameter& p, detail::Pcg32& rng) {
+  const double u = rng.next_double();
+  if (p.hi >= 1000 && p.lo >= 0) return std::expm1(u * std::log1p(p.hi));  // exponents: log-uniform
+  return p.lo + u * (p.hi - p.lo);
+}
+
+std::string value_json(const NumericParameter& p, detail::Pcg32& rng, bool rgb) {
+  std::ostringstream s;
+  s.precision(17);
+  if (rgb) {
+    s << "[" << draw(p, rng) << ", " << draw(p, rng) << ", " << draw(p, rng) << "]";
+  } else {
+    s << draw(p, rng);
+  }
+  return s.str();
+}
+
+std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng) {
+  std::string params;
+  auto add = [&](const std::string& key, const std::string& value) { params += (params.empty() ? "" : ", ") + ("\"" + key + "\": " + value); };
+  const std::string skipped = rng.next_double() < 0.5 ? "n" : "f0";  // cook_torrance takes n or f0, not both
+  for (const NumericParameter& p : t.numeric) {
+    if (t.model == ModelId::cook_torrance && p.name == skipped) continue;
+    add(p.name, value_json(p, rng, p.name != "tangent_deg" && rng.next_double() < 0.3));
+  }
+  for (const auto& p : t.text)
+    if (!p.choices.empty()) add(p.name, "\"" + p.choices[rng.next_u32() % p.choices.size()] + "\"");
+  if (!t.lobe.empty()) {
+    std::string lobes;
+    const int count = 1 + int(rng.next_u32() % 3);
+    for (int l = 0; l < count; ++l) {
+      std::string lobe;
+      for (const NumericParameter& f : t.lobe) lobe += (lobe.empty() ? "" : ", ") + ("\"" + f.name + "\": " + value_json(f, rng, rng.next_double() < 0.2));
+      lobes += (lobes.empty() ? "" : ", ") + ("{" + lobe + "}");
+    }
+    add("lobes", "[" + lobes + "]");
+  }
+  return R"({"name": ")" + t.id + "_" + std::to_string(index) + R"(", "model": ")" + t.id + R"(", "params": {)" + params + "}}";
+}
+
+class Fuzz : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
+  const ModelTable& t = *compiler::find_model_table(GetParam());
+  detail::Pcg32 rng(0xf022 + std::hash<std::string>()(t.id));
+  const int sets = expensive(t) ? kExpensiveSets : kSets;
+  std::vector<std::string> entries;
+  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng));
+  TempDir dir;
+  // Two elevations and a shallow tree: what is fuzzed is the model, not the bake resolution.
+  auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 2, "max_depth": 3, "phi_slices": 4})")));
+  ASSERT_EQ(lib->size(), std::size_t(sets));
+  for (std::size_t i = 0; i < lib->size(); ++i) {
+    const Material& m = lib->material(i);
+    for (const double theta : {10.0, 50.0, 85.0}) {
+      const Vec3 wo = incident(theta, 33);
+      for (int k = 0; k < 40; ++k) {
+        const BsdfSample s = m.sample(wo, UniformSource(rng));
+        const std::string what = std::string(m.name()) + " θ=" + std::to_string(theta);
+        ASSERT_TRUE(s.ok()) << what << " status " << int(s.status) << " " << entries[0];
+        ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0) << what;
+        ASSERT_TRUE(std::isfinite(s.weight.r) && std::isfinite(s.weight.g) && std::isfinite(s.weight.b)) << what;
+        ASSERT_TRUE(s.weight.r >= 0 && s.weight.g >= 0 && s.weight.b >= 0) << what;
+        ASSERT_EQ(s.pdf, m.pdf(wo, s.wi)) << what;
+      }
+    }
+  }
+}
+
+TEST_P(Fuzz, ValuesOutsideARangeAreRejectedNamingTheParameter) {
+  const ModelTable& t = *compiler::find_model_table(GetParam());
+  TempDir dir;
+  const std::string path = dir.path("library.json");
+  for (const NumericParameter& p : t.numeric)
+    for (const double bad : {p.lo - 1 - std::fabs(p.lo), p.hi + 1 + std::fabs(p.hi)}) {
+      std::ostringstream entry;
+      entry.precision(17);
+      entry << R"({"name": "x", "model": ")" << t.id << R"(", "params": {")" << p.name << "\": " << bad << "}}";
+      write_text(path, library_json({entry.str()}));
+      try {
+        compiler::load_material_library(path, {});
+        ADD_FAILURE() << t.id << "." << p.name << " = " << bad << " was accepted";
+      } catch (const compiler::InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("'" + p.name + "'"), std::string::npos) << what;
+        EXPECT_NE(what.find("out of range"), std::string::npos) << what;
+        EXPECT_NE(what.find("library.json"), std::string::npos) << what;
+      }
+    }
+}
+
+std::vector<std::string> analytic_models() {
+  std::vector<std::string> out;
+  for (const ModelTable& t : compiler::model_tables())
+    if (t.model != ModelId::merl) out.push_back(t.id);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, Fuzz, ::testing::ValuesIn(analytic_models()),
+                         [](const auto& param_info) { return param_info.param; });
+
+}  // namespace
+}  // namespace brdfbake::test
