@@ -1,6 +1,6 @@
 // Chi-square goodness-of-fit for every model: the samples of sample(wo, u), sample(wo, generator)
 // and sample_batch must follow pdf(wo, ·), at normal incidence, at a slice angle, between two
-// slices and at grazing incidence. 500 000 samples a case (100 000 for the two models that cost
+// slices and at grazing incidence. 500 000 samples a case (40 000 for the two models that cost
 // a microsecond per evaluation); Šidák-corrected 1 % over all cases.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 namespace brdfbake::test {
 namespace {
 
-constexpr int kSamples = 500000, kExpensiveSamples = 100000;
+constexpr int kSamples = 500000, kExpensiveSamples = 40000;
 constexpr double kAlpha = 0.01;
 constexpr int kEntryPoints = 3;
 

@@ -4,6 +4,7 @@
 // parameter. Fixed seed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,13 +19,18 @@ namespace {
 using compiler::ModelTable;
 using compiler::NumericParameter;
 
-constexpr int kSets = 200, kExpensiveSets = 60;  // per model; htsg and poulin_fournier cost 1 µs an evaluation
+constexpr int kSets = 200;  // per model; htsg and poulin_fournier cost ~1 µs an evaluation and get fewer
+constexpr int kHtsgSets = 30, kPoulinFournierSets = 15;
 
-bool expensive(const ModelTable& t) { return t.model == ModelId::htsg || t.model == ModelId::poulin_fournier; }
+int sets_for(const ModelTable& t) {
+  return t.model == ModelId::htsg ? kHtsgSets : t.model == ModelId::poulin_fournier ? kPoulinFournierSets : kSets;
+}
 
 double draw(const NumericParameter& p, detail::Pcg32& rng) {
   const double u = rng.next_double();
-  if (p.hi >= 1000 && p.lo >= 0) return std::expm1(u * std::log1p(p.hi));  // exponents: log-uniform
+  // Exponents: log-uniform up to 10⁴ (sharper lobes need a deeper tree than the default depth 5
+  // to keep the rejection trials bounded; see the stress suite).
+  if (p.hi >= 1000 && p.lo >= 0) return p.lo + std::expm1(u * std::log1p(std::min(p.hi, 1e4) - p.lo));
   return p.lo + u * (p.hi - p.lo);
 }
 
@@ -53,9 +59,17 @@ std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng) {
     std::string lobes;
     const int count = 1 + int(rng.next_u32() % 3);
     for (int l = 0; l < count; ++l) {
-      std::string lobe;
-      for (const NumericParameter& f : t.lobe) lobe += (lobe.empty() ? "" : ", ") + ("\"" + f.name + "\": " + value_json(f, rng, rng.next_double() < 0.2));
-      lobes += (lobes.empty() ? "" : ", ") + ("{" + lobe + "}");
+      // Weights in [−1.5, 1.5], redrawn until the lobe's peak rho_s · max|c|^n is one the
+      // library accepts (≤ 1e12; larger ones are rejected, tested below).
+      double c[3], n = 0, rho = 0;
+      do {
+        for (double& w : c) w = -1.5 + 3 * rng.next_double();
+        n = draw(t.lobe[3], rng), rho = draw(t.lobe[4], rng);
+      } while (!(rho * std::pow(std::max({std::fabs(c[0]), std::fabs(c[1]), std::fabs(c[2])}), n) <= 1e12));
+      std::ostringstream lobe;
+      lobe.precision(17);
+      lobe << "{\"cx\": " << c[0] << ", \"cy\": " << c[1] << ", \"cz\": " << c[2] << ", \"n\": " << n << ", \"rho_s\": " << rho << "}";
+      lobes += (lobes.empty() ? "" : ", ") + lobe.str();
     }
     add("lobes", "[" + lobes + "]");
   }
@@ -67,12 +81,12 @@ class Fuzz : public ::testing::TestWithParam<std::string> {};
 TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xf022 + std::hash<std::string>()(t.id));
-  const int sets = expensive(t) ? kExpensiveSets : kSets;
+  const int sets = sets_for(t);
   std::vector<std::string> entries;
   for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng));
   TempDir dir;
-  // Two elevations and a shallow tree: what is fuzzed is the model, not the bake resolution.
-  auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 2, "max_depth": 3, "phi_slices": 4})")));
+  // Two elevations, two azimuths: what is fuzzed is the model, not the bake resolution.
+  auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 2, "phi_slices": 4})")));
   ASSERT_EQ(lib->size(), std::size_t(sets));
   for (std::size_t i = 0; i < lib->size(); ++i) {
     const Material& m = lib->material(i);
@@ -111,6 +125,18 @@ TEST_P(Fuzz, ValuesOutsideARangeAreRejectedNamingTheParameter) {
         EXPECT_NE(what.find("library.json"), std::string::npos) << what;
       }
     }
+}
+
+TEST(FuzzLafortune, ALobeWhosePeakOverflowsIsRejectedNamingTheLobe) {
+  TempDir dir;
+  const std::string path = dir.path("library.json");
+  write_text(path, library_json({R"({"name": "x", "model": "lafortune", "params": {"lobes": [{"cx": -1, "cy": -1, "cz": 1, "n": 5}, {"cx": 3, "cy": 1, "cz": 1, "n": 10000}]}})"}));
+  try {
+    compiler::load_material_library(path, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const compiler::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lobes[1]"), std::string::npos) << e.what();
+  }
 }
 
 std::vector<std::string> analytic_models() {

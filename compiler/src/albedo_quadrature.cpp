@@ -4,15 +4,15 @@
 #include <cmath>
 #include <vector>
 
+#include "brdfbake/models/gauss_legendre.h"
+
 namespace brdfbake::compiler {
 namespace {
 
-// 8-point Gauss–Legendre on [−1, 1].
-constexpr double kNodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                              0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-constexpr double kWeights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-constexpr int kPanels = 32;          // uniform panels in t (8 radii each), plus the graded ones
+constexpr int kPanels = 32;          // uniform panels in t (8 radii each), plus the graded ones;
+constexpr int kMeasuredPanels = 64;  // measured data is piecewise constant: Gauss–Legendre gains
+constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed points do (64·8
+                                     // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
@@ -71,7 +71,9 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive,
   // 2^-kGrading of a panel: a lobe far narrower than a panel (exponents of 10⁴) is resolved.
   std::vector<double>& cuts = scratch_cuts;
   cuts.clear();
-  for (int p = 0; p <= kPanels; ++p) cuts.push_back(double(p) / kPanels);
+  const bool measured = brdf.id() == ModelId::merl;
+  const int panels = measured ? kMeasuredPanels : kPanels, finest = measured ? kMeasuredStride : 1;
+  for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
   const double tm = std::sqrt(std::max(wo.z, 0.0));
   for (int k = 0; k <= kGrading; ++k) {
     const double d = std::ldexp(1.0 / kPanels, -k);
@@ -88,10 +90,10 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive,
   for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
     const double a = cuts[p], b = cuts[p + 1];
     for (int k = 0; k < 8; ++k) {
-      const double t = 0.5 * (a + b) + 0.5 * (b - a) * kNodes[k];
+      const double t = 0.5 * (a + b) + 0.5 * (b - a) * models::kGauss8Nodes[k];
       Ring g;
       g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
-      g.weight = 0.5 * (b - a) * kWeights[k] * 2 * t * g.z;
+      g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
       g.stride = kMaxAzimuths / kMinAzimuths;
       g.sum = ring_sum(g.r, g.z, 0, g.stride);
       const double coarse = g.sum * 2 * kPi / kMinAzimuths;
@@ -106,7 +108,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive,
   const double budget = exhaustive ? 0.0 : std::max(kTolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
   total = 0;
   for (Ring& g : rings) {
-    while (g.stride > 1 && g.weight * g.change > budget) {
+    while (g.stride > finest && (measured || g.weight * g.change > budget)) {
       g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
       g.stride /= 2;
       const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;

@@ -3,6 +3,7 @@
 // shared/reference/MODELS.md; the evaluators are in runtime/include/brdfbake/models/.
 #include "model_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -176,7 +177,16 @@ std::vector<double> coefficients_for(const ModelTable& t, const std::vector<Para
         push({number("rho_d"), double(lobes)});
         for (std::size_t i = 0; i < lobes; ++i) {
           const std::string p = "lobes[" + std::to_string(i) + "].";
-          push({number(p + "cx"), number(p + "cy"), number(p + "cz"), number(p + "n"), number(p + "rho_s")});
+          const double cx = number(p + "cx"), cy = number(p + "cy"), cz = number(p + "cz"), n = number(p + "n"), rho = number(p + "rho_s");
+          // The lobe peaks at rho_s · max|c|^n (unit directions); past ~1e12 f overflows or
+          // dwarfs everything else.
+          const double peak = rho * std::pow(std::max({std::fabs(cx), std::fabs(cy), std::fabs(cz)}), n);
+          if (!(peak <= 1e12)) {
+            std::ostringstream s;
+            s << label << ": lobes[" << i << "]: rho_s · max(|cx|, |cy|, |cz|)^n = " << peak << " is too large (at most 1e12)";
+            throw InputError(s.str());
+          }
+          push({cx, cy, cz, n, rho});
         }
         break;
       }

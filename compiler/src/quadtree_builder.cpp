@@ -162,7 +162,8 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   if (out.envelope > 0) {
     const double image_estimate = image.node_integral(0, 0, 0);
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations);
-    if (std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
+    if (brdf.id() != ModelId::merl &&  // measured data gets its fixed fine rule already
+        std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations);
   }
   const std::vector<AliasEntry> alias = build_alias_table(weights);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include "brdfbake/models/fresnel.h"
+#include "brdfbake/models/gauss_legendre.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -50,10 +51,6 @@ struct Coupled {
   // is du dφ / 2π, so E is a plain average of F ci / (cd ch) over (u, φ) (Gauss–Legendre in u,
   // trapezoid in the periodic φ).
   static void tabulate(double f0, double m, double* out) {
-    static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                     0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-    static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                     0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
     constexpr int kPanels = 16, kAzimuths = 128;
     for (int j = 0; j < kTable; ++j) {
       const double c = std::max(double(j) / (kTable - 1), 1e-4);
@@ -61,7 +58,7 @@ struct Coupled {
       double sum = 0;
       for (int p = 0; p < kPanels; ++p)
         for (int q = 0; q < 8; ++q) {
-          const double u = (p + 0.5 + 0.5 * kX[q]) / kPanels, wu = kW[q] * 0.5 / kPanels;
+          const double u = (p + 0.5 + 0.5 * kGauss8Nodes[q]) / kPanels, wu = kGauss8Weights[q] * 0.5 / kPanels;
           const double t = m * std::sqrt(-std::log1p(-u));
           const double ch = 1 / std::sqrt(1 + t * t), sh = t * ch;
           for (int a = 0; a < kAzimuths; ++a) {
@@ -73,7 +70,7 @@ struct Coupled {
             sum += wu * fresnel_schlick(f0, cd) * ci / (cd * ch) / kAzimuths;
           }
         }
-      out[1 + j] = sum;
+      out[1 + j] = std::min(sum, 1.0);  // an albedo: above 1 only by quadrature error
     }
     double mean = 0;  // 2 ∫ E(c) c dc, trapezoid over the table
     for (int j = 0; j + 1 < kTable; ++j) {

@@ -5,6 +5,8 @@
 //   C1 = 1 − σ²/(2(σ²+0.33)), C2 = 0.45 σ²/(σ²+0.09) · (sin α, or sin α − (2β/π)³ if cosΔφ < 0),
 //   C3 = 0.125 σ²/(σ²+0.09) · (4αβ/π²)².
 // cosΔφ := 0 when either direction is the normal (the azimuth is undefined there).
+// For rough surfaces (σ ≳ 40°) the cosΔφ C2 tan β term drives the sum below zero at grazing
+// backscatter (θi, θo > 80°, Δφ ≈ π); f is max(0, ·) there, as no BRDF is negative.
 // Coefficients: [rho, sigma (radians)].
 #pragma once
 #include <algorithm>
@@ -39,7 +41,7 @@ struct OrenNayar {
     // tan β and tan((α+β)/2) stay finite: β ≤ α < π/2 above the horizon.
     const double l1 = rho * kInvPi *
                       (c1 + cos_dphi * k2 * std::tan(beta) + (1 - std::fabs(cos_dphi)) * c3 * ab * ab * std::tan(0.5 * (alpha + beta)));
-    return l1 + l2 * (1 - cos_dphi * b2 * b2);
+    return std::max(0.0, l1 + l2 * (1 - cos_dphi * b2 * b2));
   }
 };
 

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/gauss_legendre.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -96,13 +97,6 @@ struct PoulinFournier {
   double lobe_integral(double a, double b, double psi_i, double psi_o, double iu, double ci, double ou, double co,
                        double cosio) const {
     const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
-    // Gauss–Legendre nodes and weights on [−1, 1]: 8 points near the peak, 4 in the tails.
-    static constexpr double kX8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-                                      0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-    static constexpr double kW8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-                                      0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
-    static constexpr double kX4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-    static constexpr double kW4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
     const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
@@ -118,8 +112,8 @@ struct PoulinFournier {
       const double to = std::clamp(cuts[piece], from, hi);
       if (to <= from) continue;
       const bool tail = piece == 1 || piece == 4;  // [lo, ψ* − 4w] and [ψ* + 4w, hi]
-      const double* x = tail ? kX4 : kX8;
-      const double* w = tail ? kW4 : kW8;
+      const double* x = tail ? kGauss4Nodes : kGauss8Nodes;
+      const double* w = tail ? kGauss4Weights : kGauss8Weights;
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
       for (int q = 0; q < (tail ? 4 : 8); ++q) {
         const double psi = mid + rad * x[q];
