@@ -6,6 +6,9 @@
 // the density of the result is the mixture  pdf(wi) = Σ_s w_s · f(R_s⁻¹ wi, u_s) cos θi / I_s,
 // which pdf() evaluates term by term. No slice is "nearest": the mixture is the density drawn
 // from, so the weight f(wo, wi) cos θi / pdf(wi) is unbiased for every wo.
+// Anisotropic materials store azimuths over one symmetry cell only: with a half-turn period
+// and a mirror axis (BakeSettings.phi_mirror), a wo in the cell's mirrored half is served by
+// its mirror image, and the sampled wi is mirrored back.
 #include <algorithm>
 #include <cmath>
 
