@@ -19,7 +19,7 @@ constexpr int kClimbSteps = 48;           // every leaf: a short local search fr
 constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
 constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
-constexpr double kAlbedoCrossCheck = 0.01;
+constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this, rerun at the finest spacing
 
 struct PendingNode {
   std::uint32_t index;
