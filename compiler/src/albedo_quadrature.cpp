@@ -15,8 +15,10 @@ constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
+constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a thorough pass
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
 constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
+constexpr double kThoroughTolerance = 1e-7;
 
 // Azimuth nodes of the finest ring, u_j = −π + 2πj/kMaxAzimuths; coarser rings take every
 // 2^k-th, so each doubling adds only the midpoints.
@@ -34,7 +36,7 @@ thread_local std::vector<Ring> scratch_rings;
 
 }  // namespace
 
-double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive, std::uint64_t* evaluations) {
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
@@ -94,9 +96,10 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive,
       Ring g;
       g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
       g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
-      g.stride = kMaxAzimuths / kMinAzimuths;
+      const int first = thorough ? kThoroughAzimuths : kMinAzimuths;
+      g.stride = kMaxAzimuths / first;
       g.sum = ring_sum(g.r, g.z, 0, g.stride);
-      const double coarse = g.sum * 2 * kPi / kMinAzimuths;
+      const double coarse = g.sum * 2 * kPi / first;
       g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
       g.stride /= 2;
       g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
@@ -105,7 +108,8 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive,
       rings.push_back(g);
     }
   }
-  const double budget = exhaustive ? 0.0 : std::max(kTolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
+  const double tolerance = thorough ? kThoroughTolerance : kTolerance;
+  const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
   total = 0;
   for (Ring& g : rings) {
     while (g.stride > finest && (measured || g.weight * g.change > budget)) {

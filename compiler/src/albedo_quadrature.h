@@ -12,8 +12,8 @@ namespace brdfbake::compiler {
 // trapezoid rule in φ (spectrally accurate for a periodic integrand), each ring's azimuths
 // doubled until the ring's error estimate fits its share of a 1e-5 relative tolerance. In t, f ~ 1/sqrt(cos θ)
 // at the rim (Ward) and f ~ 1/cos θ (Ward–Dür) leave a smooth integrand f cos θ 2t.
-// `exhaustive` takes every ring to the finest azimuth spacing (for a lobe the adaptive pass
-// may have stepped over). `evaluations` receives the number of BRDF evaluations spent.
-double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool exhaustive, std::uint64_t* evaluations);
+// `thorough` starts every ring at 512 azimuths with a 100× tighter tolerance (for a lobe the
+// first pass may have stepped over). `evaluations` receives the number of BRDF evaluations spent.
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations);
 
 }  // namespace brdfbake::compiler

@@ -19,7 +19,7 @@ constexpr int kClimbSteps = 48;           // every leaf: a short local search fr
 constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
 constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
-constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this, rerun at the finest spacing
+constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this, a thorough rerun
 
 struct PendingNode {
   std::uint32_t index;
@@ -158,7 +158,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // (those only steer the subdivision; sampling is exact whatever their error).
   // The image's own estimate is a check on it: a lobe narrower than the first azimuth spacing
   // can pass unseen by the adaptive pass, never by the image. When they disagree by more than
-  // 1 %, every ring is taken to the finest spacing.
+  // 1 %, the quadrature is redone thoroughly (512 azimuths a ring to start with, 100× tighter).
   if (out.envelope > 0) {
     const double image_estimate = image.node_integral(0, 0, 0);
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations);
