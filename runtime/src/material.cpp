@@ -33,10 +33,10 @@ Dir mirror(const Material::State& m, const Dir& w) {
 // Which azimuth slices serve wo's azimuth, and with which weights. Without a mirror the
 // slices repeat with the period; with one, an azimuth in the second half of the period is
 // served by its mirror image, which lies in the first half the slices cover.
-void azimuth_weights(const Material::State& m, double phi, int* j0, int* j1, double* t, bool* mirrored) {
+void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, double* t, bool* mirrored) {
   *j0 = *j1 = 0, *t = 0, *mirrored = false;
-  if (m.phi_slices <= 1) return;
-  double rel = std::fmod(phi - m.phi_origin, m.phi_period);
+  if (m.phi_slices <= 1) return;  // isotropic: no azimuth to find
+  double rel = std::fmod(std::atan2(wo.y, wo.x) - m.phi_origin, m.phi_period);
   if (rel < 0) rel += m.phi_period;
   if (m.phi_mirror) {
     if (rel > 0.5 * m.phi_period) rel = m.phi_period - rel, *mirrored = true;
@@ -60,7 +60,7 @@ void azimuth_weights(const Material::State& m, double phi, int* j0, int* j1, dou
   SliceMixture mix;
   int j0, j1;
   double tp;
-  azimuth_weights(m, std::atan2(wo_in.y, wo_in.x), &j0, &j1, &tp, &mix.mirrored);
+  azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
   const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
   const double theta = std::atan2(rho, wo.z);
