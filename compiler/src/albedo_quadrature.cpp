@@ -73,7 +73,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // 2^-kGrading of a panel: a lobe far narrower than a panel (exponents of 10⁴) is resolved.
   std::vector<double>& cuts = scratch_cuts;
   cuts.clear();
-  const bool measured = brdf.id() == ModelId::merl;
+  const bool measured = brdf.piecewise_constant();
   const int panels = measured ? kMeasuredPanels : kPanels, finest = measured ? kMeasuredStride : 1;
   for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
   const double tm = std::sqrt(std::max(wo.z, 0.0));

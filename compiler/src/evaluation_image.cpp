@@ -39,23 +39,36 @@ double cell_disk_area(double x0, double y0, double h) {
 
 }  // namespace
 
-double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label) {
-  const Dir wi = disk_to_direction(map, px, py);
+namespace {
+// g at direction wi, after the model's value has passed the checks every bake applies.
+double checked_disk_value(const BrdfModel& brdf, const Dir& wi, const Dir& wo, DiskMap map, const std::string& label) {
   const double f = brdf.eval_luminance(wi, wo);
   if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, wo, f);
   return disk_function_value(map, wi, f);
+}
+}  // namespace
+
+double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label) {
+  return checked_disk_value(brdf, disk_to_direction(map, px, py), wo, map, label);
 }
 
 namespace {
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
-  std::vector<double> vertices, curvature, bound, integral;
+  std::vector<double> vertices, curvature, bound, integral, ridge_side;
 };
 thread_local Scratch scratch;
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
 // at the rim z = 0 and every model returns 0, which would hide the value next to it).
 constexpr double kRimRadius = 1.0 - 1e-7;
+void pull_inside_rim(double* px, double* py) {
+  const double r2 = *px * *px + *py * *py;
+  if (r2 > kRimRadius * kRimRadius) {
+    const double k = kRimRadius / std::sqrt(r2);
+    *px *= k, *py *= k;
+  }
+}
 constexpr int kRimSubgrid = 4;
 constexpr int kMirrorRing = 32;
 }  // namespace
@@ -68,7 +81,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     : res_(resolution), bound_(scratch.bound), integral_(scratch.integral) {
   const int n = res_ + 1;
   const double h = 2.0 / res_;
-  const bool piecewise_constant = brdf.id() == ModelId::merl;
+  const bool piecewise_constant = brdf.piecewise_constant();
   // Vertex values; outside the disk g is continued by its value at the rim point in the same
   // direction, so that cells cut by the circle see the function they cover.
   std::vector<double>& v = scratch.vertices;
@@ -76,26 +89,21 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       double px = -1 + i * h, py = -1 + j * h;
-      const double r2 = px * px + py * py;
-      if (r2 > kRimRadius * kRimRadius) {
-        const double k = kRimRadius / std::sqrt(r2);
-        px *= k, py *= k;
-      }
+      pull_inside_rim(&px, &py);
       v[std::size_t(j) * n + i] = disk_function(brdf, wo, map, px, py, label);
     }
   }
   evaluations_ = std::uint64_t(n) * n;
-  auto rim_cell_bound = [&](const BrdfModel& b, const Dir& w, DiskMap mp, double x0, double y0, double hh, double curv,
-                            const std::string& l) {
+  auto rim_cell_bound = [&](double x0, double y0, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
     // inside the disk, with the curvature term of that 4× finer spacing.
     double m = 0;
     for (int b2 = 0; b2 < kRimSubgrid; ++b2)
       for (int a2 = 0; a2 < kRimSubgrid; ++a2) {
-        const double px = x0 + (a2 + 0.5) * hh / kRimSubgrid, py = y0 + (b2 + 0.5) * hh / kRimSubgrid;
+        const double px = x0 + (a2 + 0.5) * h / kRimSubgrid, py = y0 + (b2 + 0.5) * h / kRimSubgrid;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
-        m = std::max(m, disk_function(b, w, mp, px, py, l));
+        m = std::max(m, disk_function(brdf, wo, map, px, py, label));
         ++evaluations_;
       }
     return m + kCurvatureFactor * curv / (kRimSubgrid * kRimSubgrid);
@@ -136,7 +144,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
       double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
-      if (area < h * h) bound = std::max(bound, rim_cell_bound(brdf, wo, map, x0, y0, h, curv, label));
+      if (area < h * h) bound = std::max(bound, rim_cell_bound(x0, y0, curv));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
@@ -167,32 +175,28 @@ void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const Dir& wo, 
   const Dir mirror = reflect_about_normal(wo);
   double px, py;
   direction_to_disk(map, mirror, &px, &py);
-  const double r2 = px * px + py * py;
-  if (r2 > kRimRadius * kRimRadius) {
-    const double k = kRimRadius / std::sqrt(r2);
-    px *= k, py *= k;
-  }
+  pull_inside_rim(&px, &py);
   // The exact mirror direction (h = n exactly: a model's convention there holds) and a tiny
   // ring around it: a point discontinuity takes its sup along some direction of approach.
-  const double f = brdf.eval_luminance(mirror, wo);
-  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, mirror, wo, f);
-  double g = disk_function_value(map, mirror, f);
+  double g = checked_disk_value(brdf, mirror, wo, map, label);
   for (int k = 0; k < kMirrorRing; ++k) {
     const double a = 2 * kPi * k / kMirrorRing;
     double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
-    const double q2 = qx * qx + qy * qy;
-    if (q2 > kRimRadius * kRimRadius) qx *= kRimRadius / std::sqrt(q2), qy *= kRimRadius / std::sqrt(q2);
+    pull_inside_rim(&qx, &qy);
     g = std::max(g, disk_function(brdf, wo, map, qx, qy, label));
   }
   g *= kRelativeMargin;
   evaluations_ += 1 + kMirrorRing;
   const double h = 2.0 / res_;
   const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
-  for (int j = std::max(cj - 1, 0); j <= std::min(cj + 1, res_ - 1); ++j)
-    for (int i = std::max(ci - 1, 0); i <= std::min(ci + 1, res_ - 1); ++i) {
-      double& b = bound_[std::size_t(j) * res_ + i];
-      if (b > 0) b = std::max(b, g);  // cells outside the disk stay empty
-    }
+  for (int j = cj - 1; j <= cj + 1; ++j)
+    for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
+}
+
+void EvaluationImage::raise_cell(int i, int j, double g) {
+  if (i < 0 || j < 0 || i >= res_ || j >= res_) return;
+  double& b = bound_[std::size_t(j) * res_ + i];
+  if (b > 0) b = std::max(b, g);  // cells outside the disk stay empty
 }
 
 // A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
@@ -203,13 +207,10 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, Di
   const double h = 2.0 / res_;
   auto vertex = [&](int i, int j, double* px, double* py) {
     *px = -1 + i * h, *py = -1 + j * h;
-    const double r2 = *px * *px + *py * *py;
-    if (r2 > kRimRadius * kRimRadius) {
-      const double k = kRimRadius / std::sqrt(r2);
-      *px *= k, *py *= k;
-    }
+    pull_inside_rim(px, py);
   };
-  std::vector<double> side(std::size_t(n) * n);
+  std::vector<double>& side = scratch.ridge_side;
+  side.resize(std::size_t(n) * n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       double px, py;
@@ -229,21 +230,16 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, Di
     ++evaluations_;
     return kRelativeMargin * disk_function(brdf, wo, map, 0.5 * (ax + bx), 0.5 * (ay + by), label);
   };
-  auto raise = [&](int ci, int cj, double g) {
-    if (ci < 0 || cj < 0 || ci >= res_ || cj >= res_) return;
-    double& b = bound_[std::size_t(cj) * res_ + ci];
-    if (b > 0) b = std::max(b, g);
-  };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double s0 = side[std::size_t(j) * n + i];
       if (i + 1 < n && (s0 < 0) != (side[std::size_t(j) * n + i + 1] < 0)) {  // horizontal edge
         const double g = crest(i, j, i + 1, j);
-        raise(i, j, g), raise(i, j - 1, g);
+        raise_cell(i, j, g), raise_cell(i, j - 1, g);
       }
       if (j + 1 < n && (s0 < 0) != (side[std::size_t(j + 1) * n + i] < 0)) {  // vertical edge
         const double g = crest(i, j, i, j + 1);
-        raise(i, j, g), raise(i - 1, j, g);
+        raise_cell(i, j, g), raise_cell(i - 1, j, g);
       }
     }
 }

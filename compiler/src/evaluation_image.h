@@ -31,6 +31,7 @@ class EvaluationImage {
  private:
   void raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
+  void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
 
   int res_ = 0, levels_ = 0;
   std::uint64_t evaluations_ = 0;

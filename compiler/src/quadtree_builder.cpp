@@ -162,7 +162,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   if (out.envelope > 0) {
     const double image_estimate = image.node_integral(0, 0, 0);
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations);
-    if (brdf.id() != ModelId::merl &&  // measured data gets its fixed fine rule already
+    if (!brdf.piecewise_constant() &&  // measured data gets its fixed fine rule already
         std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations);
   }

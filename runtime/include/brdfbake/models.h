@@ -161,6 +161,8 @@ class BrdfModel {
   static bool from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb, BrdfModel* out);
 
   ModelId id() const { return id_; }
+  // Measured data: f is piecewise constant over its bins (bounds and quadrature treat it so).
+  bool piecewise_constant() const { return id_ == ModelId::merl; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
   bool anisotropic() const {
     return visit(*this, [](const auto& m) { return m.anisotropic(); });
