@@ -2,7 +2,6 @@
 # `brdfbake` command line.
 add_library(brdfbake_compiler
   src/albedo_quadrature.cpp
-  src/alias_table.cpp
   src/bake.cpp
   src/baked_file_writer.cpp
   src/evaluation_image.cpp

@@ -1,6 +1,7 @@
 # The runtime a renderer links: open + verify + map a baked file, sample / pdf / eval.
 # Depends on the FlatBuffers headers and zstd only.
 add_library(brdfbake_runtime
+  src/alias_table.cpp
   src/library.cpp
   src/mapped_file.cpp
   src/material.cpp)

@@ -6,11 +6,26 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
+
+// ∫ g over a leaf's rectangle by the 8×8 midpoint rule.
+double leaf_integral(const Material& m, DiskMap map, const Dir& wo, const fb::Leaf& leaf) {
+  const double w = fb::leaf_width(leaf) / 8, h = fb::leaf_height(leaf) / 8;
+  double sum = 0;
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) {
+      const double px = fb::leaf_x0(leaf) + (i + 0.5) * w, py = fb::leaf_y0(leaf) + (j + 0.5) * h;
+      if (px * px + py * py >= 1) continue;
+      const Dir d = disk_to_direction(map, px, py);
+      sum += disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+    }
+  return sum * w * h;
+}
 
 class Bounds : public ::testing::TestWithParam<CatalogueEntry> {};
 
@@ -41,22 +56,26 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
     bool depth_limited = false;
     for (std::uint32_t i = 0; i < s->leaves()->size(); ++i) {
       const fb::Leaf* leaf = s->leaves()->Get(i);
-      const double volume = double(leaf->width()) * leaf->height() * leaf->bound();
-      if (volume > 0 && n_max * leaf->integral() < volume) {
-        EXPECT_EQ(leaf_depth[i], max_depth) << "a leaf above the depth limit accepts less than 1/n_max";
-        depth_limited = true;
+      const double volume = fb::leaf_volume(*leaf);
+      // The leaf's integral by an 8×8 midpoint rule (the file keeps no per-leaf integral): a
+      // leaf above the depth limit must accept at least 1/n_max of its trials, up to 5 % for
+      // the difference between this rule and the builder's evaluation image.
+      const double integral = leaf_integral(m, map, wo, *leaf);
+      if (volume > 0 && n_max * integral * 1.05 < volume) {
+        EXPECT_EQ(leaf_depth[i], max_depth) << c.name << " θ=" << s->theta() << " leaf " << i << ": above the depth limit it accepts less than 1/n_max";
       }
-      if (double(leaf->width()) * leaf->height() == 0) continue;  // an empty leaf is never picked
+      if (volume > 0 && n_max * integral < volume * 1.05 && leaf_depth[i] == max_depth) depth_limited = true;
+      if (volume == 0) continue;  // an empty leaf is never picked
       // 64 probes a leaf, and at least 4096 a slice however few leaves it has.
       const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
       for (int k = 0; k < count; ++k) {
-        const double px = leaf->x0() + rng.next_double() * leaf->width();
-        const double py = leaf->y0() + rng.next_double() * leaf->height();
+        const double px = fb::leaf_x0(*leaf) + rng.next_double() * fb::leaf_width(*leaf);
+        const double py = fb::leaf_y0(*leaf) + rng.next_double() * fb::leaf_height(*leaf);
         if (px * px + py * py >= 1) continue;
         const Dir d = disk_to_direction(map, px, py);
         const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
         ++probes;
-        ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << leaf->x0() << " " << leaf->y0() << " " << leaf->width() << " " << leaf->height();
+        ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
       }
     }
     const double trials = s->envelope() / s->integral();

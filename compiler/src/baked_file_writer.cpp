@@ -30,8 +30,9 @@ class Fnv1a64 {
   std::uint64_t h_ = 0xcbf29ce484222325ull;
 };
 
-// Small sections get a strong level; a measured table (megabytes) a fast one.
-int compression_level(std::size_t bytes) { return bytes > (4u << 20) ? 3 : 19; }
+// Measured (a 90-slice Ward section, 617 KB raw): level 6 gives 38.5 KB in ~0.01 s, level 19
+// 36.8 KB in ~0.3 s. A measured table (megabytes) gets level 3.
+int compression_level(std::size_t bytes) { return bytes > (4u << 20) ? 3 : 6; }
 
 }  // namespace
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <deque>
 
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "albedo_quadrature.h"
-#include "alias_table.h"
 #include "disk_geometry.h"
 #include "evaluation_image.h"
 
@@ -31,23 +31,17 @@ float round_up(double v) {
   if (double(f) < v) f = std::nextafter(f, INFINITY);
   return f;
 }
-float round_down(double v) {
-  float f = static_cast<float>(v);
-  if (double(f) > v) f = std::nextafter(f, -INFINITY);
-  return f;
-}
-
-// The leaf's fitted rectangle in float, never leaving the leaf's square (the squares are an
-// exact dyadic partition; keeping inside them keeps the rectangles disjoint).
+// The leaf's fitted rectangle on the file's grid, rounded outwards but never leaving the
+// leaf's square (the squares are an exact dyadic partition on that grid; keeping inside them
+// keeps the rectangles disjoint).
 void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0, double fy0, double fx1, double fy1) {
-  const float x0 = std::max(round_down(fx0), static_cast<float>(cx0));
-  const float y0 = std::max(round_down(fy0), static_cast<float>(cy0));
-  const float x1 = std::min(round_up(fx1), static_cast<float>(cx0 + size));
-  const float y1 = std::min(round_up(fy1), static_cast<float>(cy0 + size));
+  std::uint16_t x0, y0, w, h;
+  fb::encode_span(fx0, fx1, cx0, cx0 + size, &x0, &w);
+  fb::encode_span(fy0, fy1, cy0, cy0 + size, &y0, &h);
   leaf->mutate_x0(x0);
   leaf->mutate_y0(y0);
-  leaf->mutate_width(round_down(double(x1) - double(x0)));   // x0 + width <= x1
-  leaf->mutate_height(round_down(double(y1) - double(y0)));
+  leaf->mutate_width(w);
+  leaf->mutate_height(h);
 }
 
 // The leaf's bound after probing its rectangle at random points. A value above the image's
@@ -59,23 +53,24 @@ double probed_bound(const BrdfModel& brdf, const Dir& wo, DiskMap map, const fb:
                     const std::string& label, std::uint64_t* evaluations) {
   if (!(bound > 0)) return bound;
   detail::Pcg32 rng(detail::mix64(seed));
+  const double x0 = fb::leaf_x0(leaf), y0 = fb::leaf_y0(leaf), width = fb::leaf_width(leaf), height = fb::leaf_height(leaf);
   double seen = 0, best_x = 0, best_y = 0;
   auto try_point = [&](double px, double py) {
-    if (px < leaf.x0() || py < leaf.y0() || px > leaf.x0() + leaf.width() || py > leaf.y0() + leaf.height()) return;
+    if (px < x0 || py < y0 || px > x0 + width || py > y0 + height) return;
     if (px * px + py * py >= 1.0) return;
     const double g = disk_function(brdf, wo, map, px, py, label);
     ++*evaluations;
     if (g > seen) seen = g, best_x = px, best_y = py;
   };
   auto random_point = [&]() {
-    const double px = leaf.x0() + rng.next_double() * leaf.width();
-    const double py = leaf.y0() + rng.next_double() * leaf.height();
+    const double px = x0 + rng.next_double() * width;
+    const double py = y0 + rng.next_double() * height;
     try_point(px, py);
   };
   // Local search from the best point so far with a shrinking step: it follows g uphill to a
   // narrow peak or ridge (Schlick's anisotropy at small p) that random points step over.
   auto climb = [&](int steps) {
-    double step = 0.25 * std::max(leaf.width(), leaf.height());
+    double step = 0.25 * std::max(width, height);
     for (int k = 0, stale = 0; k < steps && step > 1e-9; ++k) {
       const double before = seen;
       const double dx = (2 * rng.next_double() - 1) * step;
@@ -112,7 +107,6 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
 
   // Top-down subdivision in breadth-first order: the four children of a node are appended
   // together, so they are adjacent and always after their parent.
-  std::vector<double> weights;
   out.nodes.push_back(fb::Node(0));
   std::deque<PendingNode> queue{{0, 0, 0, 0}};
   while (!queue.empty()) {
@@ -126,7 +120,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     const double integral = in_disk ? image.node_integral(n.depth, n.ix, n.iy) : 0.0;
     const double volume = in_disk ? (fx1 - fx0) * (fy1 - fy0) * bound : 0.0;
     const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
-    fb::Leaf leaf(0, 0, 0, 0, 0, static_cast<float>(integral), 1.0f, leaf_index);
+    fb::Leaf leaf(0, 0, 0, 0, 0.0f);
     double safe = bound;
     const bool split_by_image = n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < volume;
     if (!split_by_image && in_disk) {
@@ -135,7 +129,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     }
     // The test again on what would be stored (float rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.
-    const double stored = double(leaf.width()) * double(leaf.height()) * double(round_up(safe));
+    const double stored = fb::leaf_area(leaf) * double(round_up(safe));
     if (split_by_image || (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < stored)) {
       const auto first = static_cast<std::uint32_t>(out.nodes.size());
       out.nodes[n.index] = fb::Node(first);
@@ -147,10 +141,9 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     }
     out.nodes[n.index] = fb::Node(kLeafBit | leaf_index);
     leaf.mutate_bound(round_up(safe));
-    const double stored_volume = double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
+    const double stored_volume = fb::leaf_volume(leaf);
     if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
     out.envelope += stored_volume;
-    weights.push_back(stored_volume);
     out.leaves.push_back(leaf);
   }
 
@@ -165,11 +158,6 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     if (!brdf.piecewise_constant() &&  // measured data gets its fixed fine rule already
         std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations);
-  }
-  const std::vector<AliasEntry> alias = build_alias_table(weights);
-  for (std::size_t i = 0; i < out.leaves.size(); ++i) {
-    out.leaves[i].mutate_alias_probability(static_cast<float>(alias[i].probability));
-    out.leaves[i].mutate_alias(alias[i].alias);
   }
   return out;
 }

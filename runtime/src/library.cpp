@@ -14,6 +14,7 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/runtime.h"
+#include "brdfbake/leaf_rect.h"
 #include "mapped_file.h"
 #include "material_state.h"
 
@@ -59,13 +60,31 @@ std::string verify_slice(const fb::Slice& s) {
   }
   for (flatbuffers::uoffset_t i = 0; i < leaves->size(); ++i) {
     const fb::Leaf& l = *leaves->Get(i);
-    const bool rect_ok = std::isfinite(l.x0()) && std::isfinite(l.y0()) && l.x0() >= -1 && l.y0() >= -1 &&
-                         l.width() >= 0 && l.height() >= 0 && l.x0() + l.width() <= 1 && l.y0() + l.height() <= 1;
-    if (!rect_ok) return "leaf " + std::to_string(i) + " has a rectangle outside [-1, 1]²";
-    if (!finite_nonnegative(l.bound()) || !finite_nonnegative(l.integral())) return "leaf " + std::to_string(i) + " has a non-finite or negative bound";
-    if (!(l.alias_probability() >= 0 && l.alias_probability() <= 1)) return "leaf " + std::to_string(i) + " has an alias probability outside [0, 1]";
-    if (l.alias() >= leaves->size()) return "leaf " + std::to_string(i) + " has an alias index out of range";
+    if (!fb::leaf_rect_valid(l)) return "leaf " + std::to_string(i) + " has a rectangle outside [-1, 1]²";
+    if (!finite_nonnegative(l.bound())) return "leaf " + std::to_string(i) + " has a non-finite or negative bound";
     if (!leaf_seen[i]) return "leaf " + std::to_string(i) + " is not in the tree";
+  }
+  return {};
+}
+
+// Every slice's alias table, from the leaves' volumes as stored; the sum of those volumes is
+// the envelope the file records, up to the order of summation.
+std::string build_alias_tables(Material::State* st) {
+  std::size_t total = 0;
+  for (const detail::SliceState& ss : st->slices) total += ss.leaf_count;
+  st->alias.resize(total);
+  std::vector<double> volume;
+  detail::AliasTableBuilder builder;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < st->slices.size(); ++i) {
+    detail::SliceState& ss = st->slices[i];
+    volume.resize(ss.leaf_count);
+    double sum = 0;
+    for (std::uint32_t k = 0; k < ss.leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.leaves[k]);
+    if (!(std::fabs(sum - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
+    builder.build(volume.data(), ss.leaf_count, &st->alias[at]);
+    ss.alias = &st->alias[at];
+    at += ss.leaf_count;
   }
   return {};
 }
@@ -121,7 +140,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.leaf_count = s->leaves()->size();
     ss.map = static_cast<DiskMap>(set->disk_map());
   }
-  return {};
+  return build_alias_tables(st);
 }
 
 }  // namespace

@@ -252,10 +252,10 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
       double next_at = rng.next_double() * stride, running = 0;
       for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
         const fb::Leaf& leaf = s.leaves[i];
-        running += double(leaf.width()) * double(leaf.height()) * double(leaf.bound());
+        running += fb::leaf_volume(leaf);
         for (; next_at < running; next_at += stride) {
-          const double px = leaf.x0() + rng.next_double() * leaf.width();
-          const double py = leaf.y0() + rng.next_double() * leaf.height();
+          const double px = fb::leaf_x0(leaf) + rng.next_double() * fb::leaf_width(leaf);
+          const double py = fb::leaf_y0(leaf) + rng.next_double() * fb::leaf_height(leaf);
           const double h = rng.next_double() * leaf.bound();
           if (px * px + py * py >= 1.0) continue;
           const Dir d = disk_to_direction(s.map, px, py);

@@ -8,6 +8,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/runtime.h"
+#include "alias_table.h"
 
 namespace brdfbake {
 
@@ -19,6 +20,7 @@ struct SliceState {
   double cos_phi = 1, sin_phi = 0;
   double integral = 0, inv_integral = 0, envelope = 0;
   const fb::Leaf* leaves = nullptr;
+  const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
   std::uint32_t leaf_count = 0;
   DiskMap map = DiskMap::projected;
 };
@@ -46,6 +48,7 @@ struct Material::State {
   bool phi_mirror = false;
   double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;  // the mirror across azimuth phi_origin
   std::vector<detail::SliceState> slices;
+  std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;
   std::size_t section_size = 0;

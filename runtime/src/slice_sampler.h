@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "brdfbake/disk_map.h"
+#include "brdfbake/leaf_rect.h"
 #include "material_state.h"
 
 namespace brdfbake::detail {
@@ -23,14 +24,14 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const double scaled = u * s.leaf_count;
   const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
-  const fb::Leaf& leaf = s.leaves[i];
-  const double q = leaf.alias_probability();
+  const AliasSlot& slot = s.alias[i];
+  const double q = slot.probability;
   if (frac < q) {
     *u_rest = frac / q;
-    return leaf;
+    return s.leaves[i];
   }
   *u_rest = std::min((frac - q) / (1.0 - q), 0x1.fffffffffffffp-1);
-  return s.leaves[leaf.alias()];
+  return s.leaves[slot.alias];
 }
 
 // One trial with the uniforms (u_leaf, u_y, u_height). On acceptance writes the direction in
@@ -39,8 +40,8 @@ inline bool rejection_trial(const SliceState& s, const BrdfModel& brdf, double u
                             double u_height, Dir* d) {
   double u_x;
   const fb::Leaf& leaf = pick_leaf(s, u_leaf, &u_x);
-  const double px = leaf.x0() + u_x * leaf.width();
-  const double py = leaf.y0() + u_y * leaf.height();
+  const double px = fb::leaf_x0(leaf) + u_x * fb::leaf_width(leaf);
+  const double py = fb::leaf_y0(leaf) + u_y * fb::leaf_height(leaf);
   if (px * px + py * py >= 1.0) return false;  // outside the disk: g = 0
   *d = disk_to_direction(s.map, px, py);
   const double g = disk_function_value(s.map, *d, brdf.eval_luminance(*d, s.wo));
