@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_executable(brdfbake_tests
+  albedo_quadrature_test.cpp
   alias_table_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp

@@ -56,11 +56,22 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
   }
   std::uint64_t spent = 0;
+  auto node_value = [&](double r, double z, int j) {
+    return nodes.jacobian[j] * brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
+  };
+  // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
+  // mirror images (the centre is then π or 2π), and every stride's node set is closed under
+  // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
+  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
   auto ring_sum = [&](double r, double z, int first, int stride) {
     double sum = 0;
-    for (int j = first; j < kMaxAzimuths; j += stride)
-      sum += nodes.jacobian[j] * brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
-    spent += (kMaxAzimuths - first + stride - 1) / stride;
+    if (!mirrored) {
+      for (int j = first; j < kMaxAzimuths; j += stride) sum += node_value(r, z, j);
+      spent += (kMaxAzimuths - first + stride - 1) / stride;
+      return sum;
+    }
+    for (int j = first; j <= kMaxAzimuths / 2; j += stride, ++spent)
+      sum += (j == 0 || j == kMaxAzimuths / 2 ? 1 : 2) * node_value(r, z, j);
     return sum;
   };
 

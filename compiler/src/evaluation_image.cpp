@@ -84,16 +84,21 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   const bool piecewise_constant = brdf.piecewise_constant();
   // Vertex values; outside the disk g is continued by its value at the rim point in the same
   // direction, so that cells cut by the circle see the function they cover.
+  // A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this
+  // dyadic grid) evaluates the lower half and copies it: rows, and the cells' bounds below.
+  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
+  const int rows = mirrored ? res_ / 2 + 1 : n;
   std::vector<double>& v = scratch.vertices;
   v.resize(std::size_t(n) * n);
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < n; ++i) {
       double px = -1 + i * h, py = -1 + j * h;
       pull_inside_rim(&px, &py);
       v[std::size_t(j) * n + i] = disk_function(brdf, wo, map, px, py, label);
     }
   }
-  evaluations_ = std::uint64_t(n) * n;
+  for (int j = rows; j < n; ++j) std::copy_n(&v[std::size_t(res_ - j) * n], n, &v[std::size_t(j) * n]);
+  evaluations_ = std::uint64_t(rows) * n;
   auto rim_cell_bound = [&](double x0, double y0, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
@@ -128,6 +133,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   integral_.assign(total, 0.0);
 
   for (int j = 0; j < res_; ++j) {
+    if (mirrored && j >= res_ / 2) {  // cell row j mirrors row res − 1 − j
+      std::copy_n(&bound_[std::size_t(res_ - 1 - j) * res_], res_, &bound_[std::size_t(j) * res_]);
+      std::copy_n(&integral_[std::size_t(res_ - 1 - j) * res_], res_, &integral_[std::size_t(j) * res_]);
+      continue;
+    }
     for (int i = 0; i < res_; ++i) {
       const double x0 = -1 + i * h, y0 = -1 + j * h;
       const double area = cell_disk_area(x0, y0, h);

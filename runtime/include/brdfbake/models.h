@@ -167,6 +167,9 @@ class BrdfModel {
   bool anisotropic() const {
     return visit(*this, [](const auto& m) { return m.anisotropic(); });
   }
+  // True when f is unchanged by the mirror y → −y of both directions: the analytic isotropic
+  // models depend on azimuths only through cos(φi − φo). Measured tables are not assumed to be.
+  bool mirror_symmetric() const { return !piecewise_constant() && !anisotropic(); }
   // For the bake's bounds: whether f has a ridge narrower than any grid, along the zero set of ridge().
   bool has_ridge() const {
     return visit(*this, [](const auto& m) { return m.has_ridge(); });
