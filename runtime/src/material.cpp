@@ -52,10 +52,11 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   }
 }
 
-// sample() and pdf() must report the same density bit for bit. Both hand mixture_pdf the float
-// direction itself (not a Dir converted by the caller: at -O2 GCC's vectorised conversion in
-// finish() gave densities up to 3e-4 relative apart for an n = 10⁴ lobe), and both run the
-// same out-of-line code.
+// sample() and pdf() must report the same density bit for bit, and a sample reuses the f its
+// accepting trial computed as one term of that density. Every value both sides use comes from
+// the same out-of-line function applied to the same float direction (inlined copies may be
+// compiled differently: at -O2 GCC's vectorised float→double conversion once gave densities up
+// to 3e-4 relative apart for an n = 10⁴ lobe).
 [[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
   int j0, j1;
@@ -105,30 +106,62 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
   return mix.count - 1;
 }
 
-[[gnu::noinline]] double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi_in) {
-  const Dir wi = mix.mirrored ? mirror(m, to_dir(wi_in)) : to_dir(wi_in);
+// A direction the caller sees, in the frame the mixture's slices share (mirrored back when the
+// mixture serves wo's mirror image).
+[[gnu::noinline]] Dir mixture_frame(const Material::State& m, const SliceMixture& mix, const Vec3& wi) {
+  return mix.mirrored ? mirror(m, to_dir(wi)) : to_dir(wi);
+}
+
+// f (luminance) of component c's slice at wi (in the mixture frame) turned into that slice's frame.
+[[gnu::noinline]] double component_f(const Material::State& m, const SliceMixture& mix, int c, const Dir& wi) {
+  return m.brdf.eval_luminance(detail::rotate_z(wi, mix.cos_rot[c], -mix.sin_rot[c]), m.slices[mix.slice[c]].wo);
+}
+
+// The mixture density Σ w_s f_s cos θi / I_s at wi; component `known` (if any) uses known_f,
+// which a sample's accepting trial computed with component_f at the same direction.
+[[gnu::noinline]] double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi_in, int known = -1,
+                                     double known_f = 0) {
+  const Dir wi = mixture_frame(m, mix, wi_in);
   double pdf = 0;
   for (int c = 0; c < mix.count; ++c) {
-    const SliceState& s = m.slices[mix.slice[c]];
-    const Dir local = detail::rotate_z(wi, mix.cos_rot[c], -mix.sin_rot[c]);
-    pdf += mix.weight[c] * m.brdf.eval_luminance(local, s.wo) * wi.z * s.inv_integral;
+    const double f = c == known ? known_f : component_f(m, mix, c, wi);
+    pdf += mix.weight[c] * f * wi.z * m.slices[mix.slice[c]].inv_integral;
   }
   return pdf;
 }
 
 Vec3 to_vec3(const Dir& d) { return {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)}; }
 
-// Completes a sample from its direction in the slice frame: rotation, f, pdf, weight.
-BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Dir& local,
+// A trial's direction as the caller would receive it (float, turned onto wo's azimuth) and f
+// of the trial's slice there.
+struct Candidate {
+  Vec3 wi;
+  double f = 0;
+};
+
+// Acceptance of trial point `local` (slice frame) of component c with height u · M_i: g is
+// taken at the float direction the caller receives rather than at the point itself (they are
+// within float rounding: a change of the density far below what any test resolves), so the
+// accepted f is exactly the term mixture_pdf computes there and need not be evaluated again.
+bool accept(const Material::State& m, const SliceMixture& mix, int c, const Dir& local, double height, Candidate* out) {
+  const Dir turned = detail::rotate_z(local, mix.cos_rot[c], mix.sin_rot[c]);
+  out->wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
+  if (!(out->wi.z > 0)) return false;  // rounded onto the horizon: the density vanishes there
+  const Dir frame = mixture_frame(m, mix, out->wi);
+  out->f = component_f(m, mix, c, frame);
+  return height < disk_function_value(m.slices[mix.slice[c]].map, frame, out->f);  // uses z only
+}
+
+// Completes a sample from its accepted candidate of component c: pdf, f, weight.
+BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Candidate& cand,
                   const Dir& wo, int trials) {
   BsdfSample out;
-  const Dir turned = detail::rotate_z(local, mix.cos_rot[component], mix.sin_rot[component]);
-  out.wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
-  const Dir wi_f = to_dir(out.wi);  // evaluate at the float direction the caller receives
-  const double pdf = mixture_pdf(m, mix, out.wi);
+  out.wi = cand.wi;
+  const Dir wi_f = to_dir(out.wi);
+  const double pdf = mixture_pdf(m, mix, out.wi, component, cand.f);
   const Rgb f = m.brdf.eval_rgb(wi_f, wo);
   out.trials = static_cast<std::uint16_t>(trials);
-  if (!(pdf > 0) || !std::isfinite(pdf)) {  // float rounding put wi where the density vanishes
+  if (!(pdf > 0) || !std::isfinite(pdf)) {  // an accepted trial had f > 0 here: a last guard against overflow
     out.status = SampleStatus::too_many_trials;
     return out;
   }
@@ -140,15 +173,21 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
   return out;
 }
 
-// Rejection loop inside one slice; the first trial's uniforms are given, the rest come from
-// `next`. Returns the trial count, or 0 when it gave up.
+// Rejection loop inside component c's slice; the first trial's uniforms are given, the rest
+// come from `next`. Returns the trial count, or 0 when it gave up.
 template <class Next>
-int sample_in_slice(const Material::State& m, const SliceState& s, double u_leaf, double u_y, Next&& next,
-                    Dir* local) {
-  if (detail::rejection_trial(s, m.brdf, u_leaf, u_y, next(), local)) return 1;
-  for (int trial = 2; trial <= Material::kMaxTrials; ++trial) {
-    const double a = next(), b = next(), c = next();
-    if (detail::rejection_trial(s, m.brdf, a, b, c, local)) return trial;
+int sample_component(const Material::State& m, const SliceMixture& mix, int c, double u_leaf, double u_y, Next&& next,
+                     Candidate* out) {
+  const SliceState& s = m.slices[mix.slice[c]];
+  auto trial = [&](double a, double b, double u_height) {
+    Dir local;
+    const double bound = detail::propose(s, a, b, &local);
+    return bound > 0 && accept(m, mix, c, local, u_height * bound, out);
+  };
+  if (trial(u_leaf, u_y, next())) return 1;
+  for (int t = 2; t <= Material::kMaxTrials; ++t) {
+    const double a = next(), b = next(), h = next();
+    if (trial(a, b, h)) return t;
   }
   return 0;
 }
@@ -167,10 +206,10 @@ BsdfSample sample_impl(const Material::State& m, const Vec3& wo_in, double u0, d
   if (mix.count == 0) return failure(SampleStatus::no_energy);
   double u_leaf;
   const int c = pick_component(mix, u0, &u_leaf);
-  Dir local;
-  const int trials = sample_in_slice(m, m.slices[mix.slice[c]], u_leaf, u1, next, &local);
+  Candidate cand;
+  const int trials = sample_component(m, mix, c, u_leaf, u1, next, &cand);
   if (trials == 0) return failure(SampleStatus::too_many_trials);
-  return finish(m, mix, c, local, wo, trials);
+  return finish(m, mix, c, cand, wo, trials);
 }
 
 }  // namespace
@@ -258,23 +297,23 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
           const double py = fb::leaf_y0(leaf) + rng.next_double() * fb::leaf_height(leaf);
           const double h = rng.next_double() * leaf.bound();
           if (px * px + py * py >= 1.0) continue;
-          const Dir d = disk_to_direction(s.map, px, py);
-          if (!(h < disk_function_value(s.map, d, m.brdf.eval_luminance(d, s.wo)))) continue;
+          Candidate cand;
+          if (!accept(m, mix, c, disk_to_direction(s.map, px, py), h, &cand)) continue;
           ++accepted;
           if (made < share) {
-            slot[made++] = finish(m, mix, c, d, wo, 1);
+            slot[made++] = finish(m, mix, c, cand, wo, 1);
           } else {  // reservoir: keep a uniform subset of size `share`
             const auto r = static_cast<std::size_t>(rng.next_double() * double(accepted));
-            if (r < share) slot[r] = finish(m, mix, c, d, wo, 1);
+            if (r < share) slot[r] = finish(m, mix, c, cand, wo, 1);
           }
         }
       }
     }
     auto next = [&rng]() noexcept { return rng.next_double(); };
     for (; made < share; ++made) {
-      Dir local;
-      const int trials = sample_in_slice(m, s, rng.next_double(), rng.next_double(), next, &local);
-      slot[made] = trials == 0 ? failure(SampleStatus::too_many_trials) : finish(m, mix, c, local, wo, trials);
+      Candidate cand;
+      const int trials = sample_component(m, mix, c, rng.next_double(), rng.next_double(), next, &cand);
+      slot[made] = trials == 0 ? failure(SampleStatus::too_many_trials) : finish(m, mix, c, cand, wo, trials);
     }
     filled += share;
   }

@@ -34,18 +34,17 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   return s.leaves[slot.alias];
 }
 
-// One trial with the uniforms (u_leaf, u_y, u_height). On acceptance writes the direction in
-// the slice's frame and f there (luminance) and returns true.
-inline bool rejection_trial(const SliceState& s, const BrdfModel& brdf, double u_leaf, double u_y,
-                            double u_height, Dir* d) {
+// The proposal of one trial from the uniforms (u_leaf, u_y): a point uniform in a leaf picked
+// ∝ V_i, as a direction in the slice's frame. Returns the leaf's bound M_i (the trial then
+// accepts when u_height · M_i < g there), or 0 when the point fell outside the disk (g = 0).
+inline double propose(const SliceState& s, double u_leaf, double u_y, Dir* d) {
   double u_x;
   const fb::Leaf& leaf = pick_leaf(s, u_leaf, &u_x);
   const double px = fb::leaf_x0(leaf) + u_x * fb::leaf_width(leaf);
   const double py = fb::leaf_y0(leaf) + u_y * fb::leaf_height(leaf);
-  if (px * px + py * py >= 1.0) return false;  // outside the disk: g = 0
+  if (px * px + py * py >= 1.0) return 0.0;
   *d = disk_to_direction(s.map, px, py);
-  const double g = disk_function_value(s.map, *d, brdf.eval_luminance(*d, s.wo));
-  return u_height * leaf.bound() < g;
+  return leaf.bound();
 }
 
 inline Dir rotate_z(const Dir& v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
