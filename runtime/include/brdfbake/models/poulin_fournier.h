@@ -96,6 +96,7 @@ struct PoulinFournier {
   // (iu, ci) and (ou, co): the cross-section components of wi and wo.
   double lobe_integral(double a, double b, double psi_i, double psi_o, double iu, double ci, double ou, double co,
                        double cosio) const {
+    // (n·wi)(n·wo) = (ri ro / 2)[cos(2ψ − ψi − ψo) + cos(ψi − ψo)], r = 2 (n·wi)(n·wo) − wi·wo.
     const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
     const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
     const double peak = big_a + big_b;
@@ -116,11 +117,10 @@ struct PoulinFournier {
       const double* w = tail ? kGauss4Weights : kGauss8Weights;
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
       for (int q = 0; q < (tail ? 4 : 8); ++q) {
-        const double psi = mid + rad * x[q];
-        const double sn = std::sin(psi), cs = std::cos(psi);
-        const double ni = iu * sn + ci * cs, no = ou * sn + co * cs;  // n(ψ)·wi, n(ψ)·wo
-        const double r = 2 * ni * no - cosio;
-        if (r > 0) sum += rad * w[q] * std::pow(r, n) * ni * no;
+        // With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo): (n·wi)(n·wo) = (r + wi·wo)/2
+        // and r = A cos 2(ψ − ψ*) + B, so one cosine per node gives the whole integrand.
+        const double r = big_a * std::cos(2 * (mid + rad * x[q] - centre)) + big_b;
+        if (r > 0) sum += rad * w[q] * std::pow(r, n) * 0.5 * (r + cosio);
       }
       from = to;
     }
