@@ -1,12 +1,16 @@
-// Bake time, bytes, mean trials and sampling cost per material, with uniform and cosine-weighted
-// hemisphere sampling (plus one f evaluation, what a renderer pays for a cosine sample's weight)
-// measured in the same run. Usage: brdfbake_benchmark [LIBRARY.json] (default: examples/library.json)
+// Bake time, bytes, open time, mean trials and sampling cost per material, with uniform and
+// cosine-weighted hemisphere sampling (plus one f evaluation, what a renderer pays for a cosine
+// sample's weight) measured in the same run; then the same for a full-size measured material in
+// the MERL layout (a synthetic table unless one is given). Timings are the best of 3 runs.
+// Usage: brdfbake_benchmark [LIBRARY.json] [MERL.binary] (default: examples/library.json)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "brdfbake/compiler/bake.h"
+#include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
 
@@ -17,12 +21,92 @@ namespace {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// ns per call of fn(i) over n calls.
+// ns per call of fn(i) over n calls, the best of 3 runs (the machine may be shared).
 template <class F>
 double ns_per(int n, F&& fn) {
-  const auto t = Clock::now();
-  for (int i = 0; i < n; ++i) fn(i);
-  return seconds_since(t) * 1e9 / n;
+  double best = 1e300;
+  for (int run = 0; run < 3; ++run) {
+    const auto t = Clock::now();
+    for (int i = 0; i < n; ++i) fn(i);
+    best = std::min(best, seconds_since(t) * 1e9 / n);
+  }
+  return best;
+}
+
+// A full-size table in the MERL layout: diffuse plus a lobe in θh, channels differing, 3 %
+// bin noise (measured data is noisy, which is what makes it hard to compress), and
+// unmeasured (negative) bins at θd > 86°.
+void write_synthetic_merl(const std::string& path) {
+  const std::size_t n = models::kMerlChannelSize;
+  std::vector<double> t(3 * n);
+  detail::Pcg32 rng(7);
+  for (int ih = 0; ih < models::kMerlThetaH; ++ih)
+    for (int id = 0; id < models::kMerlThetaD; ++id)
+      for (int ip = 0; ip < models::kMerlPhiD; ++ip) {
+        const double th = std::pow(ih / 90.0, 2) * kPi / 2, td = id / 90.0 * kPi / 2;
+        const std::size_t i = ip + (id + std::size_t(ih) * models::kMerlThetaD) * models::kMerlPhiD;
+        for (int c = 0; c < 3; ++c) {
+          const double v = (0.15 + 0.1 * c) / kPi + 3.0 * std::exp(-th * th / 0.01) * (1 + td);
+          t[c * n + i] = id > 86 ? -1.0 : v * (0.97 + 0.06 * rng.next_double()) / models::kMerlScale[c];
+        }
+      }
+  compiler::write_merl_file(path, t);
+}
+
+struct Row {
+  compiler::MaterialBakeSummary s60, s90;
+  double open_ms = 0, ns_sample = 0, ns_uniform = 0, ns_cosine = 0, ns_pdf = 0;
+};
+
+// Bakes one material at 60 and 90 slices on one thread and measures the 90-slice file.
+bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec& spec90, const std::string& dir, Row* row,
+             double* sink) {
+  compiler::BakeOptions one;
+  one.threads = 1;
+  const std::string path = dir + "/b90.brdfbake";
+  row->s60 = compiler::bake_library({spec60}, dir + "/b60.brdfbake", one)[0];
+  row->s90 = compiler::bake_library({spec90}, path, one)[0];
+  Library lib;
+  std::string error;
+  row->open_ms = 1e300;
+  for (int run = 0; run < 3; ++run) {  // map, inflate, verify, build the alias tables
+    const auto t = Clock::now();
+    if (!lib.open(path, &error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return false;
+    }
+    row->open_ms = std::min(row->open_ms, seconds_since(t) * 1e3);
+  }
+  const Material& m = lib.material(0);
+  const int n = 400000;
+  std::vector<Vec3> wos(1024);
+  detail::Pcg32 rng(1);
+  for (auto& w : wos) {
+    const double t = std::acos(rng.next_double() * 0.999 + 0.001), p = rng.next_double() * 2 * kPi;
+    w = {float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t))};
+  }
+  std::vector<float> us(2 * n);
+  for (auto& u : us) u = float(rng.next_double());
+  row->ns_sample = ns_per(n, [&](int k) { *sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
+  // Uniform hemisphere: z = u0; cosine: Malley's method followed by one f evaluation for the
+  // weight, as a renderer does.
+  row->ns_uniform = ns_per(n, [&](int k) {
+    const double z = us[2 * k], r = std::sqrt(std::max(0.0, 1 - z * z)), p = 2 * kPi * us[2 * k + 1];
+    *sink += r * std::cos(p) + r * std::sin(p) + z;
+  });
+  row->ns_cosine = ns_per(n, [&](int k) {
+    const double r = std::sqrt(double(us[2 * k])), p = 2 * kPi * us[2 * k + 1];
+    const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
+    *sink += m.eval(wos[k & 1023], wi).r * kPi;
+  });
+  row->ns_pdf = ns_per(n, [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); });
+  return true;
+}
+
+void print_row(const Row& r) {
+  std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %8.2f %7.3f | %8.1f %8.1f %8.1f %8.2f %7.1f\n", r.s90.name.c_str(),
+              r.s90.model.c_str(), r.s60.cpu_seconds, r.s90.cpu_seconds, r.s60.stored_bytes, r.s90.stored_bytes, r.open_ms,
+              r.s90.mean_trials, r.ns_sample, r.ns_uniform, r.ns_cosine, r.ns_sample / r.ns_cosine, r.ns_pdf);
 }
 
 }  // namespace
@@ -31,54 +115,41 @@ int main(int argc, char** argv) {
   const std::string library = argc > 1 ? argv[1] : "examples/library.json";
   const std::string dir = (std::filesystem::temp_directory_path() / "brdfbake-bench").string();
   std::filesystem::create_directories(dir);
-  std::printf("library %s, one thread per bake\n\n", library.c_str());
-  std::printf("%-22s %-14s %9s %9s %10s %10s %7s | %8s %8s %8s %8s %7s\n", "material", "model", "bake60 s", "bake90 s", "bytes60",
-              "bytes90", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio", "pdf ns");
+  std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded)\n\n", library.c_str());
+  std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %8s %7s\n", "material", "model", "bake60 s", "bake90 s",
+              "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio", "pdf ns");
   compiler::SettingOverrides o60, o90;
   o60.theta_slices = 60;
   o90.theta_slices = 90;
-  const auto specs60 = compiler::load_material_library(library, o60);
-  const auto specs90 = compiler::load_material_library(library, o90);
-  compiler::BakeOptions one;
-  one.threads = 1;
   double sink = 0;
-  for (std::size_t i = 0; i < specs90.size(); ++i) {
-    const auto s60 = compiler::bake_library({specs60[i]}, dir + "/b60.brdfbake", one);
-    const auto s90 = compiler::bake_library({specs90[i]}, dir + "/b90.brdfbake", one);
-    Library lib;
-    std::string error;
-    if (!lib.open(dir + "/b90.brdfbake", &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      return 1;
+  auto run = [&](const std::string& lib_path) {
+    const auto specs60 = compiler::load_material_library(lib_path, o60);
+    const auto specs90 = compiler::load_material_library(lib_path, o90);
+    for (std::size_t i = 0; i < specs90.size(); ++i) {
+      Row row;
+      if (!measure(specs60[i], specs90[i], dir, &row, &sink)) return false;
+      print_row(row);
     }
-    const Material& m = lib.material(0);
-    const int n = 400000;
-    std::vector<Vec3> wos(1024);
-    detail::Pcg32 rng(1);
-    for (auto& w : wos) {
-      const double t = std::acos(rng.next_double() * 0.999 + 0.001), p = rng.next_double() * 2 * kPi;
-      w = {float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t))};
-    }
-    std::vector<float> us(2 * n);
-    for (auto& u : us) u = float(rng.next_double());
-    const double ns_sample = ns_per(n, [&](int k) { sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
-    // Uniform hemisphere: z = u0; cosine: Malley's method. Each followed by one f evaluation
-    // for the weight, as a renderer does.
-    const double ns_uniform = ns_per(n, [&](int k) {
-      const double z = us[2 * k], r = std::sqrt(std::max(0.0, 1 - z * z)), p = 2 * kPi * us[2 * k + 1];
-      sink += r * std::cos(p) + r * std::sin(p) + z;
-    });
-    const double ns_cosine = ns_per(n, [&](int k) {
-      const double r = std::sqrt(double(us[2 * k])), p = 2 * kPi * us[2 * k + 1];
-      const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
-      sink += m.eval(wos[k & 1023], wi).r * kPi;
-    });
-    const double ns_pdf = ns_per(n, [&](int k) { sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); });
-    std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %7.3f | %8.1f %8.1f %8.1f %8.2f %7.1f\n", s90[0].name.c_str(),
-                s90[0].model.c_str(), s60[0].cpu_seconds, s90[0].cpu_seconds, s60[0].stored_bytes, s90[0].stored_bytes,
-                s90[0].mean_trials, ns_sample, ns_uniform, ns_cosine, ns_sample / ns_cosine, ns_pdf);
+    return true;
+  };
+  if (!run(library)) return 1;
+
+  // A measured material: its table (3 × 1 458 000 values) is embedded in the baked file.
+  std::string merl = argc > 2 ? argv[2] : "";
+  if (merl.empty()) {
+    merl = dir + "/synthetic.binary";
+    write_synthetic_merl(merl);
   }
+  const std::string merl_library = dir + "/merl.json";
+  std::FILE* f = std::fopen(merl_library.c_str(), "w");
+  if (!f) return 1;
+  std::fprintf(f, "{ \"materials\": [ { \"name\": \"%s\", \"model\": \"merl\", \"file\": \"%s\" } ] }\n",
+               argc > 2 ? "measured" : "synthetic-merl", merl.c_str());
+  std::fclose(f);
+  if (!run(merl_library)) return 1;
+
   std::printf("\nratio = brdfbake sample (with weight) / (cosine-weighted sample + one f evaluation).\n");
+  std::printf("open ms = Library::open of the 90-slice file (map, inflate, verify, alias tables).\n");
   std::printf("paper (Montes et al. 2008, Table 1): average 62.58 s (60 QTs) and 94.69 s (90 QTs) per BRDF; ~445 KB per "
               "MERL material for 60 QTs.\n");
   return sink == 12345.678 ? 1 : 0;
