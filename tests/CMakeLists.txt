@@ -12,6 +12,7 @@ add_executable(brdfbake_tests
   model_fuzz_test.cpp
   energy_test.cpp
   quadtree_bounds_test.cpp
+  rgb_luminance_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp
   chi_square.cpp

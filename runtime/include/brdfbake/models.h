@@ -58,11 +58,23 @@ struct HasRidge : std::false_type {};
 template <class M>
 struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().has_ridge())>> : std::true_type {};
 
-// One scalar model per channel: grey materials evaluate once, RGB ones three times.
+// Models that are affine in some coefficients taken together declare kLinearCoefficients, a
+// bit mask of their indices in the block (see Channels).
+template <class M, class = void>
+struct HasLinearCoefficients : std::false_type {};
+template <class M>
+struct HasLinearCoefficients<M, std::void_t<decltype(M::kLinearCoefficients)>> : std::true_type {};
+
+// One scalar model per channel: grey materials evaluate once, RGB ones three times, except
+// for the luminance of an RGB material whose channels differ only in coefficients f is affine
+// in: since the luminance weights sum to 1, luminance(f) is then f at the luminance of those
+// coefficients, one evaluation (the sampler's function, in every trial).
 template <class M>
 struct Channels {
   M channel[3];
+  M grey;                   // the luminance model, when `single_luminance`
   int count = 1;
+  bool single_luminance = false;
 
   bool load(const double* c, std::size_t n) {
     std::size_t block = 0;
@@ -75,10 +87,15 @@ struct Channels {
     count = static_cast<int>(n / block);
     for (int k = 0; k < count; ++k)
       if (!channel[k].load(c + k * block)) return false;
+    single_luminance = false;
+    if constexpr (HasLinearCoefficients<M>::value) {
+      if (count == 3) single_luminance = load_grey(c);
+    }
     return true;
   }
   double luminance(const Dir& wi, const Dir& wo) const {
     if (count == 1) return channel[0].eval(wi, wo);
+    if (single_luminance) return grey.eval(wi, wo);
     return brdfbake::luminance(channel[0].eval(wi, wo), channel[1].eval(wi, wo), channel[2].eval(wi, wo));
   }
   Rgb rgb(const Dir& wi, const Dir& wo) const {
@@ -88,6 +105,22 @@ struct Channels {
     }
     return {static_cast<float>(channel[0].eval(wi, wo)), static_cast<float>(channel[1].eval(wi, wo)),
             static_cast<float>(channel[2].eval(wi, wo))};
+  }
+  // The luminance model from three blocks, if they agree outside M::kLinearCoefficients.
+  bool load_grey(const double* c) {
+    constexpr std::size_t block = M::kCoefficients;
+    double mixed[block];
+    for (std::size_t i = 0; i < block; ++i) {
+      const double r = c[i], g = c[block + i], b = c[2 * block + i];
+      if (M::kLinearCoefficients >> i & 1u) {
+        mixed[i] = brdfbake::luminance(r, g, b);
+      } else if (r == g && g == b) {
+        mixed[i] = r;
+      } else {
+        return false;
+      }
+    }
+    return grey.load(mixed);
   }
   bool has_ridge() const {
     if constexpr (HasRidge<M>::value) {

@@ -15,6 +15,8 @@ namespace brdfbake::models {
 
 struct AshikhminShirley {
   static constexpr std::size_t kCoefficients = 4;
+  // f is affine in these coefficients taken together (rd): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b1;
   double rd = 0.5, rs = 0.1, nu = 100, nv = 100, norm = 0;
 
   bool load(const double* c) {

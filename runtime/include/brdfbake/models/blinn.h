@@ -10,6 +10,8 @@ namespace brdfbake::models {
 struct Blinn {
   double kd = 0.5, ks = 0.5, n = 100;
   static constexpr std::size_t kCoefficients = 3;
+  // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b11;
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2];
     return n >= 0;

@@ -15,6 +15,8 @@ struct CookTorrance {
   double kd = 0.2, ks = 0.8, m = 0.2, eta = 1.5, f0 = 0.04;
   bool use_f0 = false;
   static constexpr std::size_t kCoefficients = 6;
+  // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b11;
   bool load(const double* c) {
     kd = c[0], ks = c[1], m = c[2], eta = c[3], f0 = c[4], use_f0 = c[5] != 0;
     return m > 0;

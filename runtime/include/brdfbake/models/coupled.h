@@ -19,6 +19,8 @@ namespace brdfbake::models {
 struct Coupled {
   static constexpr int kTable = 33;
   static constexpr std::size_t kCoefficients = 4 + kTable;
+  // f is affine in these coefficients taken together (rd): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b1;
   double rd = 0.5, f0 = 0.05, m = 0.2, matte_scale = 0;
   double albedo[kTable] = {};
 

@@ -8,6 +8,8 @@ namespace brdfbake::models {
 struct Lambert {
   double albedo = 0.8;
   static constexpr std::size_t kCoefficients = 1;
+  // f is affine in these coefficients taken together (albedo): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b1;
   bool load(const double* c) {
     albedo = c[0];
     return true;

@@ -10,6 +10,8 @@ namespace brdfbake::models {
 
 struct Minnaert {
   static constexpr std::size_t kCoefficients = 2;
+  // f is affine in these coefficients taken together (rho): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b1;
   double rho = 0.8, k = 0.8;
 
   bool load(const double* c) {

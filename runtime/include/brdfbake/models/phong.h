@@ -11,6 +11,8 @@ namespace brdfbake::models {
 
 struct Phong {
   static constexpr std::size_t kCoefficients = 3;
+  // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b11;
   double kd = 0.5, ks = 0.5, n = 100;
 
   bool load(const double* c) {

@@ -25,6 +25,8 @@ namespace brdfbake::models {
 
 struct PoulinFournier {
   static constexpr std::size_t kCoefficients = 6;
+  // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b11;
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
 

@@ -17,6 +17,8 @@ struct Ward {
   double rho_d = 0.2, rho_s = 0.3, alpha_x = 0.15, alpha_y = 0.15;
   WardVariant variant = WardVariant::ward;
   static constexpr std::size_t kCoefficients = 5;
+  // f is affine in these coefficients taken together (rho_d, rho_s): see Channels in models.h.
+  static constexpr unsigned kLinearCoefficients = 0b11;
   bool load(const double* c) {
     rho_d = c[0], rho_s = c[1], alpha_x = c[2], alpha_y = c[3];
     if (!(c[2] > 0) || !(c[3] > 0) || !(c[4] == 0 || c[4] == 1 || c[4] == 2)) return false;
