@@ -114,7 +114,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   st->name = d.name()->str();
   st->theta_slices = nt;
   st->phi_slices = np;
-  st->theta_step = (kPi / 2) / nt;
+  st->slices_per_radian = nt / (kPi / 2);
   st->phi_period = set->phi_period();
   st->phi_mirror = set->phi_mirror();
   st->phi_origin = set->phi_origin();

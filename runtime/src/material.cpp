@@ -30,13 +30,28 @@ Dir mirror(const Material::State& m, const Dir& w) {
   return {m.mirror_cos2 * w.x + m.mirror_sin2 * w.y, m.mirror_sin2 * w.x - m.mirror_cos2 * w.y, w.z};
 }
 
+// atan2(y, x) within 1e-5 rad (Abramowitz & Stegun 4.4.47 on the octant where the ratio is
+// ≤ 1; increasing in the angle, exact at multiples of π/4). It only places wo between slices:
+// the mixture weights must be one fixed function of wo, shared by sample() and pdf(), not an
+// exact one (the rotations onto wo's azimuth use wo itself). libm's atan2 was a fifth of the
+// time of a Lambert sample.
+double coarse_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y), big = std::max(ax, ay);
+  if (!(big > 0)) return 0.0;
+  const double a = std::min(ax, ay) / big, a2 = a * a;
+  double t = a * (0.9998660 + a2 * (-0.3302995 + a2 * (0.1801410 + a2 * (-0.0851330 + a2 * 0.0208351))));
+  if (ay > ax) t = kPi / 2 - t;
+  if (x < 0) t = kPi - t;
+  return y < 0 ? -t : t;
+}
+
 // Which azimuth slices serve wo's azimuth, and with which weights. Without a mirror the
 // slices repeat with the period; with one, an azimuth in the second half of the period is
 // served by its mirror image, which lies in the first half the slices cover.
 void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, double* t, bool* mirrored) {
   *j0 = *j1 = 0, *t = 0, *mirrored = false;
   if (m.phi_slices <= 1) return;  // isotropic: no azimuth to find
-  double rel = std::fmod(std::atan2(wo.y, wo.x) - m.phi_origin, m.phi_period);
+  double rel = std::fmod(coarse_atan2(wo.y, wo.x) - m.phi_origin, m.phi_period);
   if (rel < 0) rel += m.phi_period;
   if (m.phi_mirror) {
     if (rel > 0.5 * m.phi_period) rel = m.phi_period - rel, *mirrored = true;
@@ -64,10 +79,11 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
   const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
-  const double theta = std::atan2(rho, wo.z);
-  const double cos_phi = rho > 0 ? wo.x / rho : 1.0, sin_phi = rho > 0 ? wo.y / rho : 0.0;
+  const double theta = coarse_atan2(rho, wo.z);
+  const double inv_rho = rho > 0 ? 1 / rho : 0.0;
+  const double cos_phi = rho > 0 ? wo.x * inv_rho : 1.0, sin_phi = wo.y * inv_rho;
 
-  double tx = theta / m.theta_step;
+  double tx = theta * m.slices_per_radian;
   int k = static_cast<int>(tx);
   double t = tx - k;
   if (k >= m.theta_slices - 1) k = m.theta_slices - 1, t = 0;  // beyond the last slice: use it alone
@@ -88,7 +104,8 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
     total += ws[c];
     ++mix.count;
   }
-  for (int c = 0; c < mix.count; ++c) mix.weight[c] /= total;
+  const double inv_total = 1 / total;
+  for (int c = 0; c < mix.count; ++c) mix.weight[c] *= inv_total;
   return mix;
 }
 

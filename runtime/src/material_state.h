@@ -44,7 +44,7 @@ struct Material::State {
   BrdfModel brdf;
   std::uint64_t content_hash = 0;
   int theta_slices = 0, phi_slices = 1;
-  double theta_step = 0, phi_step = 0, phi_period = 0;
+  double slices_per_radian = 0, phi_step = 0, phi_period = 0;  // of θ: slices_per_radian = theta_slices / (π/2)
   bool phi_mirror = false;
   double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;  // the mirror across azimuth phi_origin
   std::vector<detail::SliceState> slices;
