@@ -109,23 +109,27 @@ struct PoulinFournier {
     if (!(hi > lo)) return 0.0;
     // Near the peak the lobe is ≈ exp(−(ψ − ψ*)² / (2 w²)), w² = peak / (4 n A).
     const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
-    const double cuts[5] = {lo, centre - 4 * width, centre, centre + 4 * width, hi};
-    double sum = 0, from = lo;
-    for (int piece = 0; piece < 5; ++piece) {
-      const double to = std::clamp(cuts[piece], from, hi);
-      if (to <= from) continue;
-      const bool tail = piece == 1 || piece == 4;  // [lo, ψ* − 4w] and [ψ* + 4w, hi]
+    // Pieces in δ = ψ − ψ*: the tails [lo, −4w] and [4w, hi] by 4 points, [−4w, 0] and [0, 4w]
+    // by 8. With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo), (n·wi)(n·wo) = (r + wi·wo)/2
+    // and r = A cos 2δ + B: the integrand depends on cos 2δ alone (one cosine a node), and when
+    // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
+    auto piece = [&](double from, double to, bool tail) {
+      if (!(to > from)) return 0.0;
       const double* x = tail ? kGauss4Nodes : kGauss8Nodes;
       const double* w = tail ? kGauss4Weights : kGauss8Weights;
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
+      double part = 0;
       for (int q = 0; q < (tail ? 4 : 8); ++q) {
-        // With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo): (n·wi)(n·wo) = (r + wi·wo)/2
-        // and r = A cos 2(ψ − ψ*) + B, so one cosine per node gives the whole integrand.
-        const double r = big_a * std::cos(2 * (mid + rad * x[q] - centre)) + big_b;
-        if (r > 0) sum += rad * w[q] * std::pow(r, n) * 0.5 * (r + cosio);
+        const double r = big_a * std::cos(2 * (mid + rad * x[q])) + big_b;
+        if (r > 0) part += rad * w[q] * std::pow(r, n) * 0.5 * (r + cosio);
       }
-      from = to;
-    }
+      return part;
+    };
+    const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
+    auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
+    double sum = piece(dlo, clip(-w4), true) + piece(clip(w4), dhi, true);
+    if (dlo <= -w4 && dhi >= w4) sum += 2 * piece(0, w4, false);
+    else sum += piece(clip(-w4), clip(0), false) + piece(clip(0), clip(w4), false);
     return sum;
   }
 };
