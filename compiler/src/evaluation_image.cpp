@@ -88,17 +88,23 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   // dyadic grid) evaluates the lower half and copies it: rows, and the cells' bounds below.
   const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
   const int rows = mirrored ? res_ / 2 + 1 : n;
+  // Only vertices within one step of a cell that meets the disk are ever read (cell corners,
+  // their neighbours for the curvature, the neighbour max of measured data): the corners of
+  // the square beyond radius 1 + 3h are skipped.
+  const double reach2 = (1 + 3 * h) * (1 + 3 * h);
   std::vector<double>& v = scratch.vertices;
-  v.resize(std::size_t(n) * n);
+  v.assign(std::size_t(n) * n, 0.0);
+  evaluations_ = 0;
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < n; ++i) {
       double px = -1 + i * h, py = -1 + j * h;
+      if (px * px + py * py > reach2) continue;
       pull_inside_rim(&px, &py);
       v[std::size_t(j) * n + i] = disk_function(brdf, wo, map, px, py, label);
+      ++evaluations_;
     }
   }
   for (int j = rows; j < n; ++j) std::copy_n(&v[std::size_t(res_ - j) * n], n, &v[std::size_t(j) * n]);
-  evaluations_ = std::uint64_t(rows) * n;
   auto rim_cell_bound = [&](double x0, double y0, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
