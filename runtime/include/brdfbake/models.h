@@ -45,6 +45,13 @@ inline constexpr int kModelCount = 18;
 
 namespace models {
 
+// Anisotropic models unchanged by the mirror y → −y of both directions declare mirror_y()
+// (isotropic ones are, as they depend on azimuths only through cos(φi − φo)).
+template <class M, class = void>
+struct HasMirrorY : std::false_type {};
+template <class M>
+struct HasMirrorY<M, std::void_t<decltype(std::declval<const M&>().mirror_y())>> : std::true_type {};
+
 // Models whose f can depend on the azimuth of wo declare anisotropic(); the others cannot.
 template <class M, class = void>
 struct HasAnisotropic : std::false_type {};
@@ -143,6 +150,15 @@ struct Channels {
     }
     return false;
   }
+  bool mirror_y() const {
+    if constexpr (HasMirrorY<M>::value) {
+      for (int k = 0; k < count; ++k)
+        if (!channel[k].mirror_y()) return false;
+      return true;
+    } else {
+      return !anisotropic();
+    }
+  }
 };
 
 // The measured table is RGB by itself.
@@ -151,6 +167,7 @@ struct MerlChannels {
   double luminance(const Dir& wi, const Dir& wo) const { return table.eval(wi, wo); }
   Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
   bool anisotropic() const { return false; }
+  bool mirror_y() const { return false; }  // a measured table's noise is not symmetric
   bool has_ridge() const { return false; }
   double ridge(const Dir&, const Dir&) const { return 1.0; }
 };
@@ -200,9 +217,11 @@ class BrdfModel {
   bool anisotropic() const {
     return visit(*this, [](const auto& m) { return m.anisotropic(); });
   }
-  // True when f is unchanged by the mirror y → −y of both directions: the analytic isotropic
-  // models depend on azimuths only through cos(φi − φo). Measured tables are not assumed to be.
-  bool mirror_symmetric() const { return !piecewise_constant() && !anisotropic(); }
+  // True when f is unchanged by the mirror y → −y of both directions: every analytic isotropic
+  // model, and the anisotropic ones whose tangent is the x axis. Measured tables are not assumed to be.
+  bool mirror_symmetric() const {
+    return visit(*this, [](const auto& m) { return m.mirror_y(); });
+  }
   // For the bake's bounds: whether f has a ridge narrower than any grid, along the zero set of ridge().
   bool has_ridge() const {
     return visit(*this, [](const auto& m) { return m.has_ridge(); });

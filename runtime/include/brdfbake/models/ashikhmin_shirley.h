@@ -25,6 +25,7 @@ struct AshikhminShirley {
     return nu >= 0 && nv >= 0;
   }
   bool anisotropic() const { return nu != nv; }
+  bool mirror_y() const { return true; }  // h.y enters squared
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;

@@ -28,6 +28,7 @@ struct Lafortune {
       if (!(lobes[i * kLobeCoefficients + 3] >= 0)) return false;
     return true;
   }
+  bool mirror_y() const { return true; }  // wi.y and wo.y enter as their product
   bool anisotropic() const {
     for (std::size_t i = 0; i < lobe_count; ++i)
       if (lobes[i * kLobeCoefficients] != lobes[i * kLobeCoefficients + 1]) return true;

@@ -39,6 +39,7 @@ struct PoulinFournier {
     return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
   }
   bool anisotropic() const { return height > -1; }
+  bool mirror_y() const { return ty == 0; }  // cylinders along x: the mirror across them
 
   struct Interval {
     double lo, hi;

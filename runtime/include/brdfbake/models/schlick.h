@@ -49,6 +49,7 @@ struct SchlickSingle {
     return upper.valid();
   }
   bool anisotropic() const { return upper.p != 1; }
+  bool mirror_y() const { return true; }  // w depends on h.y² only
   bool has_ridge() const { return upper.p != 1; }
   static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
   double eval(const Dir& wi, const Dir& wo) const {
@@ -68,6 +69,7 @@ struct SchlickDouble {
     return upper.valid() && lower.valid();
   }
   bool anisotropic() const { return upper.p != 1 || lower.p != 1; }
+  bool mirror_y() const { return true; }  // w depends on h.y² only
   bool has_ridge() const { return anisotropic(); }
   static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
   double eval(const Dir& wi, const Dir& wo) const {

@@ -26,6 +26,7 @@ struct Ward {
     return true;
   }
   bool anisotropic() const { return alpha_x != alpha_y; }
+  bool mirror_y() const { return true; }  // h.y enters squared
 
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
