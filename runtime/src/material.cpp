@@ -30,16 +30,18 @@ Dir mirror(const Material::State& m, const Dir& w) {
   return {m.mirror_cos2 * w.x + m.mirror_sin2 * w.y, m.mirror_sin2 * w.x - m.mirror_cos2 * w.y, w.z};
 }
 
-// atan2(y, x) within 1e-5 rad (Abramowitz & Stegun 4.4.47 on the octant where the ratio is
-// ≤ 1; increasing in the angle, exact at multiples of π/4). It only places wo between slices:
-// the mixture weights must be one fixed function of wo, shared by sample() and pdf(), not an
-// exact one (the rotations onto wo's azimuth use wo itself). libm's atan2 was a fifth of the
-// time of a Lambert sample.
+// atan2(y, x) within 2.3e-5 rad: Abramowitz & Stegun 4.4.47 on the octant where the ratio is
+// ≤ 1, scaled to be exact at 1, so that it is continuous, increasing in the angle and exact
+// at multiples of π/4. It only places wo between slices: the mixture weights must be one fixed
+// function of wo, shared by sample() and pdf(), not an exact one (the rotations onto wo's
+// azimuth use wo itself). libm's atan2 was a fifth of the time of a Lambert sample.
 double coarse_atan2(double y, double x) {
+  constexpr double c1 = 0.9998660, c3 = -0.3302995, c5 = 0.1801410, c7 = -0.0851330, c9 = 0.0208351;
+  constexpr double to_exact = (kPi / 4) / (c1 + c3 + c5 + c7 + c9);
   const double ax = std::fabs(x), ay = std::fabs(y), big = std::max(ax, ay);
   if (!(big > 0)) return 0.0;
   const double a = std::min(ax, ay) / big, a2 = a * a;
-  double t = a * (0.9998660 + a2 * (-0.3302995 + a2 * (0.1801410 + a2 * (-0.0851330 + a2 * 0.0208351))));
+  double t = to_exact * a * (c1 + a2 * (c3 + a2 * (c5 + a2 * (c7 + a2 * c9))));
   if (ay > ax) t = kPi / 2 - t;
   if (x < 0) t = kPi - t;
   return y < 0 ? -t : t;
