@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "brdfbake/baked_library_generated.h"
 #include "brdfbake/compiler/bake.h"
 #include "quadtree_builder.h"
 #include "test_support.h"
@@ -97,6 +98,49 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
   }
   EXPECT_FALSE(lib.open(dir.path("does-not-exist"), &error));
   EXPECT_NE(error.find("does-not-exist"), std::string::npos);
+}
+
+// A file whose only material is `section` (an uncompressed MaterialData), as the writer lays it out.
+void write_single_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& section) {
+  flatbuffers::FlatBufferBuilder b;
+  b.ForceVectorAlignment(section.size(), 1, 16);
+  const auto bytes = b.CreateVector(section);
+  const auto entry = fb::CreateMaterialEntry(b, b.CreateString(std::string(m.name())), static_cast<fb::Model>(m.model()),
+                                             m.content_hash(), fb::Compression::none, section.size(), bytes);
+  fb::FinishSizePrefixedLibraryBuffer(b, fb::CreateLibrary(b, kFormatVersion, b.CreateString("test"), b.CreateVector(&entry, 1)));
+  write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
+}
+
+// Leaves that pass the FlatBuffers verifier but not the runtime's own checks: a rectangle past
+// the edge of [−1, 1]², a bound that no longer matches the slice's recorded envelope.
+TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
+  TempDir dir;
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  const Material& m = lib.material(0);
+  const std::vector<std::uint8_t> section(m.section_data(), m.section_data() + m.section_size());
+  auto tampered = [&](auto&& change) {
+    std::vector<std::uint8_t> copy = section;
+    auto* leaves = flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_slices()->GetMutableObject(2)->mutable_leaves();
+    change(leaves->GetMutableObject(leaves->size() / 2));
+    const std::string path = dir.path("tampered.brdfbake");
+    write_single_section_file(path, m, copy);
+    Library t;
+    EXPECT_FALSE(t.open(path, &error));
+    return error;
+  };
+  // The repacked file itself is sound: what fails below fails for the change made.
+  write_single_section_file(dir.path("repacked.brdfbake"), m, section);
+  Library repacked;
+  ASSERT_TRUE(repacked.open(dir.path("repacked.brdfbake"), &error)) << error;
+
+  const std::string rect = tampered([](fb::Leaf* l) { l->mutate_x0(65535), l->mutate_width(7); });
+  EXPECT_NE(rect.find("has a rectangle outside"), std::string::npos) << rect;
+  EXPECT_NE(rect.find("slice 2 leaf "), std::string::npos) << rect;
+  EXPECT_NE(rect.find(std::string(m.name())), std::string::npos) << rect;
+  const std::string bound = tampered([](fb::Leaf* l) { l->mutate_bound(2 * l->bound() + 1); });
+  EXPECT_NE(bound.find("slice 2 has an envelope that does not match its leaves"), std::string::npos) << bound;
 }
 
 TEST(BadBake, ABakeThatFailsLeavesNoOutputFile) {

@@ -127,7 +127,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
       store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
       safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
     }
-    // The test again on what would be stored (float rectangle, rounded-up bound): a bound the
+    // The test again on what would be stored (grid rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.
     const double stored = fb::leaf_area(leaf) * double(round_up(safe));
     if (split_by_image || (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < stored)) {
