@@ -43,15 +43,29 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
   for (const fb::Slice* s : *data->slices()) {
     const double st = std::sin(double(s->theta()));
     const Dir wo{st * std::cos(double(s->phi())), st * std::sin(double(s->phi())), std::cos(double(s->theta()))};
-    // Walk the tree to know each leaf's depth.
+    // Walk the tree to know each leaf's depth; every leaf's rectangle lies in its square
+    // (children x-major: (−,−), (+,−), (−,+), (+,+)), which keeps the rectangles disjoint.
     std::vector<int> leaf_depth(s->leaves()->size(), -1);
-    std::vector<std::pair<std::uint32_t, int>> stack{{0u, 0}};
+    struct Visit {
+      std::uint32_t node;
+      int depth, ix, iy;
+    };
+    std::vector<Visit> stack{{0u, 0, 0, 0}};
     while (!stack.empty()) {
-      const auto [node, depth] = stack.back();
+      const Visit v = stack.back();
       stack.pop_back();
-      const std::uint32_t link = s->nodes()->Get(node)->link();
-      if (link & 0x80000000u) leaf_depth[link & 0x7fffffffu] = depth;
-      else for (std::uint32_t k = 0; k < 4; ++k) stack.push_back({link + k, depth + 1});
+      const std::uint32_t link = s->nodes()->Get(v.node)->link();
+      if (link & 0x80000000u) {
+        const std::uint32_t i = link & 0x7fffffffu;
+        leaf_depth[i] = v.depth;
+        const fb::Leaf& l = *s->leaves()->Get(i);
+        const double size = 2.0 / (1 << v.depth), x0 = -1 + v.ix * size, y0 = -1 + v.iy * size;
+        EXPECT_TRUE(fb::leaf_x0(l) >= x0 && fb::leaf_x0(l) + fb::leaf_width(l) <= x0 + size && fb::leaf_y0(l) >= y0 &&
+                    fb::leaf_y0(l) + fb::leaf_height(l) <= y0 + size)
+            << c.name << " θ=" << s->theta() << " leaf " << i << " leaves its square";
+      } else {
+        for (std::uint32_t k = 0; k < 4; ++k) stack.push_back({link + k, v.depth + 1, 2 * v.ix + int(k & 1), 2 * v.iy + int(k >> 1)});
+      }
     }
     bool depth_limited = false;
     for (std::uint32_t i = 0; i < s->leaves()->size(); ++i) {

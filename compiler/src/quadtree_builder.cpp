@@ -126,6 +126,8 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     if (!split_by_image && in_disk) {
       store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
       safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
+    } else if (!in_disk) {
+      store_rect(&leaf, cx0, cy0, size, cx0, cy0, cx0, cy0);  // never picked (bound 0); kept in its square
     }
     // The test again on what would be stored (grid rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.
