@@ -2,8 +2,8 @@
 //
 // Untrusted input is the normal case: the FlatBuffers verifier checks every offset of the
 // directory and of each section, then verify_material() checks what the verifier cannot know
-// (enum ranges, tree links, alias indices, finite bounds, sizes against the settings), so the
-// sampling code can read without checks.
+// (enum ranges, tree links, leaf rectangles, finite bounds, envelopes against the leaves, sizes
+// against the settings), so the sampling code can read without checks.
 #include <zstd.h>
 
 #include <algorithm>
