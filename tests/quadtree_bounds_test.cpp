@@ -83,8 +83,9 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       // 64 probes a leaf, and at least 4096 a slice however few leaves it has.
       const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
       for (int k = 0; k < count; ++k) {
-        const double px = fb::leaf_x0(*leaf) + rng.next_double() * fb::leaf_width(*leaf);
-        const double py = fb::leaf_y0(*leaf) + rng.next_double() * fb::leaf_height(*leaf);
+        double px, py;
+        const double u = rng.next_double(), v = rng.next_double();
+        fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
         const Dir d = disk_to_direction(map, px, py);
         const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));

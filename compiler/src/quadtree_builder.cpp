@@ -122,7 +122,9 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
     fb::Leaf leaf(0, 0, 0, 0, 0.0f);
     double safe = bound;
-    const bool split_by_image = n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < volume;
+    // Split while a leaf of this volume would accept less than 1/n_max of its trials.
+    auto too_loose = [&](double v) { return n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < v; };
+    const bool split_by_image = too_loose(volume);
     if (!split_by_image && in_disk) {
       store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
       safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
@@ -132,7 +134,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     // The test again on what would be stored (grid rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.
     const double stored = fb::leaf_area(leaf) * double(round_up(safe));
-    if (split_by_image || (n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < stored)) {
+    if (split_by_image || too_loose(stored)) {
       const auto first = static_cast<std::uint32_t>(out.nodes.size());
       out.nodes[n.index] = fb::Node(first);
       for (int c = 0; c < 4; ++c) {

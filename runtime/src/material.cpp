@@ -312,8 +312,9 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
         const fb::Leaf& leaf = s.leaves[i];
         running += fb::leaf_volume(leaf);
         for (; next_at < running; next_at += stride) {
-          const double px = fb::leaf_x0(leaf) + rng.next_double() * fb::leaf_width(leaf);
-          const double py = fb::leaf_y0(leaf) + rng.next_double() * fb::leaf_height(leaf);
+          double px, py;
+          const double u = rng.next_double(), v = rng.next_double();
+          fb::leaf_point(leaf, u, v, &px, &py);
           const double h = rng.next_double() * leaf.bound();
           if (px * px + py * py >= 1.0) continue;
           Candidate cand;

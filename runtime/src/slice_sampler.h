@@ -40,8 +40,8 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
 inline double propose(const SliceState& s, double u_leaf, double u_y, Dir* d) {
   double u_x;
   const fb::Leaf& leaf = pick_leaf(s, u_leaf, &u_x);
-  const double px = fb::leaf_x0(leaf) + u_x * fb::leaf_width(leaf);
-  const double py = fb::leaf_y0(leaf) + u_y * fb::leaf_height(leaf);
+  double px, py;
+  fb::leaf_point(leaf, u_x, u_y, &px, &py);
   if (px * px + py * py >= 1.0) return 0.0;
   *d = disk_to_direction(s.map, px, py);
   return leaf.bound();

@@ -18,6 +18,11 @@ inline double leaf_y0(const Leaf& l) { return l.y0() * kRectQuantum - 1.0; }
 inline double leaf_width(const Leaf& l) { return (l.width() + 1.0) * kRectQuantum; }
 inline double leaf_height(const Leaf& l) { return (l.height() + 1.0) * kRectQuantum; }
 inline double leaf_area(const Leaf& l) { return leaf_width(l) * leaf_height(l); }
+// The point of the rectangle at fractions (u, v) of its sides.
+inline void leaf_point(const Leaf& l, double u, double v, double* px, double* py) {
+  *px = leaf_x0(l) + u * leaf_width(l);
+  *py = leaf_y0(l) + v * leaf_height(l);
+}
 // Σ area · bound is what the alias table was built from; every reader uses this expression.
 inline double leaf_volume(const Leaf& l) { return leaf_area(l) * double(l.bound()); }
 // The rectangle stays inside [−1, 1]²: corner plus side at most 65536 steps.

@@ -50,7 +50,7 @@ struct SchlickSingle {
   }
   bool anisotropic() const { return upper.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  bool has_ridge() const { return upper.p != 1; }
+  bool has_ridge() const { return anisotropic(); }
   static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
