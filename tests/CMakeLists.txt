@@ -11,6 +11,7 @@ add_executable(brdfbake_tests
   model_stress_test.cpp
   model_fuzz_test.cpp
   energy_test.cpp
+  htsg_series_test.cpp
   quadtree_bounds_test.cpp
   rgb_luminance_test.cpp
   sample_allocation_test.cpp

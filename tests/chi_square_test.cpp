@@ -1,6 +1,7 @@
 // Chi-square goodness-of-fit for every model: the samples of sample(wo, u), sample(wo, generator)
 // and sample_batch must follow pdf(wo, ·), at normal incidence, at a slice angle, between two
-// slices and at grazing incidence. 500 000 samples a case (40 000 for the two models that cost
+// slices (serving wo by the nearest slice and by the blend of its neighbours) and at grazing
+// incidence. 500 000 samples a case (40 000 for the two models that cost
 // a microsecond per evaluation); Šidák-corrected 1 % over all cases.
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ constexpr int kEntryPoints = 3;
 // Every catalogue material × its directions × the entry points, plus the power check.
 int cases_in_suite() {
   int n = 0;
-  for (const CatalogueEntry& c : analytic_catalogue()) n += (c.anisotropic ? 5 : 4) * kEntryPoints;
+  for (const CatalogueEntry& c : analytic_catalogue()) n += (c.anisotropic ? 7 : 5) * kEntryPoints;
   return n + 1;  // the power check
 }
 
@@ -59,17 +60,28 @@ class ChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
 TEST_P(ChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
   const CatalogueEntry& c = GetParam();
   TempDir dir;
-  auto lib = open_library(bake_json(dir, library_json({c.json})));
-  const Material* m = lib->find(c.name);
-  ASSERT_NE(m, nullptr);
+  const std::string path = bake_json(dir, library_json({c.json}));
+  const auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
+  ASSERT_NE(nearest->find(c.name), nullptr);
   // 90 slices: θ_k = k° (30 slices: 3k°). 30° is a slice, 30.5° is between two, 87° is grazing.
-  std::vector<std::pair<double, double>> angles = {{0, 0}, {30, 0}, {30.5, 10}, {87, 200}};
-  if (c.anisotropic) angles.push_back({60, 37});  // between two azimuth slices as well
-  for (const auto& [theta, phi] : angles)
+  // The slice choice only matters between slices: there both are tested.
+  struct Case {
+    double theta, phi;
+    SliceChoice choice;
+  };
+  std::vector<Case> cases = {{0, 0, SliceChoice::nearest},
+                             {30, 0, SliceChoice::nearest},
+                             {30.5, 10, SliceChoice::nearest},
+                             {30.5, 10, SliceChoice::blend},
+                             {87, 200, SliceChoice::nearest}};
+  if (c.anisotropic)  // between two azimuth slices as well
+    cases.insert(cases.end(), {{60, 37, SliceChoice::nearest}, {60, 37, SliceChoice::blend}});
+  for (const Case& k : cases)
     for (Entry e : {Entry::fixed_dimension, Entry::generator, Entry::batch}) {
-      const std::string what = c.name + " θ=" + std::to_string(theta) + " φ=" + std::to_string(phi) + " entry " +
-                               std::to_string(int(e));
-      expect_fits(*m, incident(theta, phi), e, c.expensive ? kExpensiveSamples : kSamples, what);
+      const std::string what = c.name + " θ=" + std::to_string(k.theta) + " φ=" + std::to_string(k.phi) +
+                               (k.choice == SliceChoice::blend ? " blend" : " nearest") + " entry " + std::to_string(int(e));
+      const Material& m = *(k.choice == SliceChoice::blend ? blend : nearest)->find(c.name);
+      expect_fits(m, incident(k.theta, k.phi), e, c.expensive ? kExpensiveSamples : kSamples, what);
     }
 }
 

@@ -29,13 +29,14 @@ namespace {
 
 TEST(SampleAllocation, SamplingCallsNeverAllocate) {
   TempDir dir;
-  auto lib = open_library(bake_json(dir, library_json(catalogue_entries(), R"({"slices": 20})")));
+  const std::string path = bake_json(dir, library_json(catalogue_entries(), R"({"slices": 20})"));
+  auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
   std::vector<BsdfSample> batch(256);
   detail::Pcg32 rng(5);
   const long before = g_allocations.load();
   double sink = 0;
-  for (std::size_t i = 0; i < lib->size(); ++i) {
-    const Material& m = lib->material(i);
+  for (std::size_t i = 0; i < 2 * nearest->size(); ++i) {
+    const Material& m = (i % 2 ? *blend : *nearest).material(i / 2);
     for (int k = 0; k < 2000; ++k) {
       const Vec3 wo = incident(rng.next_double() * 89.9, rng.next_double() * 360);
       const BsdfSample a = m.sample(wo, float(rng.next_double()), float(rng.next_double()));

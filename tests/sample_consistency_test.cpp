@@ -1,4 +1,5 @@
-// sample, pdf and eval agree sample by sample, and the mean weight is the albedo.
+// sample, pdf and eval agree sample by sample, and the mean weight is the albedo, for either
+// slice choice.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,40 +24,48 @@ double albedo_by_quadrature(const Material& m, const Vec3& wo, int nz, int np) {
   return sum * 2 * kPi / (double(nz) * np);
 }
 
+// Samples of m at wo: finite unit directions whose pdf is pdf(wo, wi) and whose weight is
+// eval · cos / pdf, with a mean weight equal to `albedo` (4 standard errors + 0.3 %).
+void expect_consistent(const Material& m, const Vec3& wo, double albedo, detail::Pcg32& rng, const std::string& what) {
+  const int n = 100000;
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const BsdfSample s = m.sample(wo, float(rng.next_double()), float(rng.next_double()));
+    ASSERT_TRUE(s.ok()) << what;
+    const double len = std::sqrt(double(s.wi.x) * s.wi.x + double(s.wi.y) * s.wi.y + double(s.wi.z) * s.wi.z);
+    ASSERT_NEAR(len, 1.0, 1e-5) << what;
+    ASSERT_GT(s.wi.z, 0.0f) << what;
+    ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0) << what;
+    const float pdf = m.pdf(wo, s.wi);
+    // Single precision: Mitsuba allows 1e-2 here; near the horizon one ulp of wi moves the pdf ~1e-5.
+    ASSERT_NEAR(s.pdf, pdf, 2e-4 * pdf) << what;
+    const Rgb f = m.eval(wo, s.wi);
+    const double expected_weight = luminance(f) * s.wi.z / pdf;
+    const double w = luminance(s.weight);
+    ASSERT_TRUE(std::isfinite(w) && w >= 0) << what;
+    ASSERT_NEAR(w, expected_weight, 2e-4 * expected_weight) << what;
+    sum += w;
+    sum2 += w * w;
+  }
+  const double mean = sum / n, stderr_ = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+  EXPECT_NEAR(mean, albedo, 4 * stderr_ + 3e-3 * albedo) << what;
+}
+
 class Consistency : public ::testing::TestWithParam<CatalogueEntry> {};
 
 TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
   const CatalogueEntry& c = GetParam();
   TempDir dir;
-  auto lib = open_library(bake_json(dir, library_json({c.json})));
-  const Material& m = *lib->find(c.name);
+  const std::string path = bake_json(dir, library_json({c.json}));
+  const auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
   detail::Pcg32 rng(99);
   for (double theta : {0.0, 30.0, 45.5, 75.25, 88.0}) {
     const Vec3 wo = incident(theta, 23);
-    const int n = 100000;
-    double sum = 0, sum2 = 0;
-    for (int i = 0; i < n; ++i) {
-      const BsdfSample s = m.sample(wo, float(rng.next_double()), float(rng.next_double()));
-      ASSERT_TRUE(s.ok()) << c.name << " θ=" << theta;
-      const double len = std::sqrt(double(s.wi.x) * s.wi.x + double(s.wi.y) * s.wi.y + double(s.wi.z) * s.wi.z);
-      ASSERT_NEAR(len, 1.0, 1e-5);
-      ASSERT_GT(s.wi.z, 0.0f);
-      ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0);
-      const float pdf = m.pdf(wo, s.wi);
-      // Single precision: Mitsuba allows 1e-2 here; near the horizon one ulp of wi moves the pdf ~1e-5.
-      ASSERT_NEAR(s.pdf, pdf, 2e-4 * pdf) << c.name << " θ=" << theta;
-      const Rgb f = m.eval(wo, s.wi);
-      const double expected_weight = luminance(f) * s.wi.z / pdf;
-      const double w = luminance(s.weight);
-      ASSERT_TRUE(std::isfinite(w) && w >= 0);
-      ASSERT_NEAR(w, expected_weight, 2e-4 * expected_weight) << c.name << " θ=" << theta;
-      sum += w;
-      sum2 += w * w;
-    }
-    const double mean = sum / n, stderr_ = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
     const int grid = c.expensive ? 600 : 1500;  // the µs-per-evaluation models get a coarser grid
-    const double albedo = albedo_by_quadrature(m, wo, grid, grid);
-    EXPECT_NEAR(mean, albedo, 4 * stderr_ + 3e-3 * albedo) << c.name << " θ=" << theta;
+    const double albedo = albedo_by_quadrature(*nearest->find(c.name), wo, grid, grid);
+    const std::string what = c.name + " θ=" + std::to_string(theta);
+    expect_consistent(*nearest->find(c.name), wo, albedo, rng, what + " nearest");
+    expect_consistent(*blend->find(c.name), wo, albedo, rng, what + " blend");
   }
 }
 

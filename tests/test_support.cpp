@@ -40,10 +40,12 @@ std::string bake_json(const TempDir& dir, const std::string& library_json, int t
   return out;
 }
 
-std::unique_ptr<Library> open_library(const std::string& path) {
+std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice) {
   auto lib = std::make_unique<Library>();
   std::string error;
-  EXPECT_TRUE(lib->open(path, &error)) << error;
+  OpenOptions options;
+  options.slice_choice = choice;
+  EXPECT_TRUE(lib->open(path, &error, options)) << error;
   return lib;
 }
 

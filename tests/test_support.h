@@ -28,8 +28,8 @@ std::string read_bytes(const std::string& path);
 // compiler API and returns the baked file's path.
 std::string bake_json(const TempDir& dir, const std::string& library_json, int threads = 2);
 
-// Opens a baked file or fails the test.
-std::unique_ptr<Library> open_library(const std::string& path);
+// Opens a baked file (serving wo between slices by `choice`) or fails the test.
+std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice = SliceChoice::nearest);
 
 // Unit incident direction for angles in degrees.
 Vec3 incident(double theta_deg, double phi_deg = 0);

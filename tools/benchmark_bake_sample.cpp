@@ -55,8 +55,30 @@ void write_synthetic_merl(const std::string& path) {
 
 struct Row {
   compiler::MaterialBakeSummary s60, s90;
-  double open_ms = 0, ns_sample = 0, ns_uniform = 0, ns_cosine = 0, ns_pdf = 0;
+  double open_ms = 0, ns_sample = 0, ns_blend = 0, ns_uniform = 0, ns_cosine = 0, ns_pdf = 0;
+  double rvar_cosine = 0, rvar_sample = 0, rvar_blend = 0;  // relative variance of the weight
 };
+
+// Mean over incident directions of Var[w]/E[w]² for the Monte Carlo weight w(wo, u) of one
+// sampler (the error of a one-sample estimate of the albedo; cosine sampling is the peer).
+template <class Weight>
+double relative_variance(const std::vector<Vec3>& wos, Weight&& weight) {
+  constexpr int kPerWo = 4000;
+  detail::Pcg32 rng(5);
+  double total = 0;
+  int counted = 0;
+  for (std::size_t i = 0; i < wos.size(); i += 16) {
+    double sum = 0, sum2 = 0;
+    for (int k = 0; k < kPerWo; ++k) {
+      const double w = weight(wos[i], float(rng.next_double()), float(rng.next_double()));
+      sum += w, sum2 += w * w;
+    }
+    const double mean = sum / kPerWo;
+    if (!(mean > 0)) continue;
+    total += std::max(0.0, sum2 / kPerWo / (mean * mean) - 1), ++counted;
+  }
+  return counted ? total / counted : 0.0;
+}
 
 // Bakes one material at 60 and 90 slices on one thread and measures the 90-slice file.
 bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec& spec90, const std::string& dir, Row* row,
@@ -66,7 +88,7 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   const std::string path = dir + "/b90.brdfbake";
   row->s60 = compiler::bake_library({spec60}, dir + "/b60.brdfbake", one)[0];
   row->s90 = compiler::bake_library({spec90}, path, one)[0];
-  Library lib;
+  Library lib, blended;
   std::string error;
   row->open_ms = 1e300;
   for (int run = 0; run < 3; ++run) {  // map, inflate, verify, build the alias tables
@@ -77,7 +99,11 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
     }
     row->open_ms = std::min(row->open_ms, seconds_since(t) * 1e3);
   }
+  OpenOptions blend;
+  blend.slice_choice = SliceChoice::blend;
+  if (!blended.open(path, &error, blend)) return false;
   const Material& m = lib.material(0);
+  const Material& mb = blended.material(0);
   const int n = 400000;
   std::vector<Vec3> wos(1024);
   detail::Pcg32 rng(1);
@@ -88,6 +114,7 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   std::vector<float> us(2 * n);
   for (auto& u : us) u = float(rng.next_double());
   row->ns_sample = ns_per(n, [&](int k) { *sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
+  row->ns_blend = ns_per(n, [&](int k) { *sink += mb.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
   // Uniform hemisphere: z = u0; cosine: Malley's method followed by one f evaluation for the
   // weight, as a renderer does.
   row->ns_uniform = ns_per(n, [&](int k) {
@@ -100,13 +127,25 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
     *sink += m.eval(wos[k & 1023], wi).r * kPi;
   });
   row->ns_pdf = ns_per(n, [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); });
+  auto baked = [](const Material& mat) {
+    return [&mat](const Vec3& wo, float u0, float u1) { return double(luminance(mat.sample(wo, u0, u1).weight)); };
+  };
+  row->rvar_sample = relative_variance(wos, baked(m));
+  row->rvar_blend = relative_variance(wos, baked(mb));
+  row->rvar_cosine = relative_variance(wos, [&](const Vec3& wo, float u0, float u1) {
+    const double r = std::sqrt(double(u0)), p = 2 * kPi * u1;
+    const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
+    return double(luminance(m.eval(wo, wi))) * kPi;
+  });
   return true;
 }
 
 void print_row(const Row& r) {
-  std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %8.2f %7.3f | %8.1f %8.1f %8.1f %8.2f %7.1f\n", r.s90.name.c_str(),
-              r.s90.model.c_str(), r.s60.cpu_seconds, r.s90.cpu_seconds, r.s60.stored_bytes, r.s90.stored_bytes, r.open_ms,
-              r.s90.mean_trials, r.ns_sample, r.ns_uniform, r.ns_cosine, r.ns_sample / r.ns_cosine, r.ns_pdf);
+  std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %8.2f %7.3f | %8.1f %8.1f %8.1f %6.2f %8.1f %6.2f %7.1f | %9.3g %9.3g %9.3g\n",
+              r.s90.name.c_str(), r.s90.model.c_str(), r.s60.cpu_seconds, r.s90.cpu_seconds, r.s60.stored_bytes,
+              r.s90.stored_bytes, r.open_ms, r.s90.mean_trials, r.ns_sample, r.ns_uniform, r.ns_cosine,
+              r.ns_sample / r.ns_cosine, r.ns_blend, r.ns_blend / r.ns_cosine, r.ns_pdf, r.rvar_cosine, r.rvar_sample,
+              r.rvar_blend);
 }
 
 }  // namespace
@@ -116,8 +155,9 @@ int main(int argc, char** argv) {
   const std::string dir = (std::filesystem::temp_directory_path() / "brdfbake-bench").string();
   std::filesystem::create_directories(dir);
   std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded)\n\n", library.c_str());
-  std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %8s %7s\n", "material", "model", "bake60 s", "bake90 s",
-              "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio", "pdf ns");
+  std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %6s %8s %6s %7s | %9s %9s %9s\n", "material", "model",
+              "bake60 s", "bake90 s", "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio",
+              "ns/blend", "ratio", "pdf ns", "rvar cos", "rvar smp", "rvar bld");
   compiler::SettingOverrides o60, o90;
   o60.theta_slices = 60;
   o90.theta_slices = 90;
@@ -148,7 +188,10 @@ int main(int argc, char** argv) {
   std::fclose(f);
   if (!run(merl_library)) return 1;
 
-  std::printf("\nratio = brdfbake sample (with weight) / (cosine-weighted sample + one f evaluation).\n");
+  std::printf("\nns/smp = brdfbake sample with its weight, nearest slice (the default); ns/blend = SliceChoice::blend.\n");
+  std::printf("ratio = that time / (cosine-weighted sample + one f evaluation); pdf ns = pdf() (nearest).\n");
+  std::printf("rvar = Var[w]/E[w]^2 of the sample weight (luminance), mean over 64 incident directions, 4000 samples each:\n"
+              "cosine-weighted sampling, brdfbake nearest, brdfbake blend. Lower is better; equal-time error = rvar x ns.\n");
   std::printf("open ms = Library::open of the 90-slice file (map, inflate, verify, alias tables).\n");
   std::printf("paper (Montes et al. 2008, Table 1): average 62.58 s (60 QTs) and 94.69 s (90 QTs) per BRDF; ~445 KB per "
               "MERL material for 60 QTs.\n");

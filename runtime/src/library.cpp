@@ -152,7 +152,7 @@ Library& Library::operator=(Library&&) noexcept = default;
 
 void Library::close() noexcept { impl_.reset(); }
 
-bool Library::open(const std::string& path, std::string* error) noexcept {
+bool Library::open(const std::string& path, std::string* error, const OpenOptions& options) noexcept {
   close();
   std::string problem;
   try {
@@ -213,6 +213,7 @@ bool Library::open(const std::string& path, std::string* error) noexcept {
       if (st->name != e->name()->str()) return fail(label + ": section names another material");
       if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return fail(label + ": section has another model than the directory");
       st->content_hash = e->content_hash();
+      st->blend_slices = options.slice_choice == SliceChoice::blend;
       st->section = section;
       st->section_size = section_size;
       impl->states.push_back(std::move(st));

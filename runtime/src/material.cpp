@@ -1,11 +1,14 @@
 // Material: slice choice for any incident direction, sample / pdf / eval / batch.
 //
 // Incident directions between slices: wo falls between elevations θ_k and θ_k+1 (and, for
-// anisotropic materials, azimuths φ_j and φ_j+1). sample() picks one of those slices with the
-// bilinear weight w_s, rotates it about the normal onto wo's azimuth, and samples it exactly;
-// the density of the result is the mixture  pdf(wi) = Σ_s w_s · f(R_s⁻¹ wi, u_s) cos θi / I_s,
-// which pdf() evaluates term by term. No slice is "nearest": the mixture is the density drawn
-// from, so the weight f(wo, wi) cos θi / pdf(wi) is unbiased for every wo.
+// anisotropic materials, azimuths φ_j and φ_j+1). With SliceChoice::blend, sample() picks one
+// of those slices with the bilinear weight w_s, rotates it about the normal onto wo's azimuth,
+// and samples it exactly; the density of the result is the mixture
+//   pdf(wi) = Σ_s w_s · f(R_s⁻¹ wi, u_s) cos θi / I_s,
+// which pdf() evaluates term by term. SliceChoice::nearest rounds the bilinear weights to the
+// nearest corner, leaving one term, which the accepting trial has already computed. Either
+// way the density reported is the one drawn from, so the weight f(wo, wi) cos θi / pdf(wi) is
+// unbiased for every wo.
 // Anisotropic materials store azimuths over one symmetry cell only: with a half-turn period
 // and a mirror axis (BakeSettings.phi_mirror), a wo in the cell's mirrored half is served by
 // its mirror image, and the sampled wi is mirrored back.
@@ -74,6 +77,18 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
 // the same out-of-line function applied to the same float direction (inlined copies may be
 // compiled differently: at -O2 GCC's vectorised float→double conversion once gave densities up
 // to 3e-4 relative apart for an n = 10⁴ lobe).
+// Adds slice `index` with weight w to the mixture, turned from its azimuth onto wo's
+// (cos_phi, sin_phi); slices without energy are left out.
+void add_component(const Material::State& m, int index, double w, double cos_phi, double sin_phi, SliceMixture* mix) {
+  const SliceState& s = m.slices[index];
+  if (!(w > 0) || !(s.integral > 0)) return;
+  const int c = mix->count++;
+  mix->slice[c] = index;
+  mix->weight[c] = w;
+  mix->cos_rot[c] = cos_phi * s.cos_phi + sin_phi * s.sin_phi;  // rotation by φ_wo − φ_slice
+  mix->sin_rot[c] = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
+}
+
 [[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
   int j0, j1;
@@ -85,27 +100,23 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   const double inv_rho = rho > 0 ? 1 / rho : 0.0;
   const double cos_phi = rho > 0 ? wo.x * inv_rho : 1.0, sin_phi = wo.y * inv_rho;
 
-  double tx = theta * m.slices_per_radian;
+  const double tx = theta * m.slices_per_radian;
+  const int last = m.theta_slices - 1;
+  if (!m.blend_slices) {  // the nearest corner alone
+    const int k = std::min(static_cast<int>(tx + 0.5), last);
+    add_component(m, k * m.phi_slices + (tp < 0.5 ? j0 : j1), 1.0, cos_phi, sin_phi, &mix);
+    return mix;
+  }
   int k = static_cast<int>(tx);
   double t = tx - k;
-  if (k >= m.theta_slices - 1) k = m.theta_slices - 1, t = 0;  // beyond the last slice: use it alone
-
-  const int ks[4] = {k, std::min(k + 1, m.theta_slices - 1), k, std::min(k + 1, m.theta_slices - 1)};
-  const int js[4] = {j0, j0, j1, j1};
-  const double ws[4] = {(1 - t) * (1 - tp), t * (1 - tp), (1 - t) * tp, t * tp};
+  if (k >= last) k = last, t = 0;  // beyond the last slice: use it alone
+  const int k1 = std::min(k + 1, last);
+  add_component(m, k * m.phi_slices + j0, (1 - t) * (1 - tp), cos_phi, sin_phi, &mix);
+  add_component(m, k1 * m.phi_slices + j0, t * (1 - tp), cos_phi, sin_phi, &mix);
+  add_component(m, k * m.phi_slices + j1, (1 - t) * tp, cos_phi, sin_phi, &mix);
+  add_component(m, k1 * m.phi_slices + j1, t * tp, cos_phi, sin_phi, &mix);
   double total = 0;
-  for (int c = 0; c < 4; ++c) {
-    const int index = ks[c] * m.phi_slices + js[c];
-    const SliceState& s = m.slices[index];
-    if (!(ws[c] > 0) || !(s.integral > 0)) continue;
-    mix.slice[mix.count] = index;
-    mix.weight[mix.count] = ws[c];
-    // rotation by (φ_wo − φ_slice)
-    mix.cos_rot[mix.count] = cos_phi * s.cos_phi + sin_phi * s.sin_phi;
-    mix.sin_rot[mix.count] = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
-    total += ws[c];
-    ++mix.count;
-  }
+  for (int c = 0; c < mix.count; ++c) total += mix.weight[c];
   const double inv_total = 1 / total;
   for (int c = 0; c < mix.count; ++c) mix.weight[c] *= inv_total;
   return mix;
@@ -240,6 +251,7 @@ std::uint64_t Material::content_hash() const noexcept { return state_->content_h
 std::size_t Material::slice_count() const noexcept { return state_->slices.size(); }
 int Material::theta_slices() const noexcept { return state_->theta_slices; }
 int Material::phi_slices() const noexcept { return state_->phi_slices; }
+SliceChoice Material::slice_choice() const noexcept { return state_->blend_slices ? SliceChoice::blend : SliceChoice::nearest; }
 const std::uint8_t* Material::section_data() const noexcept { return state_->section; }
 std::size_t Material::section_size() const noexcept { return state_->section_size; }
 

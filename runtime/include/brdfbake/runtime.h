@@ -51,6 +51,22 @@ class UniformSource {
   double (*next_)(void*) noexcept;
 };
 
+// How an incident direction between baked slices is served. Both are exact: pdf() always
+// reports the density sample() draws from.
+enum class SliceChoice : std::uint8_t {
+  // The nearest slice alone: a sample costs its trials plus one f (the weight at the true wo),
+  // as a cosine sample does; the pdf jumps where the nearest slice changes.
+  nearest = 0,
+  // A stochastic choice among the two (anisotropic: four) neighbours with the mixture pdf: a pdf
+  // continuous in wo and a lower weight variance for lobes narrower than the slice spacing, at
+  // one more f per neighbour.
+  blend,
+};
+
+struct OpenOptions {
+  SliceChoice slice_choice = SliceChoice::nearest;
+};
+
 // Per-slice figures, for inspection and tests.
 struct SliceInfo {
   float theta = 0, phi = 0;       // incident direction of the slice (radians)
@@ -71,6 +87,7 @@ class Material {
   SliceInfo slice_info(std::size_t i) const noexcept;
   int theta_slices() const noexcept;
   int phi_slices() const noexcept;
+  SliceChoice slice_choice() const noexcept;
   // The inflated MaterialData FlatBuffer (schema/baked_library.fbs), for tools that read it.
   const std::uint8_t* section_data() const noexcept;
   std::size_t section_size() const noexcept;
@@ -112,7 +129,7 @@ class Library {
   // checks of every material; compressed sections are inflated here). On failure returns
   // false, leaves the Library closed and sets `error` to one line naming the file, the
   // material and the problem.
-  bool open(const std::string& path, std::string* error) noexcept;
+  bool open(const std::string& path, std::string* error, const OpenOptions& options = {}) noexcept;
   void close() noexcept;
 
   // The material called `name`, or nullptr.

@@ -11,13 +11,14 @@
 //        tangential part of k(wi + wo), k = 2π/λ (the dimensionally consistent reading),
 //   g  = (k σ0 (ci + co))², σ0 = σ / sqrt(1 + x²), x e^(x²/2) = (K(tan θi) + K(tan θo)) / √(8π),
 //        K(t) = t erfc(τ / (2σt)), solved by Newton's method (Eq. 80–83).
-// The series keeps the running Poisson term (no factorials) from m ≈ g − 7√g up and stops
-// once past the peak with terms below 1e-7 of the sum; above g = 100 its mean-value limit
-// e^(−v_xy²τ²/(4g))/g (with the second-order Poisson correction) is used, which agrees there
-// to ~1e-5. Lengths: σ and τ in µm, λ converted from nm.
+// The series is summed term by term (running Poisson term, no factorials, until past the peak
+// with terms below 1e-7 of the sum) for g < 25, and above by every s-th term (see
+// series_by_stride), which agrees with the full sum to ~1e-10 at any g. Lengths: σ and τ in µm,
+// λ converted from nm.
 // Coefficients: [sigma_um, tau_um, lambda_nm, n, k, a].
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include "brdfbake/models/fresnel.h"
@@ -27,7 +28,7 @@ namespace brdfbake::models {
 
 struct Htsg {
   static constexpr std::size_t kCoefficients = 6;
-  static constexpr double kSeriesLimit = 100;
+  static constexpr double kStrideFrom = 25;  // series: term by term below, every s-th term above
   double sigma = 0.18, tau = 3, lambda = 0.55, n = 1.5, k = 0, a = 0;
   double wavenumber = 0, d_norm = 0, v_scale = 0;
 
@@ -64,22 +65,67 @@ struct Htsg {
   }
   // Σ_{m≥1} e^{−g} g^m / (m!·m) · e^{−w/m}.
   static double series(double g, double w) {
-    if (g > kSeriesLimit) {
-      // E[h(M)] for M ~ Poisson(g), h(m) = e^{−w/m}/m, to second order: h(g) + g h''(g)/2.
-      const double h = std::exp(-w / g) / g;
-      const double h2 = h * (2 / (g * g) - 4 * w / (g * g * g) + w * w / (g * g * g * g));
-      return h + 0.5 * g * h2;
-    }
+    // Every term is below e^−700 (Chernoff: ln P(m; g) ≤ −δ²/(2(g + δ/3)), δ = m − g ≥ 0, and
+    // e^{−w/m} for the rest): the sum is 0 in double precision.
+    if (w > 700 * (g + 40 * std::sqrt(g) + 500)) return 0.0;
+    return g < kStrideFrom ? series_by_term(g, w) : series_by_stride(g, w);
+  }
+
+  // Term by term with the running Poisson term (no factorials), from m ≈ g − 7√g up, until past
+  // the peak with terms below 1e-7 of the sum.
+  static double series_by_term(double g, double w) {
     int m = std::max(1, static_cast<int>(g - 7 * std::sqrt(g)));
-    double term = std::exp(-g + m * std::log(g) - std::lgamma(m + 1.0));  // e^{−g} g^m / m!
+    double term = std::exp(-g + m * std::log(g) - log_factorial(double(m)));  // e^{−g} g^m / m!
     double sum = 0;
     for (; m < 1000; ++m) {
-      const double t = term / m * std::exp(-w / m);
+      const double inv_m = 1.0 / m;
+      const double t = term * inv_m * std::exp(-w * inv_m);
       sum += t;
       if (m > g && t < 1e-7 * sum) break;
       term *= g / (m + 1);
     }
     return sum;
+  }
+
+  // For g ≥ kStrideFrom the summand F(m) = e^{−g} g^m e^{−w/m} / (m!·m), continued to real m,
+  // is a log-concave bump of width σ ≥ (1/g + 2w/g³)^(−1/2) ≥ 5, negligible at m = 1 (below 5e-9
+  // of its peak). The sum over the integers is the trapezoid rule of ∫F with step 1, and by
+  // Poisson summation the rule with step s differs from ∫F by ~2 e^(−2π²σ²/s²): with s ≤ σ/1.25
+  // that is below 1e-10, so every s-th term times s gives the same sum with ~25 exponentials
+  // whatever g (term by term needs ~14√g). The nodes run from ⌊g⌋ both ways until the terms,
+  // falling away from the peak, are below 1e-12 of the sum. The peak lies in [g − 2, x_up]:
+  // for m < g − 2 the terms grow with m, beyond x_up = (g + √(g² + 4w))/2 they fall.
+  static double series_by_stride(double g, double w) {
+    // m is an integer held in a double: g may exceed the range of int.
+    const double width = 1 / std::sqrt(1 / g + 2 * w / (g * g * g));
+    const double step = std::max(1.0, std::floor(width / 1.25)), log_g = std::log(g);
+    const double x_up = 0.5 * (g + std::sqrt(g * g + 4 * w)), x_low = g - 2;
+    auto term = [&](double m) { return std::exp(m * log_g - g - log_factorial(m) - w / m) / m; };
+    const double first = std::floor(g);
+    double sum = 0;
+    for (double m = first;; m += step) {
+      const double t = term(m);
+      sum += t;
+      if (m > x_up && t <= 1e-12 * sum) break;
+    }
+    for (double m = first - step; m >= 1; m -= step) {
+      const double t = term(m);
+      sum += t;
+      if (m < x_low && t <= 1e-12 * sum) break;
+    }
+    return sum * step;
+  }
+  // ln m! of an integer m ≥ 0: from a table built once for m < 4096, by Stirling's series
+  // beyond (error < 1e-25).
+  static double log_factorial(double m) {
+    static const std::array<double, 4096> table = [] {
+      std::array<double, 4096> t{};
+      for (std::size_t i = 1; i < t.size(); ++i) t[i] = t[i - 1] + std::log(double(i));
+      return t;
+    }();
+    if (m < double(table.size())) return table[static_cast<std::size_t>(m)];
+    const double x = m, r = 1 / (x * x);
+    return x * std::log(x) - x + 0.5 * std::log(2 * kPi * x) + (1 - r * (1.0 / 30 - r / 105)) / (12 * x);
   }
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
