@@ -231,8 +231,10 @@ BsdfSample failure(SampleStatus status) {
 template <class Next>
 BsdfSample sample_impl(const Material::State& m, const Vec3& wo_in, double u0, double u1, Next&& next) {
   if (!above_horizon(wo_in)) return failure(SampleStatus::below_horizon);
+  // The slice choice depends on wo's direction only, not its length: it starts on the raw
+  // input while the normalised wo (for f at the true wo) is computed alongside.
+  const SliceMixture mix = mixture_for(m, to_dir(wo_in));
   const Dir wo = normalize(to_dir(wo_in));
-  const SliceMixture mix = mixture_for(m, wo);
   if (mix.count == 0) return failure(SampleStatus::no_energy);
   double u_leaf;
   const int c = pick_component(mix, u0, &u_leaf);
@@ -277,7 +279,7 @@ BsdfSample Material::sample(Vec3 wo, UniformSource uniform) const noexcept {
 
 float Material::pdf(Vec3 wo, Vec3 wi) const noexcept {
   if (!above_horizon(wo) || !above_horizon(wi)) return 0.0f;
-  const SliceMixture mix = mixture_for(*state_, normalize(to_dir(wo)));
+  const SliceMixture mix = mixture_for(*state_, to_dir(wo));
   return static_cast<float>(mixture_pdf(*state_, mix, wi));
 }
 
@@ -296,8 +298,8 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
   const State& m = *state_;
   if (count == 0) return 0;
   if (!above_horizon(wo_in)) return 0;
+  const SliceMixture mix = mixture_for(m, to_dir(wo_in));
   const Dir wo = normalize(to_dir(wo_in));
-  const SliceMixture mix = mixture_for(m, wo);
   if (mix.count == 0) return 0;
   detail::Pcg32 rng(detail::mix64(seed));
 

@@ -40,19 +40,22 @@ struct Htsg {
     return sigma >= 0 && tau > 0 && lambda > 0;
   }
 
-  double shadow1(double c) const {
-    if (sigma == 0 || c >= 1) return 1.0;
-    const double q = tau * c / (std::sqrt(1 - c * c) * 2 * sigma);
-    const double e = std::erfc(q);
+  // What one direction of cosine c contributes: its shadowing S1 and its K(tan θ) of the σ0
+  // equation. Both read erfc(q) at q = τ cot θ / (2σ): one erfc serves both.
+  struct Side {
+    double shadow = 1, k = 0;
+  };
+  Side side(double c) const {
+    if (c >= 1) return {};
+    const double t = std::sqrt(1 - c * c) / c;  // tan θ
+    if (!(t > 0)) return {};
+    const double q = tau / (2 * sigma * t), e = std::erfc(q);
     const double lambda_q = 0.5 * (std::exp(-q * q) / (std::sqrt(kPi) * q) - e);
-    return (1 - 0.5 * e) / (lambda_q + 1);
+    return {(1 - 0.5 * e) / (lambda_q + 1), t * e};
   }
-  double effective_roughness(double ci, double co) const {
-    auto big_k = [&](double c) {
-      const double t = std::sqrt(1 - c * c) / c;
-      return t > 0 ? t * std::erfc(tau / (2 * sigma * t)) : 0.0;
-    };
-    const double rhs = (big_k(ci) + big_k(co)) / std::sqrt(8 * kPi);
+  // σ0 = σ / sqrt(1 + x²), x e^{x²/2} = (K(tan θi) + K(tan θo)) / √(8π).
+  double effective_roughness(const Side& i, const Side& o) const {
+    const double rhs = (i.k + o.k) / std::sqrt(8 * kPi);
     if (!(rhs > 0)) return sigma;
     double x = rhs <= 1 ? rhs : std::sqrt(2 * std::log(rhs));
     for (int step = 0; step < 40; ++step) {  // x e^{x²/2} is convex and increasing: Newton converges
@@ -71,18 +74,29 @@ struct Htsg {
     return g < kStrideFrom ? series_by_term(g, w) : series_by_stride(g, w);
   }
 
-  // Term by term with the running Poisson term (no factorials), from m ≈ g − 7√g up, until past
-  // the peak with terms below 1e-7 of the sum.
+  // Term by term with the running Poisson term (no factorials), from m = ⌊g⌋ both ways until
+  // the terms, falling away from the peak (in [g − 2, x_up], see series_by_stride), are below
+  // 1e-7 of the sum: where w is large the small-m terms, all but 0, are skipped.
   static double series_by_term(double g, double w) {
-    int m = std::max(1, static_cast<int>(g - 7 * std::sqrt(g)));
-    double term = std::exp(-g + m * std::log(g) - log_factorial(double(m)));  // e^{−g} g^m / m!
-    double sum = 0;
-    for (; m < 1000; ++m) {
-      const double inv_m = 1.0 / m;
+    const int first = std::max(1, static_cast<int>(g));
+    const double x_up = 0.5 * (g + std::sqrt(g * g + 4 * w)), x_low = g - 2;
+    const double poisson = std::exp(-g + first * std::log(g) - log_factorial(double(first)));  // e^{−g} g^m / m!
+    const double inv_g = 1 / g;
+    double sum = 0, term = poisson;
+    for (int m = first; m < 1000; ++m) {
+      const double inv_m = reciprocal(m);
       const double t = term * inv_m * std::exp(-w * inv_m);
       sum += t;
-      if (m > g && t < 1e-7 * sum) break;
-      term *= g / (m + 1);
+      if (m > x_up && t <= 1e-7 * sum) break;
+      term *= g * reciprocal(m + 1);
+    }
+    term = poisson;
+    for (int m = first - 1; m >= 1; --m) {
+      term *= (m + 1) * inv_g;
+      const double inv_m = reciprocal(m);
+      const double t = term * inv_m * std::exp(-w * inv_m);
+      sum += t;
+      if (m < x_low && t <= 1e-7 * sum) break;
     }
     return sum;
   }
@@ -90,30 +104,42 @@ struct Htsg {
   // For g ≥ kStrideFrom the summand F(m) = e^{−g} g^m e^{−w/m} / (m!·m), continued to real m,
   // is a log-concave bump of width σ ≥ (1/g + 2w/g³)^(−1/2) ≥ 5, negligible at m = 1 (below 5e-9
   // of its peak). The sum over the integers is the trapezoid rule of ∫F with step 1, and by
-  // Poisson summation the rule with step s differs from ∫F by ~2 e^(−2π²σ²/s²): with s ≤ σ/1.25
-  // that is below 1e-10, so every s-th term times s gives the same sum with ~25 exponentials
-  // whatever g (term by term needs ~14√g). The nodes run from ⌊g⌋ both ways until the terms,
-  // falling away from the peak, are below 1e-12 of the sum. The peak lies in [g − 2, x_up]:
+  // Poisson summation the rule with step s differs from ∫F by ~2 e^(−2π²σ²/s²): with s ≤ σ/1.1
+  // that is below 1e-10, so every s-th term times s gives the same sum with about 20
+  // exponentials whatever g (term by term needs ~14√g). The nodes run from ⌊g⌋ both ways until
+  // the terms, falling away from the peak, are below 1e-10 of the sum. The peak lies in [g − 2, x_up]:
   // for m < g − 2 the terms grow with m, beyond x_up = (g + √(g² + 4w))/2 they fall.
   static double series_by_stride(double g, double w) {
     // m is an integer held in a double: g may exceed the range of int.
     const double width = 1 / std::sqrt(1 / g + 2 * w / (g * g * g));
-    const double step = std::max(1.0, std::floor(width / 1.25)), log_g = std::log(g);
+    const double step = std::max(1.0, std::floor(width / 1.1)), log_g = std::log(g);
     const double x_up = 0.5 * (g + std::sqrt(g * g + 4 * w)), x_low = g - 2;
-    auto term = [&](double m) { return std::exp(m * log_g - g - log_factorial(m) - w / m) / m; };
+    auto term = [&](double m) {
+      const double inv_m = 1 / m;
+      return std::exp(m * log_g - g - log_factorial(m) - w * inv_m) * inv_m;
+    };
     const double first = std::floor(g);
     double sum = 0;
     for (double m = first;; m += step) {
       const double t = term(m);
       sum += t;
-      if (m > x_up && t <= 1e-12 * sum) break;
+      if (m > x_up && t <= 1e-10 * sum) break;
     }
     for (double m = first - step; m >= 1; m -= step) {
       const double t = term(m);
       sum += t;
-      if (m < x_low && t <= 1e-12 * sum) break;
+      if (m < x_low && t <= 1e-10 * sum) break;
     }
     return sum * step;
+  }
+  // 1/m for 1 ≤ m ≤ 1000 from a table built once (the term-by-term sum's divisions).
+  static double reciprocal(int m) {
+    static const std::array<double, 1001> table = [] {
+      std::array<double, 1001> t{};
+      for (std::size_t i = 1; i < t.size(); ++i) t[i] = 1.0 / double(i);
+      return t;
+    }();
+    return table[static_cast<std::size_t>(m)];
   }
   // ln m! of an integer m ≥ 0: from a table built once for m < 4096, by Stirling's series
   // beyond (error < 1e-25).
@@ -135,10 +161,11 @@ struct Htsg {
     const Dir v = wi + wo;
     const double cd = std::sqrt(std::max(0.0, 0.5 * (1 + dot(wi, wo))));
     const double geometry = dot(v, v) / v.z;
-    const double s0 = effective_roughness(ci, co);
+    const Side side_i = side(ci), side_o = side(co);
+    const double s0 = effective_roughness(side_i, side_o);
     const double kg = wavenumber * s0 * (ci + co);
     const double d = d_norm * series(kg * kg, v_scale * (v.x * v.x + v.y * v.y));
-    f += fresnel_complex(cd, n, k) * shadow1(ci) * shadow1(co) * geometry * geometry * d / (kPi * ci * co);
+    f += fresnel_complex(cd, n, k) * side_i.shadow * side_o.shadow * geometry * geometry * d / (kPi * ci * co);
     return f;
   }
 };
