@@ -2,11 +2,15 @@
 // plane y = 0 is integrated from one half of every ring. Rotating wo about the normal leaves
 // the albedo of an isotropic model unchanged, so the half-ring result must agree with the
 // full-ring one at a rotated wo to the quadrature's tolerance, at a little over half the cost.
+// A narrow anisotropic lobe that crosses grazing rings away from the mirror azimuth slips
+// between the first nodes of those rings; the slice's evaluation image shows it and the rings
+// are refined.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "albedo_quadrature.h"
+#include "evaluation_image.h"
 #include "brdfbake/compiler/material_library.h"
 #include "test_support.h"
 
@@ -33,6 +37,37 @@ TEST(AlbedoQuadrature, HalfRingsForASymmetricSliceMatchFullRingsAtARotatedIncide
     }
   }
   EXPECT_GE(compared, 30);
+}
+
+// Brute-force ∫ f cos dω by the midpoint rule in (t = sqrt(cos θ), φ), n × 4n cells.
+double albedo_by_midpoints(const BrdfModel& brdf, const Dir& wo, int n) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = (i + 0.5) / n, z = t * t, r = std::sqrt(1 - z * z);
+    for (int j = 0; j < 4 * n; ++j) {
+      const double phi = (j + 0.5) * 2 * kPi / (4 * n);
+      sum += brdf.eval_luminance(Dir{r * std::cos(phi), r * std::sin(phi), z}, wo) * z * 2 * t;
+    }
+  }
+  return sum * 2 * kPi / (4.0 * n * n);
+}
+
+TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
+  TempDir dir;
+  // Ashikhmin–Shirley nu 10, nv 3000 at θ 60°, φ 22.5° (a slice of its default 5 azimuths):
+  // without the image the quadrature returned 0.384842, 2.8e-4 below the integral.
+  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})"}));
+  const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
+  const BrdfModel brdf = compiler::make_brdf(specs[0]);
+  const double theta = kPi / 3, phi = kPi / 8;
+  const Dir wo{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+  const compiler::EvaluationImage image(brdf, wo, specs[0].disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+  std::uint64_t cost = 0;
+  const double unguided = compiler::directional_albedo(brdf, wo, false, &cost);
+  const double guided = compiler::directional_albedo(brdf, wo, false, &cost, &image);
+  const double reference = albedo_by_midpoints(brdf, wo, 3000);  // 0.3849512 (agrees at 8000 to 1e-8)
+  EXPECT_GT(std::fabs(unguided - reference), 1e-4 * reference) << "the case no longer needs the image";
+  EXPECT_NEAR(guided, reference, 1e-5 * reference);
 }
 
 }  // namespace

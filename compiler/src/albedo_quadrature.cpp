@@ -19,6 +19,10 @@ constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a th
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
 constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
 constexpr double kThoroughTolerance = 1e-7;
+// A ring's nodes all below this share of the image's peak of g on it have missed a lobe. Only
+// gross misses: near the rim a cell spans a wide range of θ (g = 2 cos θ f grows inwards), so
+// the image's value on a ring can exceed the ring's own maximum severalfold.
+constexpr double kMissedPeak = 0.1;
 
 // Azimuth nodes of the finest ring, u_j = −π + 2πj/kMaxAzimuths; coarser rings take every
 // 2^k-th, so each doubling adds only the midpoints.
@@ -28,7 +32,7 @@ struct AzimuthNodes {
 thread_local AzimuthNodes nodes;
 // One Gauss–Legendre radius: its azimuth sum so far, value, last change and current stride.
 struct Ring {
-  double r, z, weight, sum, value, change;
+  double r, z, weight, sum, value, change, seen;  // seen: the largest f at its nodes
   int stride;
 };
 thread_local std::vector<double> scratch_cuts;
@@ -36,7 +40,8 @@ thread_local std::vector<Ring> scratch_rings;
 
 }  // namespace
 
-double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
+                          const EvaluationImage* image) {
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
@@ -56,8 +61,11 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
   }
   std::uint64_t spent = 0;
+  double seen = 0;  // largest f of the ring being summed
   auto node_value = [&](double r, double z, int j) {
-    return nodes.jacobian[j] * brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
+    const double f = brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
+    seen = std::max(seen, f);
+    return nodes.jacobian[j] * f;
   };
   // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
   // mirror images (the centre is then π or 2π), and every stride's node set is closed under
@@ -109,22 +117,34 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
       g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
       const int first = thorough ? kThoroughAzimuths : kMinAzimuths;
       g.stride = kMaxAzimuths / first;
+      seen = 0;
       g.sum = ring_sum(g.r, g.z, 0, g.stride);
       const double coarse = g.sum * 2 * kPi / first;
       g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
       g.stride /= 2;
       g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(g.value - coarse);
+      g.seen = seen;
       total += g.weight * g.value;
       rings.push_back(g);
     }
   }
   const double tolerance = thorough ? kThoroughTolerance : kTolerance;
   const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
+  // Nodes below kMissedPeak of the image's peak on the ring, where that peak over the whole ring
+  // would matter: the lobe lies between them, and the error estimate cannot see it.
+  auto missed_peak = [&](const Ring& g) {
+    if (image == nullptr || !brdf.anisotropic()) return false;  // isotropic lobes peak where nodes crowd
+    const double to_g = disk_function_value(image->map(), Dir{0, 0, g.z}, 1.0);  // g = f · to_g on the ring
+    const double peak = image->ring_peak(g.z, g.seen * to_g / kMissedPeak);
+    return g.seen * to_g < kMissedPeak * peak && g.weight * 2 * kPi * peak / to_g > budget;
+  };
   total = 0;
   for (Ring& g : rings) {
-    while (g.stride > finest && (measured || g.weight * g.change > budget)) {
+    while (g.stride > finest && (measured || g.weight * g.change > budget || missed_peak(g))) {
+      seen = g.seen;
       g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
+      g.seen = seen;
       g.stride /= 2;
       const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(finer - g.value);

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "brdfbake/models.h"
+#include "evaluation_image.h"
 
 namespace brdfbake::compiler {
 
@@ -13,7 +14,11 @@ namespace brdfbake::compiler {
 // doubled until the ring's error estimate fits its share of a 1e-5 relative tolerance. In t, f ~ 1/sqrt(cos θ)
 // at the rim (Ward) and f ~ 1/cos θ (Ward–Dür) leave a smooth integrand f cos θ 2t.
 // `thorough` starts every ring at 512 azimuths with a 100× tighter tolerance (for a lobe the
-// first pass may have stepped over). `evaluations` receives the number of BRDF evaluations spent.
-double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations);
+// first pass may have stepped over). With the slice's evaluation `image`, a ring whose nodes all
+// stay far below the peak the image shows on it (a lobe between the nodes, away from the mirror
+// azimuth where they crowd: a narrow anisotropic lobe crossing a grazing ring) keeps doubling
+// until its nodes find that peak. `evaluations` receives the number of BRDF evaluations spent.
+double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
+                          const EvaluationImage* image = nullptr);
 
 }  // namespace brdfbake::compiler

@@ -78,7 +78,7 @@ constexpr int kMirrorRing = 32;
 int EvaluationImage::resolution_for(int max_depth) { return max_depth < 5 ? 8 << max_depth : std::max(256, 4 << max_depth); }
 
 EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label)
-    : res_(resolution), bound_(scratch.bound), integral_(scratch.integral) {
+    : res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound), integral_(scratch.integral) {
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   const bool piecewise_constant = brdf.piecewise_constant();
@@ -105,6 +105,15 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     }
   }
   for (int j = rows; j < n; ++j) std::copy_n(&v[std::size_t(res_ - j) * n], n, &v[std::size_t(j) * n]);
+  // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the albedo of anisotropic
+  // models asks for it.
+  radial_peak_.assign(brdf.anisotropic() ? std::size_t(res_ + 4) : 0, 0.0);
+  for (int j = 0; j < n && !radial_peak_.empty(); ++j)
+    for (int i = 0; i < n; ++i) {
+      const double px = -1 + i * h, py = -1 + j * h, r = std::sqrt(px * px + py * py);
+      const auto band = static_cast<std::size_t>(r / (0.5 * h));
+      if (band < radial_peak_.size()) radial_peak_[band] = std::max(radial_peak_[band], vertex_g(i, j));
+    }
   auto rim_cell_bound = [&](double x0, double y0, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
@@ -258,6 +267,41 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, Di
         raise_cell(i, j, g), raise_cell(i - 1, j, g);
       }
     }
+}
+
+double EvaluationImage::radius_of(double z) const {
+  const double c = std::clamp(z, 0.0, 1.0);
+  return map_ == DiskMap::projected ? std::sqrt(1 - c * c) : std::sqrt(1 - c);
+}
+
+double EvaluationImage::vertex_g(int i, int j) const {
+  const double h = 2.0 / res_, px = -1 + i * h, py = -1 + j * h;
+  return px * px + py * py < 1.0 ? vertices_[std::size_t(j) * (res_ + 1) + i] : 0.0;  // not the rim's continued values
+}
+
+double EvaluationImage::ring_peak(double z, double below) const {
+  if (radial_peak_.empty()) return 0.0;
+  const double h = 2.0 / res_, rho = radius_of(z);
+  // Every vertex within 1.5 h of the circle (the corners of every cell it crosses): the
+  // bilinear values on it never exceed theirs.
+  const auto lo = static_cast<std::size_t>(std::max(0.0, rho - 1.5 * h) / (0.5 * h));
+  const std::size_t hi = std::min(radial_peak_.size() - 1, static_cast<std::size_t>((rho + 1.5 * h) / (0.5 * h)));
+  double near = 0;
+  for (std::size_t b = lo; b <= hi; ++b) near = std::max(near, radial_peak_[b]);
+  if (near <= below) return near;
+  const int points = std::max(8, static_cast<int>(std::ceil(2 * kPi * rho / (0.5 * h))));
+  const double r = std::min(rho, kRimRadius);
+  double peak = 0;
+  for (int k = 0; k < points; ++k) {
+    const double a = 2 * kPi * k / points;
+    const double gx = (r * std::cos(a) + 1) / h, gy = (r * std::sin(a) + 1) / h;
+    const int i = std::clamp(static_cast<int>(gx), 0, res_ - 1), j = std::clamp(static_cast<int>(gy), 0, res_ - 1);
+    const double fx = gx - i, fy = gy - j;
+    const double value = (1 - fy) * ((1 - fx) * vertex_g(i, j) + fx * vertex_g(i + 1, j)) +
+                         fy * ((1 - fx) * vertex_g(i, j + 1) + fx * vertex_g(i + 1, j + 1));
+    peak = std::max(peak, value);
+  }
+  return peak;
 }
 
 double EvaluationImage::node_bound(int depth, int ix, int iy) const {

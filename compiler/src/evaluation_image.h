@@ -23,21 +23,33 @@ class EvaluationImage {
   EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label);
 
   int resolution() const { return res_; }
+  DiskMap map() const { return map_; }
   std::uint64_t evaluations() const { return evaluations_; }
   // Max bound and summed integral of the cells of node (ix, iy) at `depth`.
   double node_bound(int depth, int ix, int iy) const;
   double node_integral(int depth, int ix, int iy) const;
+  // The largest g the image shows on the ring of directions with cos θ = z (bilinear between
+  // the vertices inside the disk, every half cell along the circle). When no vertex of the
+  // cells it crosses exceeds `below`, returns that cheaper bound (≤ below) instead. Anisotropic
+  // models only (0 for the others).
+  double ring_peak(double z, double below) const;
 
  private:
   void raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
 
+  double radius_of(double z) const;      // disk radius of the directions with cos θ = z
+  double vertex_g(int i, int j) const;   // g at vertex (i, j) if it lies inside the disk, else 0
+
   int res_ = 0, levels_ = 0;
+  DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.
-  std::vector<double>& bound_;      // thread-local storage reused across slices
+  std::vector<double>& vertices_;   // thread-local storage reused across slices
+  std::vector<double>& bound_;
   std::vector<double>& integral_;
+  std::vector<double> radial_peak_;  // max vertex g per half-cell band of radius
   std::vector<std::size_t> level_offset_;
 };
 
