@@ -5,6 +5,7 @@ add_executable(brdfbake_tests
   bad_input_test.cpp
   bake_determinism_test.cpp
   chi_square_test.cpp
+  command_line_test.cpp
   disk_geometry_test.cpp
   material_library_test.cpp
   merl_test.cpp

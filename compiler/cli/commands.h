@@ -26,6 +26,7 @@ struct SampleArgs {
   std::string file, material;
   double theta_deg = 0, phi_deg = 0;
   std::uint64_t count = 0, seed = 1;
+  bool blend = false;  // SliceChoice::blend instead of the nearest slice
 };
 int run_sample(const SampleArgs& args);
 

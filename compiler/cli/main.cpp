@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   s->add_option("--phi", sample.phi_deg, "Incident azimuth in degrees");
   s->add_option("--count", sample.count, "Number of samples")->required();
   s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)");
+  s->add_flag("--blend", sample.blend, "Serve a direction between slices by the blend of its neighbours (default: the nearest slice)");
 
   auto* models = app.add_subcommand("models", "List the models, their parameters, defaults and valid ranges");
 

@@ -14,7 +14,9 @@ int run_sample(const SampleArgs& args) {
   if (!std::isfinite(args.phi_deg)) throw std::runtime_error("--phi must be finite");
   Library lib;
   std::string error;
-  if (!lib.open(args.file, &error)) throw std::runtime_error(error);
+  OpenOptions options;
+  options.slice_choice = args.blend ? SliceChoice::blend : SliceChoice::nearest;
+  if (!lib.open(args.file, &error, options)) throw std::runtime_error(error);
   const Material* m = lib.find(args.material);
   if (!m) throw std::runtime_error(args.file + ": no material named '" + args.material + "'");
 
