@@ -73,11 +73,6 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   }
 }
 
-// sample() and pdf() must report the same density bit for bit, and a sample reuses the f its
-// accepting trial computed as one term of that density. Every value both sides use comes from
-// the same out-of-line function applied to the same float direction (inlined copies may be
-// compiled differently: at -O2 GCC's vectorised float→double conversion once gave densities up
-// to 3e-4 relative apart for an n = 10⁴ lobe).
 // Adds slice `index` with weight w to the mixture, turned from its azimuth onto wo's
 // (cos_phi, sin_phi); slices without energy are left out.
 void add_component(const Material::State& m, int index, double w, double cos_phi, double sin_phi, SliceMixture* mix) {
@@ -90,6 +85,11 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
   mix->sin_rot[c] = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
 }
 
+// sample() and pdf() must report the same density bit for bit, and a sample reuses the f its
+// accepting trial computed as one term of that density. Every value both sides use comes from
+// the same out-of-line function applied to the same float direction (inlined copies may be
+// compiled differently: at -O2 GCC's vectorised float→double conversion once gave densities up
+// to 3e-4 relative apart for an n = 10⁴ lobe).
 [[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
   int j0, j1;
