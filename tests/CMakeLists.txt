@@ -11,6 +11,7 @@ add_executable(brdfbake_tests
   merl_test.cpp
   model_stress_test.cpp
   model_fuzz_test.cpp
+  nearest_elevation_test.cpp
   energy_test.cpp
   htsg_series_test.cpp
   quadtree_bounds_test.cpp

@@ -115,6 +115,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   st->theta_slices = nt;
   st->phi_slices = np;
   st->slices_per_radian = nt / (kPi / 2);
+  st->nearest_theta.build(nt);
   st->phi_period = set->phi_period();
   st->phi_mirror = set->phi_mirror();
   st->phi_origin = set->phi_origin();

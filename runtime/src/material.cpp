@@ -97,17 +97,16 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
   azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
   const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
-  const double theta = coarse_atan2(rho, wo.z);
   const double inv_rho = rho > 0 ? 1 / rho : 0.0;
   const double cos_phi = rho > 0 ? wo.x * inv_rho : 1.0, sin_phi = wo.y * inv_rho;
-
-  const double tx = theta * m.slices_per_radian;
-  const int last = m.theta_slices - 1;
   if (!m.blend_slices) {  // the nearest corner alone
-    const int k = std::min(static_cast<int>(tx + 0.5), last);
+    const int k = m.nearest_theta(wo.x, wo.y, wo.z);
     add_component(m, k * m.phi_slices + (tp < 0.5 ? j0 : j1), 1.0, cos_phi, sin_phi, &mix);
     return mix;
   }
+
+  const double tx = coarse_atan2(rho, wo.z) * m.slices_per_radian;
+  const int last = m.theta_slices - 1;
   int k = static_cast<int>(tx);
   double t = tx - k;
   if (k >= last) k = last, t = 0;  // beyond the last slice: use it alone

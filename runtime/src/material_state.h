@@ -9,6 +9,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/runtime.h"
 #include "alias_table.h"
+#include "nearest_elevation.h"
 
 namespace brdfbake {
 
@@ -47,6 +48,7 @@ struct Material::State {
   double slices_per_radian = 0, phi_step = 0, phi_period = 0;  // of θ: slices_per_radian = theta_slices / (π/2)
   bool phi_mirror = false;
   bool blend_slices = false;  // SliceChoice::blend, else the nearest slice alone
+  detail::NearestElevation nearest_theta;
   double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;  // the mirror across azimuth phi_origin
   std::vector<detail::SliceState> slices;
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
