@@ -61,25 +61,24 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
   }
   std::uint64_t spent = 0;
-  double seen = 0;  // largest f of the ring being summed
-  auto node_value = [&](double r, double z, int j) {
-    const double f = brdf.eval_luminance(Dir{r * nodes.cos_phi[j], r * nodes.sin_phi[j], z}, wo);
-    seen = std::max(seen, f);
+  auto node_value = [&](Ring& g, int j) {
+    const double f = brdf.eval_luminance(Dir{g.r * nodes.cos_phi[j], g.r * nodes.sin_phi[j], g.z}, wo);
+    g.seen = std::max(g.seen, f);
     return nodes.jacobian[j] * f;
   };
   // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
   // mirror images (the centre is then π or 2π), and every stride's node set is closed under
   // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
   const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
-  auto ring_sum = [&](double r, double z, int first, int stride) {
+  auto ring_sum = [&](Ring& g, int first, int stride) {
     double sum = 0;
     if (!mirrored) {
-      for (int j = first; j < kMaxAzimuths; j += stride) sum += node_value(r, z, j);
+      for (int j = first; j < kMaxAzimuths; j += stride) sum += node_value(g, j);
       spent += (kMaxAzimuths - first + stride - 1) / stride;
       return sum;
     }
     for (int j = first; j <= kMaxAzimuths / 2; j += stride, ++spent)
-      sum += (j == 0 || j == kMaxAzimuths / 2 ? 1 : 2) * node_value(r, z, j);
+      sum += (j == 0 || j == kMaxAzimuths / 2 ? 1 : 2) * node_value(g, j);
     return sum;
   };
 
@@ -117,14 +116,13 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
       g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
       const int first = thorough ? kThoroughAzimuths : kMinAzimuths;
       g.stride = kMaxAzimuths / first;
-      seen = 0;
-      g.sum = ring_sum(g.r, g.z, 0, g.stride);
+      g.seen = 0;
+      g.sum = ring_sum(g, 0, g.stride);
       const double coarse = g.sum * 2 * kPi / first;
-      g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
+      g.sum += ring_sum(g, g.stride / 2, g.stride);
       g.stride /= 2;
       g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(g.value - coarse);
-      g.seen = seen;
       total += g.weight * g.value;
       rings.push_back(g);
     }
@@ -133,18 +131,17 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
   // Nodes below kMissedPeak of the image's peak on the ring, where that peak over the whole ring
   // would matter: the lobe lies between them, and the error estimate cannot see it.
+  const EvaluationImage* guide = brdf.anisotropic() ? image : nullptr;  // isotropic lobes peak where nodes crowd
   auto missed_peak = [&](const Ring& g) {
-    if (image == nullptr || !brdf.anisotropic()) return false;  // isotropic lobes peak where nodes crowd
-    const double to_g = disk_function_value(image->map(), Dir{0, 0, g.z}, 1.0);  // g = f · to_g on the ring
-    const double peak = image->ring_peak(g.z, g.seen * to_g / kMissedPeak);
+    if (guide == nullptr) return false;
+    const double to_g = disk_function_value(guide->map(), Dir{0, 0, g.z}, 1.0);  // g = f · to_g on the ring
+    const double peak = guide->ring_peak(g.z, g.seen * to_g / kMissedPeak);
     return g.seen * to_g < kMissedPeak * peak && g.weight * 2 * kPi * peak / to_g > budget;
   };
   total = 0;
   for (Ring& g : rings) {
     while (g.stride > finest && (measured || g.weight * g.change > budget || missed_peak(g))) {
-      seen = g.seen;
-      g.sum += ring_sum(g.r, g.z, g.stride / 2, g.stride);
-      g.seen = seen;
+      g.sum += ring_sum(g, g.stride / 2, g.stride);
       g.stride /= 2;
       const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(finer - g.value);
