@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <unordered_map>
 
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
@@ -104,6 +105,15 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
   const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label);
   out.evaluations = image.evaluations();
+  // A slice symmetric about y = 0 (its image is, row for row) has mirror-image leaves: square
+  // (depth, ix, iy) and (depth, ix, 2^depth − 1 − iy) bound the same values, so the probes of
+  // whichever comes first bound both (half the probing of every isotropic slice).
+  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
+  std::unordered_map<std::uint64_t, double> probed_twin;
+  auto twin_key = [](const PendingNode& n) {
+    const int iy = std::min(n.iy, (1 << n.depth) - 1 - n.iy);
+    return std::uint64_t(n.depth) << 56 | std::uint64_t(n.ix) << 28 | std::uint64_t(iy);
+  };
 
   // Top-down subdivision in breadth-first order: the four children of a node are appended
   // together, so they are adjacent and always after their parent.
@@ -127,7 +137,13 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     const bool split_by_image = too_loose(volume);
     if (!split_by_image && in_disk) {
       store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
-      safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
+      const auto twin = mirrored ? probed_twin.find(twin_key(n)) : probed_twin.end();
+      if (twin != probed_twin.end()) {
+        safe = twin->second;
+      } else {
+        safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
+        if (mirrored) probed_twin.emplace(twin_key(n), safe);
+      }
     } else if (!in_disk) {
       store_rect(&leaf, cx0, cy0, size, cx0, cy0, cx0, cy0);  // never picked (bound 0); kept in its square
     }
