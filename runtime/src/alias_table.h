@@ -12,6 +12,9 @@ namespace brdfbake::detail {
 struct AliasSlot {
   float probability;    // keep the own index when the scaled remainder is below this
   std::uint32_t alias;  // the index to take otherwise
+  // 1/probability and 1/(1 − probability) (0 where that side is never taken): the pick
+  // rescales the remainder to a fresh uniform by a product, not a division.
+  double inv_own, inv_alias;
 };
 
 // Builds tables one after another, reusing its scratch lists.

@@ -27,10 +27,10 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const AliasSlot& slot = s.alias[i];
   const double q = slot.probability;
   if (frac < q) {
-    *u_rest = frac / q;
+    *u_rest = std::min(frac * slot.inv_own, 0x1.fffffffffffffp-1);
     return s.leaves[i];
   }
-  *u_rest = std::min((frac - q) / (1.0 - q), 0x1.fffffffffffffp-1);
+  *u_rest = std::min((frac - q) * slot.inv_alias, 0x1.fffffffffffffp-1);
   return s.leaves[slot.alias];
 }
 

@@ -9,6 +9,7 @@
 // Either way the solid-angle density of samples drawn ∝ g is f·cos θ / ∫ f cos dω.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "brdfbake/vec.h"
@@ -20,8 +21,8 @@ enum class DiskMap : unsigned char { projected = 0, equal_area = 1 };
 // Direction of the upper hemisphere for the disk point (px, py), |p| <= 1.
 inline Dir disk_to_direction(DiskMap map, double px, double py) {
   const double s2 = px * px + py * py;
-  if (map == DiskMap::projected) return {px, py, std::sqrt(std::fmax(0.0, 1.0 - s2))};
-  const double k = std::sqrt(std::fmax(0.0, 2.0 - s2));
+  if (map == DiskMap::projected) return {px, py, std::sqrt(std::max(0.0, 1.0 - s2))};
+  const double k = std::sqrt(std::max(0.0, 2.0 - s2));
   return {px * k, py * k, 1.0 - s2};
 }
 
@@ -32,7 +33,7 @@ inline double disk_function_value(DiskMap map, const Dir& d, double f) {
 
 // Disk point of a unit direction with z >= 0.
 inline void direction_to_disk(DiskMap map, const Dir& w, double* px, double* py) {
-  const double k = map == DiskMap::projected ? 1.0 : 1.0 / std::sqrt(1.0 + std::fmax(0.0, w.z));
+  const double k = map == DiskMap::projected ? 1.0 : 1.0 / std::sqrt(1.0 + std::max(0.0, w.z));
   *px = w.x * k;
   *py = w.y * k;
 }
