@@ -21,17 +21,17 @@ namespace {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// ns per call of fn(i) over n calls, the best of 3 runs (the machine may be shared).
+// ns per call of fn(i), one run of n calls.
 template <class F>
-double ns_per(int n, F&& fn) {
-  double best = 1e300;
-  for (int run = 0; run < 3; ++run) {
-    const auto t = Clock::now();
-    for (int i = 0; i < n; ++i) fn(i);
-    best = std::min(best, seconds_since(t) * 1e9 / n);
-  }
-  return best;
+double ns_once(int n, F&& fn) {
+  const auto t = Clock::now();
+  for (int i = 0; i < n; ++i) fn(i);
+  return seconds_since(t) * 1e9 / n;
 }
+// Rounds of timed runs: each round runs every timed function once, in turn, and each keeps its
+// best run. Interleaving exposes all of them to the same background load (this machine may be
+// shared), so the ratios between them stay steady even where the absolute times drift.
+constexpr int kTimingRounds = 7;
 
 // A full-size table in the MERL layout: diffuse plus a lobe in θh, channels differing, 3 %
 // bin noise (measured data is noisy, which is what makes it hard to compress), and
@@ -104,7 +104,7 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   if (!blended.open(path, &error, blend)) return false;
   const Material& m = lib.material(0);
   const Material& mb = blended.material(0);
-  const int n = 400000;
+  const int n = 200000;  // calls a timed run
   std::vector<Vec3> wos(1024);
   detail::Pcg32 rng(1);
   for (auto& w : wos) {
@@ -113,20 +113,28 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   }
   std::vector<float> us(2 * n);
   for (auto& u : us) u = float(rng.next_double());
-  row->ns_sample = ns_per(n, [&](int k) { *sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
-  row->ns_blend = ns_per(n, [&](int k) { *sink += mb.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; });
+  auto sample = [&](int k) { *sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; };
+  auto sample_blend = [&](int k) { *sink += mb.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; };
   // Uniform hemisphere: z = u0; cosine: Malley's method followed by one f evaluation for the
   // weight, as a renderer does.
-  row->ns_uniform = ns_per(n, [&](int k) {
+  auto uniform = [&](int k) {
     const double z = us[2 * k], r = std::sqrt(std::max(0.0, 1 - z * z)), p = 2 * kPi * us[2 * k + 1];
     *sink += r * std::cos(p) + r * std::sin(p) + z;
-  });
-  row->ns_cosine = ns_per(n, [&](int k) {
+  };
+  auto cosine = [&](int k) {
     const double r = std::sqrt(double(us[2 * k])), p = 2 * kPi * us[2 * k + 1];
     const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
     *sink += m.eval(wos[k & 1023], wi).r * kPi;
-  });
-  row->ns_pdf = ns_per(n, [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); });
+  };
+  auto pdf = [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); };
+  row->ns_sample = row->ns_blend = row->ns_uniform = row->ns_cosine = row->ns_pdf = 1e300;
+  for (int round = 0; round < kTimingRounds; ++round) {
+    row->ns_sample = std::min(row->ns_sample, ns_once(n, sample));
+    row->ns_cosine = std::min(row->ns_cosine, ns_once(n, cosine));
+    row->ns_blend = std::min(row->ns_blend, ns_once(n, sample_blend));
+    row->ns_uniform = std::min(row->ns_uniform, ns_once(n, uniform));
+    row->ns_pdf = std::min(row->ns_pdf, ns_once(n, pdf));
+  }
   auto baked = [](const Material& mat) {
     return [&mat](const Vec3& wo, float u0, float u1) { return double(luminance(mat.sample(wo, u0, u1).weight)); };
   };
