@@ -31,10 +31,10 @@ TEST(AliasTable, SlotsCarryTheReciprocalsOfTheirSides) {
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double q = table[i].probability;
     if (q > 0) {
-      EXPECT_NEAR(table[i].inv_own * q, 1.0, 1e-15) << i;
+      EXPECT_NEAR(table[i].inv_own * q, 1.0, 1e-7) << i;
     }
     if (q < 1) {
-      EXPECT_NEAR(table[i].inv_alias * (1 - q), 1.0, 1e-15) << i;
+      EXPECT_NEAR(table[i].inv_alias * (1 - q), 1.0, 1e-7) << i;
     }
     split += q > 0 && q < 1;
   }

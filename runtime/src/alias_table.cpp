@@ -5,7 +5,7 @@ namespace brdfbake::detail {
 void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot* table) {
   double total = 0;
   for (std::uint32_t i = 0; i < n; ++i) total += weights[i];
-  for (std::uint32_t i = 0; i < n; ++i) table[i] = {1.0f, i, 1.0, 0.0};
+  for (std::uint32_t i = 0; i < n; ++i) table[i] = {1.0f, i, 1.0f, 0.0f};
   if (!(total > 0)) return;
 
   // Scaled so that the mean is 1; indices below 1 borrow the rest of their column from one
@@ -22,7 +22,7 @@ void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot*
   while (!small.empty() && !large.empty()) {
     const std::uint32_t s = small.back(), l = large.back();
     small.pop_back();
-    table[s] = {static_cast<float>(scaled[s]), l, 0.0, 0.0};
+    table[s] = {static_cast<float>(scaled[s]), l, 0.0f, 0.0f};
     scaled[l] = (scaled[l] + scaled[s]) - 1.0;
     if (scaled[l] < 1.0) {
       large.pop_back();
@@ -30,12 +30,12 @@ void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot*
     }
   }
   // Whatever remains is 1 up to rounding: it keeps its own column.
-  for (std::uint32_t i : small) table[i] = {1.0f, i, 0.0, 0.0};
-  for (std::uint32_t i : large) table[i] = {1.0f, i, 0.0, 0.0};
+  for (std::uint32_t i : small) table[i] = {1.0f, i, 0.0f, 0.0f};
+  for (std::uint32_t i : large) table[i] = {1.0f, i, 0.0f, 0.0f};
   for (std::uint32_t i = 0; i < n; ++i) {
     const double q = table[i].probability;
-    table[i].inv_own = q > 0 ? 1 / q : 0.0;
-    table[i].inv_alias = q < 1 ? 1 / (1 - q) : 0.0;
+    table[i].inv_own = q > 0 ? static_cast<float>(1 / q) : 0.0f;
+    table[i].inv_alias = q < 1 ? static_cast<float>(1 / (1 - q)) : 0.0f;
   }
 }
 

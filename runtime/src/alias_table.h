@@ -13,8 +13,11 @@ struct AliasSlot {
   float probability;    // keep the own index when the scaled remainder is below this
   std::uint32_t alias;  // the index to take otherwise
   // 1/probability and 1/(1 − probability) (0 where that side is never taken): the pick
-  // rescales the remainder to a fresh uniform by a product, not a division.
-  double inv_own, inv_alias;
+  // rescales the remainder to a fresh uniform by a product, not a division. Floats keep the
+  // slot at 16 bytes (an anisotropic material's tables are megabytes, read at random); the
+  // rounding (< 1e-7 relative) stretches the fresh uniform by at most that before its clamp
+  // below 1: far below the float rounding of the sampled direction itself.
+  float inv_own, inv_alias;
 };
 
 // Builds tables one after another, reusing its scratch lists.

@@ -57,16 +57,19 @@ double coarse_atan2(double y, double x) {
 void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, double* t, bool* mirrored) {
   *j0 = *j1 = 0, *t = 0, *mirrored = false;
   if (m.phi_slices <= 1) return;  // isotropic: no azimuth to find
-  double rel = std::fmod(coarse_atan2(wo.y, wo.x) - m.phi_origin, m.phi_period);
+  // The azimuth from the symmetry axis, reduced to [0, period]: it lies within a few periods
+  // (|atan2| ≤ π, the origin reduced at open), so truncation does it without libm's fmod.
+  double rel = coarse_atan2(wo.y, wo.x) - m.phi_origin_reduced;
+  rel -= m.phi_period * static_cast<int>(rel * m.inv_phi_period);
   if (rel < 0) rel += m.phi_period;
   if (m.phi_mirror) {
     if (rel > 0.5 * m.phi_period) rel = m.phi_period - rel, *mirrored = true;
-    const double px = rel / m.phi_step;
+    const double px = rel * m.inv_phi_step;
     *j0 = std::min(static_cast<int>(px), m.phi_slices - 2);
     *t = std::clamp(px - *j0, 0.0, 1.0);
     *j1 = *j0 + 1;
   } else {
-    const double px = rel / m.phi_step;
+    const double px = rel * m.inv_phi_step;
     *j0 = std::min(static_cast<int>(px), m.phi_slices - 1);
     *t = px - *j0;
     *j1 = (*j0 + 1) % m.phi_slices;
