@@ -105,6 +105,35 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
   }
 }
 
+// The bake's evaluation with wo fixed (BrdfModel::Incident: what a model computes from wo alone,
+// computed once a slice) gives f bit for bit as evaluating (wi, wo) afresh, for random
+// parameters, RGB among them (per-channel values, the single luminance model), directions from
+// the normal to grazing, and wi below the horizon.
+TEST_P(Fuzz, FixedIncidentEvaluationMatchesAFreshOne) {
+  const ModelTable& t = *compiler::find_model_table(GetParam());
+  detail::Pcg32 rng(0x1c1d + std::hash<std::string>()(t.id));
+  std::vector<std::string> entries;
+  for (int i = 0; i < 40; ++i) entries.push_back(random_entry(t, i, rng));
+  TempDir dir;
+  write_text(dir.path("library.json"), library_json(entries));
+  const auto specs = compiler::load_material_library(dir.path("library.json"), {});
+  auto direction = [&](double min_z) {
+    const double z = min_z + (1 - min_z) * rng.next_double(), r = std::sqrt(1 - z * z), p = 2 * kPi * rng.next_double();
+    return Dir{r * std::cos(p), r * std::sin(p), z};
+  };
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const BrdfModel brdf = compiler::make_brdf(specs[i]);
+    for (int w = 0; w < 8; ++w) {
+      const Dir wo = direction(w == 0 ? 0.999999 : 1e-4);
+      const BrdfModel::Incident at = brdf.incident(wo);
+      for (int k = 0; k < 64; ++k) {
+        const Dir wi = direction(k % 16 == 0 ? -1.0 : 1e-4);
+        ASSERT_EQ(brdf.eval_luminance(wi, at), brdf.eval_luminance(wi, wo)) << entries[i] << " wo.z " << wo.z << " wi.z " << wi.z;
+      }
+    }
+  }
+}
+
 TEST_P(Fuzz, ValuesOutsideARangeAreRejectedNamingTheParameter) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   TempDir dir;

@@ -61,8 +61,9 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
   }
   std::uint64_t spent = 0;
+  const BrdfModel::Incident incident = brdf.incident(wo);
   auto node_value = [&](Ring& g, int j) {
-    const double f = brdf.eval_luminance(Dir{g.r * nodes.cos_phi[j], g.r * nodes.sin_phi[j], g.z}, wo);
+    const double f = brdf.eval_luminance(Dir{g.r * nodes.cos_phi[j], g.r * nodes.sin_phi[j], g.z}, incident);
     g.seen = std::max(g.seen, f);
     return nodes.jacobian[j] * f;
   };

@@ -41,15 +41,15 @@ double cell_disk_area(double x0, double y0, double h) {
 
 namespace {
 // g at direction wi, after the model's value has passed the checks every bake applies.
-double checked_disk_value(const BrdfModel& brdf, const Dir& wi, const Dir& wo, DiskMap map, const std::string& label) {
-  const double f = brdf.eval_luminance(wi, wo);
-  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, wo, f);
+double checked_disk_value(const BrdfModel& brdf, const Dir& wi, const BrdfModel::Incident& incident, DiskMap map, const std::string& label) {
+  const double f = brdf.eval_luminance(wi, incident);
+  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, incident.wo(), f);
   return disk_function_value(map, wi, f);
 }
 }  // namespace
 
-double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label) {
-  return checked_disk_value(brdf, disk_to_direction(map, px, py), wo, map, label);
+double disk_function(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py, const std::string& label) {
+  return checked_disk_value(brdf, disk_to_direction(map, px, py), incident, map, label);
 }
 
 namespace {
@@ -82,6 +82,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   const bool piecewise_constant = brdf.piecewise_constant();
+  const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
   // Vertex values; outside the disk g is continued by its value at the rim point in the same
   // direction, so that cells cut by the circle see the function they cover.
   // A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this
@@ -100,7 +101,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       double px = -1 + i * h, py = -1 + j * h;
       if (px * px + py * py > reach2) continue;
       pull_inside_rim(&px, &py);
-      v[std::size_t(j) * n + i] = disk_function(brdf, wo, map, px, py, label);
+      v[std::size_t(j) * n + i] = disk_function(brdf, incident, map, px, py, label);
       ++evaluations_;
     }
   }
@@ -123,7 +124,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       for (int a2 = 0; a2 < kRimSubgrid; ++a2) {
         const double px = x0 + (a2 + 0.5) * h / kRimSubgrid, py = y0 + (b2 + 0.5) * h / kRimSubgrid;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
-        m = std::max(m, disk_function(brdf, wo, map, px, py, label));
+        m = std::max(m, disk_function(brdf, incident, map, px, py, label));
         ++evaluations_;
       }
     return m + kCurvatureFactor * curv / (kRimSubgrid * kRimSubgrid);
@@ -174,8 +175,8 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
   }
-  raise_around_mirror(brdf, wo, map, label);
-  if (brdf.has_ridge()) raise_along_ridge(brdf, wo, map, label);
+  raise_around_mirror(brdf, incident, map, label);
+  if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label);
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
     for (int y = 0; y < side; ++y)
@@ -196,19 +197,20 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
 // The mirror direction is where most lobes peak, and where a model may be discontinuous
 // (Schlick's anisotropy at h = n, where its convention gives the sup of the nearby values): the
 // largest value at and right around it bounds the cells around it, whatever the vertices show.
-void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label) {
-  const Dir mirror = reflect_about_normal(wo);
+void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                          const std::string& label) {
+  const Dir mirror = reflect_about_normal(incident.wo());
   double px, py;
   direction_to_disk(map, mirror, &px, &py);
   pull_inside_rim(&px, &py);
   // The exact mirror direction (h = n exactly: a model's convention there holds) and a tiny
   // ring around it: a point discontinuity takes its sup along some direction of approach.
-  double g = checked_disk_value(brdf, mirror, wo, map, label);
+  double g = checked_disk_value(brdf, mirror, incident, map, label);
   for (int k = 0; k < kMirrorRing; ++k) {
     const double a = 2 * kPi * k / kMirrorRing;
     double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
     pull_inside_rim(&qx, &qy);
-    g = std::max(g, disk_function(brdf, wo, map, qx, qy, label));
+    g = std::max(g, disk_function(brdf, incident, map, qx, qy, label));
   }
   g *= kRelativeMargin;
   evaluations_ += 1 + kMirrorRing;
@@ -227,7 +229,9 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
 // A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
 // ridge() changes sign along a cell edge, its crossing is found by bisection and g there
 // (on the ridge's crest) bounds the cells on both sides of that edge.
-void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label) {
+void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                        const std::string& label) {
+  const Dir& wo = incident.wo();
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   auto vertex = [&](int i, int j, double* px, double* py) {
@@ -253,7 +257,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const Dir& wo, Di
       if ((sm < 0) == (sa < 0)) ax = mx, ay = my, sa = sm; else bx = mx, by = my;
     }
     ++evaluations_;
-    return kRelativeMargin * disk_function(brdf, wo, map, 0.5 * (ax + bx), 0.5 * (ay + by), label);
+    return kRelativeMargin * disk_function(brdf, incident, map, 0.5 * (ax + bx), 0.5 * (ay + by), label);
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

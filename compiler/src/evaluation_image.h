@@ -35,8 +35,8 @@ class EvaluationImage {
   double ring_peak(double z, double below) const;
 
  private:
-  void raise_around_mirror(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
-  void raise_along_ridge(const BrdfModel& brdf, const Dir& wo, DiskMap map, const std::string& label);
+  void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
+  void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
 
   double radius_of(double z) const;      // disk radius of the directions with cos θ = z
@@ -53,7 +53,9 @@ class EvaluationImage {
   std::vector<std::size_t> level_offset_;
 };
 
-// g at disk point p for incident direction wo, with the model's checks (used by the probes).
-double disk_function(const BrdfModel& brdf, const Dir& wo, DiskMap map, double px, double py, const std::string& label);
+// g at disk point p for the incident direction of `at` (brdf.incident(wo)), with the checks
+// every bake applies to a value (used by the probes).
+double disk_function(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py,
+                     const std::string& label);
 
 }  // namespace brdfbake::compiler

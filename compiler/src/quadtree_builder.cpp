@@ -50,7 +50,7 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
 // discontinuity such as Schlick's anisotropy at h = n): the leaf is then probed densely, then
 // searched locally from the best probe with a shrinking step, and bounded by 1.1 × the largest
 // value seen.
-double probed_bound(const BrdfModel& brdf, const Dir& wo, DiskMap map, const fb::Leaf& leaf, double bound, std::uint64_t seed,
+double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const fb::Leaf& leaf, double bound, std::uint64_t seed,
                     const std::string& label, std::uint64_t* evaluations) {
   if (!(bound > 0)) return bound;
   detail::Pcg32 rng(detail::mix64(seed));
@@ -59,7 +59,7 @@ double probed_bound(const BrdfModel& brdf, const Dir& wo, DiskMap map, const fb:
   auto try_point = [&](double px, double py) {
     if (px < x0 || py < y0 || px > x0 + width || py > y0 + height) return;
     if (px * px + py * py >= 1.0) return;
-    const double g = disk_function(brdf, wo, map, px, py, label);
+    const double g = disk_function(brdf, incident, map, px, py, label);
     ++*evaluations;
     if (g > seen) seen = g, best_x = px, best_y = py;
   };
@@ -104,6 +104,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   const double st = std::sin(double(theta));
   const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
   const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label);
+  const BrdfModel::Incident incident = brdf.incident(wo);
   out.evaluations = image.evaluations();
   // A slice symmetric about y = 0 (its image is, row for row) has mirror-image leaves: square
   // (depth, ix, iy) and (depth, ix, 2^depth − 1 − iy) bound the same values, so the probes of
@@ -141,7 +142,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
       if (twin != probed_twin.end()) {
         safe = twin->second;
       } else {
-        safe = probed_bound(brdf, wo, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
+        safe = probed_bound(brdf, incident, map, leaf, bound, seed ^ (std::uint64_t(leaf_index) << 20), label, &out.evaluations);
         if (mirrored) probed_twin.emplace(twin_key(n), safe);
       }
     } else if (!in_disk) {

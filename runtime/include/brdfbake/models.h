@@ -2,7 +2,8 @@
 // the quadtrees from these evaluators and the runtime evaluates the same code while sampling.
 // Adding a model: a header in models/ (a struct with kCoefficients, load() and eval()), an
 // enum value here and in schema/baked_library.fbs, a member and a case in BrdfModel::visit,
-// and its parameter table in compiler/src/model_parameters.cpp.
+// and its parameter table in compiler/src/model_parameters.cpp. A model that computes part of f
+// from wo alone may also declare an Incident (see HasIncident), listed in BrdfModel::Incident.
 //
 // Colour: a model's coefficients are one block per channel, one block (grey) or three (RGB),
 // each evaluated by the same scalar code; the sampler follows the luminance of f.
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <type_traits>
 #include <utility>
+#include <variant>
 
 #include "brdfbake/models/ashikhmin_shirley.h"
 #include "brdfbake/models/beard_maxwell.h"
@@ -65,6 +67,30 @@ struct HasRidge : std::false_type {};
 template <class M>
 struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().has_ridge())>> : std::true_type {};
 
+// Models that compute part of f from wo alone declare a struct Incident, incident(wo) and
+// eval(wi, wo, incident): callers evaluating many wi against one wo (a bake's slice) compute it once.
+template <class M, class = void>
+struct HasIncident : std::false_type {};
+template <class M>
+struct HasIncident<M, std::void_t<typename M::Incident>> : std::true_type {};
+struct NoIncident {};
+template <class M, bool = HasIncident<M>::value>
+struct IncidentOf {
+  using type = NoIncident;
+};
+template <class M>
+struct IncidentOf<M, true> {
+  using type = typename M::Incident;
+};
+template <class M>
+double eval_at(const M& m, const Dir& wi, const Dir& wo, const typename IncidentOf<M>::type& in) {
+  if constexpr (HasIncident<M>::value) {
+    return m.eval(wi, wo, in);
+  } else {
+    return m.eval(wi, wo);
+  }
+}
+
 // Models that are affine in some coefficients taken together declare kLinearCoefficients, a
 // bit mask of their indices in the block (see Channels).
 template <class M, class = void>
@@ -104,6 +130,25 @@ struct Channels {
     if (count == 1) return channel[0].eval(wi, wo);
     if (single_luminance) return grey.eval(wi, wo);
     return brdfbake::luminance(channel[0].eval(wi, wo), channel[1].eval(wi, wo), channel[2].eval(wi, wo));
+  }
+  // The channels' values of wo alone, and the luminance from them (the same value as above).
+  static constexpr bool kHasIncident = HasIncident<M>::value;
+  struct Incident {
+    typename IncidentOf<M>::type channel[3], grey;
+  };
+  Incident incident(const Dir& wo) const {
+    Incident in{};
+    if constexpr (kHasIncident) {
+      for (int k = 0; k < count; ++k) in.channel[k] = channel[k].incident(wo);
+      if (single_luminance) in.grey = grey.incident(wo);
+    }
+    return in;
+  }
+  double luminance(const Dir& wi, const Dir& wo, const Incident& in) const {
+    if (count == 1) return eval_at(channel[0], wi, wo, in.channel[0]);
+    if (single_luminance) return eval_at(grey, wi, wo, in.grey);
+    return brdfbake::luminance(eval_at(channel[0], wi, wo, in.channel[0]), eval_at(channel[1], wi, wo, in.channel[1]),
+                               eval_at(channel[2], wi, wo, in.channel[2]));
   }
   Rgb rgb(const Dir& wi, const Dir& wo) const {
     if (count == 1) {
@@ -164,6 +209,7 @@ struct Channels {
 // The measured table is RGB by itself.
 struct MerlChannels {
   Merl table;
+  static constexpr bool kHasIncident = false;
   double luminance(const Dir& wi, const Dir& wo) const { return table.eval(wi, wo); }
   Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
   bool anisotropic() const { return false; }
@@ -235,6 +281,38 @@ class BrdfModel {
   }
   double eval_luminance(const Dir& wi, const Dir& wo) const {
     return visit(*this, [&](const auto& m) { return m.luminance(wi, wo); });
+  }
+
+  // f_r(·, wo) for one fixed wo: what the model computes from wo alone, computed once
+  // (HTSG's shadowing of wo, Poulin–Fournier's arcs seen from wo). For callers that evaluate
+  // many wi against one wo, as a bake does ~10⁵ times a slice. Same values as eval_luminance;
+  // an Incident is only meaningful for the model that made it.
+  class Incident {
+   public:
+    const Dir& wo() const { return wo_; }
+
+   private:
+    friend class BrdfModel;
+    Dir wo_;
+    std::variant<std::monostate, models::Channels<models::Htsg>::Incident, models::Channels<models::PoulinFournier>::Incident>
+        data_;
+  };
+  Incident incident(const Dir& wo) const {
+    Incident in;
+    in.wo_ = wo;
+    visit(*this, [&](const auto& m) {
+      if constexpr (std::decay_t<decltype(m)>::kHasIncident) in.data_ = m.incident(wo);
+    });
+    return in;
+  }
+  double eval_luminance(const Dir& wi, const Incident& in) const {
+    return visit(*this, [&](const auto& m) {
+      using C = std::decay_t<decltype(m)>;
+      if constexpr (C::kHasIncident) {
+        if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.luminance(wi, in.wo_, *data);
+      }
+      return m.luminance(wi, in.wo_);
+    });
   }
 
  private:

@@ -153,7 +153,13 @@ struct Htsg {
     const double x = m, r = 1 / (x * x);
     return x * std::log(x) - x + 0.5 * std::log(2 * kPi * x) + (1 - r * (1.0 / 30 - r / 105)) / (12 * x);
   }
-  double eval(const Dir& wi, const Dir& wo) const {
+  // What wo contributes by itself: its Side (one erfc and one exp of every evaluation).
+  struct Incident {
+    Side side_o;
+  };
+  Incident incident(const Dir& wo) const { return {side(wo.z)}; }
+  double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
+  double eval(const Dir& wi, const Dir& wo, const Incident& in) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
     double f = a * kInvPi;
@@ -161,7 +167,7 @@ struct Htsg {
     const Dir v = wi + wo;
     const double cd = std::sqrt(std::max(0.0, 0.5 * (1 + dot(wi, wo))));
     const double geometry = dot(v, v) / v.z;
-    const Side side_i = side(ci), side_o = side(co);
+    const Side side_i = side(ci), &side_o = in.side_o;
     const double s0 = effective_roughness(side_i, side_o);
     const double kg = wavenumber * s0 * (ci + co);
     const double d = d_norm * series(kg * kg, v_scale * (v.x * v.x + v.y * v.y));

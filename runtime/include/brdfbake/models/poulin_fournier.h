@@ -65,29 +65,47 @@ struct PoulinFournier {
     return r;
   }
 
-  double eval(const Dir& wi, const Dir& wo) const {
+  // What wo contributes by itself: its cross-section angle and length, the cylinder arc and
+  // the floor span it sees, and its mirror direction (the geometry of one of the two sides).
+  struct Incident {
+    double u = 0, psi = 0, r = 0;
+    Interval arc{0, 0}, floor{0, 0};
+    Dir mirror;
+  };
+  Incident incident(const Dir& wo) const {
+    Incident in;
+    if (!(wo.z > 0)) return in;
+    in.u = -wo.x * ty + wo.y * tx;
+    in.psi = std::atan2(in.u, wo.z);
+    in.r = std::hypot(in.u, wo.z);
+    in.arc = arc_lit(in.psi);
+    in.floor = floor_lit(in.u / wo.z);
+    in.mirror = reflect_about_normal(wo);
+    return in;
+  }
+  double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
+  double eval(const Dir& wi, const Dir& wo, const Incident& o) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
-    const double iu = -wi.x * ty + wi.y * tx, ou = -wo.x * ty + wo.y * tx;
-    const double psi_i = std::atan2(iu, ci), psi_o = std::atan2(ou, co);
-    const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
+    const double iu = -wi.x * ty + wi.y * tx;
+    const double psi_i = std::atan2(iu, ci), ri = std::hypot(iu, ci);
     const double cosio = dot(wi, wo);
     double total = 0;
 
-    const Interval li = arc_lit(psi_i), lo = arc_lit(psi_o);
-    const double a = std::max(li.lo, lo.lo), b = std::min(li.hi, lo.hi);
+    const Interval li = arc_lit(psi_i);
+    const double a = std::max(li.lo, o.arc.lo), b = std::min(li.hi, o.arc.hi);
     if (b > a) {
       // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2]
-      const double s = psi_i + psi_o;
-      const double cosine = 0.5 * ri * ro * ((b - a) * std::cos(psi_i - psi_o) + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
+      const double s = psi_i + o.psi;
+      const double cosine = 0.5 * ri * o.r * ((b - a) * std::cos(psi_i - o.psi) + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
       total += kd * kInvPi * cosine;
-      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, psi_o, iu, ci, ou, co, cosio);
+      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, o.psi, ri, o.r, cosio);
     }
 
-    const Interval fi = floor_lit(iu / ci), fo = floor_lit(ou / co);
-    const double seen = std::min(fi.hi, fo.hi) - std::max(fi.lo, fo.lo);
+    const Interval fi = floor_lit(iu / ci);
+    const double seen = std::min(fi.hi, o.floor.hi) - std::max(fi.lo, o.floor.lo);
     if (seen > 0) {
-      const double r = dot(reflect_about_normal(wo), wi);
+      const double r = dot(o.mirror, wi);
       const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * std::pow(r, n) : 0.0);
       total += seen * floor_brdf * ci * co;
     }
@@ -96,11 +114,9 @@ struct PoulinFournier {
 
  private:
   // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B.
-  // (iu, ci) and (ou, co): the cross-section components of wi and wo.
-  double lobe_integral(double a, double b, double psi_i, double psi_o, double iu, double ci, double ou, double co,
-                       double cosio) const {
+  // ri, ro: the lengths of the cross-section components of wi and wo.
+  double lobe_integral(double a, double b, double psi_i, double psi_o, double ri, double ro, double cosio) const {
     // (n·wi)(n·wo) = (ri ro / 2)[cos(2ψ − ψi − ψo) + cos(ψi − ψo)], r = 2 (n·wi)(n·wo) − wi·wo.
-    const double ri = std::hypot(iu, ci), ro = std::hypot(ou, co);
     const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
