@@ -284,7 +284,7 @@ class BrdfModel {
   }
 
   // f_r(·, wo) for one fixed wo: what the model computes from wo alone, computed once
-  // (HTSG's shadowing of wo, Poulin–Fournier's arcs seen from wo). For callers that evaluate
+  // (HTSG's shadowing of wo, Oren–Nayar's θo, Poulin–Fournier's arcs seen from wo). For callers that evaluate
   // many wi against one wo, as a bake does ~10⁵ times a slice. Same values as eval_luminance;
   // an Incident is only meaningful for the model that made it.
   class Incident {
@@ -294,7 +294,8 @@ class BrdfModel {
    private:
     friend class BrdfModel;
     Dir wo_;
-    std::variant<std::monostate, models::Channels<models::Htsg>::Incident, models::Channels<models::PoulinFournier>::Incident>
+    std::variant<std::monostate, models::Channels<models::Htsg>::Incident, models::Channels<models::OrenNayar>::Incident,
+                 models::Channels<models::PoulinFournier>::Incident>
         data_;
   };
   Incident incident(const Dir& wo) const {

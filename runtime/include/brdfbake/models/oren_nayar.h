@@ -29,11 +29,20 @@ struct OrenNayar {
     l2 = 0.17 * rho * rho * kInvPi * s2 / (s2 + 0.13);
     return c[1] >= 0;
   }
-  double eval(const Dir& wi, const Dir& wo) const {
+  // What wo contributes by itself: the length of its tangential part and its elevation.
+  struct Incident {
+    double r, theta;
+  };
+  Incident incident(const Dir& wo) const {
+    const double r = std::hypot(wo.x, wo.y);
+    return {r, std::atan2(r, wo.z)};
+  }
+  double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
+  double eval(const Dir& wi, const Dir& wo, const Incident& o) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
-    const double ri = std::hypot(wi.x, wi.y), ro = std::hypot(wo.x, wo.y);
+    const double ri = std::hypot(wi.x, wi.y), ro = o.r;
     const double cos_dphi = (ri > 0 && ro > 0) ? std::clamp((wi.x * wo.x + wi.y * wo.y) / (ri * ro), -1.0, 1.0) : 0.0;
-    const double ti = std::atan2(ri, wi.z), to = std::atan2(ro, wo.z);
+    const double ti = std::atan2(ri, wi.z), to = o.theta;
     const double alpha = std::max(ti, to), beta = std::min(ti, to);
     const double b2 = 2 * beta * kInvPi;
     const double k2 = c2 * (cos_dphi >= 0 ? std::sin(alpha) : std::sin(alpha) - b2 * b2 * b2);
