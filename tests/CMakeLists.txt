@@ -7,6 +7,7 @@ add_executable(brdfbake_tests
   chi_square_test.cpp
   command_line_test.cpp
   disk_geometry_test.cpp
+  elementary_test.cpp
   material_library_test.cpp
   merl_test.cpp
   model_stress_test.cpp

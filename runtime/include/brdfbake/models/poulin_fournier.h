@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/models/gauss_legendre.h"
 #include "brdfbake/vec.h"
 
@@ -29,6 +30,7 @@ struct PoulinFournier {
   static constexpr unsigned kLinearCoefficients = 0b11;
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
+  int whole_n = -1;  // n when it is a whole number up to 4096 (powers by squaring), else −1
 
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2], period = 2 + c[3], height = c[4], tangent = c[5];
@@ -36,6 +38,7 @@ struct PoulinFournier {
     psi_max = std::acos(std::clamp(-height, -1.0, 1.0));
     floor_half = std::sqrt(std::max(0.0, 1 - height * height));
     lobe_norm = ks * (n + 2) / (2 * kPi);
+    whole_n = n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1;
     return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
   }
   bool anisotropic() const { return height > -1; }
@@ -106,13 +109,15 @@ struct PoulinFournier {
     const double seen = std::min(fi.hi, o.floor.hi) - std::max(fi.lo, o.floor.lo);
     if (seen > 0) {
       const double r = dot(o.mirror, wi);
-      const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * std::pow(r, n) : 0.0);
+      const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * power(r) : 0.0);
       total += seen * floor_brdf * ci * co;
     }
     return total / (period * ci * co);
   }
 
  private:
+  // r^n: by squaring for a whole n (the usual exponents; see elementary.h), pow otherwise.
+  double power(double r) const { return whole_n >= 0 ? whole_power(r, whole_n) : std::pow(r, n); }
   // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B.
   // ri, ro: the lengths of the cross-section components of wi and wo.
   double lobe_integral(double a, double b, double psi_i, double psi_o, double ri, double ro, double cosio) const {
@@ -137,8 +142,8 @@ struct PoulinFournier {
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
       double part = 0;
       for (int q = 0; q < (tail ? 4 : 8); ++q) {
-        const double r = big_a * std::cos(2 * (mid + rad * x[q])) + big_b;
-        if (r > 0) part += rad * w[q] * std::pow(r, n) * 0.5 * (r + cosio);
+        const double r = big_a * cos_near_zero(2 * (mid + rad * x[q])) + big_b;
+        if (r > 0) part += rad * w[q] * power(r) * 0.5 * (r + cosio);
       }
       return part;
     };

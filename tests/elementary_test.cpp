@@ -1,0 +1,38 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brdfbake/models/elementary.h"
+#include "brdfbake/random.h"
+
+namespace brdfbake::models {
+namespace {
+
+// Against std::pow over bases in (0, 1] (a lobe's cosine) and exponents 0…4096, within the
+// documented ~e ulps (each squaring doubles the relative error); 0^0 = 1 like pow.
+TEST(Elementary, WholePowerMatchesPow) {
+  detail::Pcg32 rng(11);
+  EXPECT_EQ(whole_power(0.0, 0), 1.0);
+  EXPECT_EQ(whole_power(0.0, 5), 0.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double x = rng.next_double() + 1e-300;
+    const int e = k < 100 ? k : static_cast<int>(rng.next_u32() % 4097);
+    const double expected = std::pow(x, e);
+    if (expected < 1e-290) continue;  // subnormal results: relative error is meaningless
+    ASSERT_NEAR(whole_power(x, e), expected, (e + 2) * 2.3e-16 * expected) << x << "^" << e;
+  }
+}
+
+// Within 2e-15 of std::cos on the Taylor range (truncation < 1.4e-15 plus rounding), equal to it
+// beyond, NaN for NaN.
+TEST(Elementary, CosNearZeroMatchesCos) {
+  for (int k = -2000; k <= 2000; ++k) {
+    const double x = k * 0.0004;  // [−0.8, 0.8]
+    ASSERT_NEAR(cos_near_zero(x), std::cos(x), 2e-15) << x;
+  }
+  for (const double x : {0.8000001, -0.9, 2.0, 3.14159, -100.0}) EXPECT_EQ(cos_near_zero(x), std::cos(x)) << x;
+  EXPECT_TRUE(std::isnan(cos_near_zero(std::nan(""))));
+}
+
+}  // namespace
+}  // namespace brdfbake::models
