@@ -23,15 +23,15 @@ TEST(Elementary, WholePowerMatchesPow) {
   }
 }
 
-// Within 2e-15 of std::cos on the Taylor range (truncation < 1.4e-15 plus rounding), equal to it
+// Within 2e-15 of std::cos on the Taylor range, 3e-14 out to 3.2 (two doublings), equal to it
 // beyond, NaN for NaN.
-TEST(Elementary, CosNearZeroMatchesCos) {
-  for (int k = -2000; k <= 2000; ++k) {
-    const double x = k * 0.0004;  // [−0.8, 0.8]
-    ASSERT_NEAR(cos_near_zero(x), std::cos(x), 2e-15) << x;
+TEST(Elementary, CosWithinPiMatchesCos) {
+  for (int k = -8000; k <= 8000; ++k) {
+    const double x = k * 0.0004;  // [−3.2, 3.2]
+    ASSERT_NEAR(cos_within_pi(x), std::cos(x), std::fabs(x) <= 0.8 ? 2e-15 : 3e-14) << x;
   }
-  for (const double x : {0.8000001, -0.9, 2.0, 3.14159, -100.0}) EXPECT_EQ(cos_near_zero(x), std::cos(x)) << x;
-  EXPECT_TRUE(std::isnan(cos_near_zero(std::nan(""))));
+  for (const double x : {3.2000001, -3.3, 7.0, -100.0}) EXPECT_EQ(cos_within_pi(x), std::cos(x)) << x;
+  EXPECT_TRUE(std::isnan(cos_within_pi(std::nan(""))));
 }
 
 }  // namespace

@@ -47,9 +47,9 @@ struct PoulinFournier {
   struct Interval {
     double lo, hi;
   };
-  // Cylinder points lit along a direction of cross-section angle psi_w.
-  Interval arc_lit(double psi_w) const {
-    const double reach = period * std::cos(psi_w) - 1;  // sin δ beyond this hits the neighbour
+  // Cylinder points lit along a direction of cross-section angle psi_w (cos_w = cos psi_w).
+  Interval arc_lit(double psi_w, double cos_w) const {
+    const double reach = period * cos_w - 1;  // sin δ beyond this hits the neighbour
     const double limit = reach >= 1 ? kPi / 2 : std::asin(std::max(reach, -1.0));
     double lo = -kPi / 2, hi = kPi / 2;
     if (psi_w > 0) hi = std::min(hi, limit);
@@ -81,7 +81,7 @@ struct PoulinFournier {
     in.u = -wo.x * ty + wo.y * tx;
     in.psi = std::atan2(in.u, wo.z);
     in.r = std::hypot(in.u, wo.z);
-    in.arc = arc_lit(in.psi);
+    in.arc = arc_lit(in.psi, wo.z / in.r);
     in.floor = floor_lit(in.u / wo.z);
     in.mirror = reflect_about_normal(wo);
     return in;
@@ -95,14 +95,15 @@ struct PoulinFournier {
     const double cosio = dot(wi, wo);
     double total = 0;
 
-    const Interval li = arc_lit(psi_i);
+    const Interval li = arc_lit(psi_i, ci / ri);
     const double a = std::max(li.lo, o.arc.lo), b = std::min(li.hi, o.arc.hi);
     if (b > a) {
       // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2]
       const double s = psi_i + o.psi;
-      const double cosine = 0.5 * ri * o.r * ((b - a) * std::cos(psi_i - o.psi) + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
+      const double cos_io = (ci * co + iu * o.u) / (ri * o.r);  // cos(ψi − ψo) from the projections
+      const double cosine = 0.5 * ri * o.r * ((b - a) * cos_io + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
       total += kd * kInvPi * cosine;
-      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, o.psi, ri, o.r, cosio);
+      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, o.psi, ri * o.r, ri * o.r * cos_io, cosio);
     }
 
     const Interval fi = floor_lit(iu / ci);
@@ -118,11 +119,12 @@ struct PoulinFournier {
  private:
   // r^n: by squaring for a whole n (the usual exponents; see elementary.h), pow otherwise.
   double power(double r) const { return whole_n >= 0 ? whole_power(r, whole_n) : std::pow(r, n); }
-  // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B.
-  // ri, ro: the lengths of the cross-section components of wi and wo.
-  double lobe_integral(double a, double b, double psi_i, double psi_o, double ri, double ro, double cosio) const {
+  // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B, where
+  // A = ri ro and A cos(ψi − ψo) = a_cos_io (ri, ro: the lengths of the cross-section
+  // components of wi and wo), B = A cos(ψi − ψo) − wi·wo.
+  double lobe_integral(double a, double b, double psi_i, double psi_o, double big_a, double a_cos_io, double cosio) const {
     // (n·wi)(n·wo) = (ri ro / 2)[cos(2ψ − ψi − ψo) + cos(ψi − ψo)], r = 2 (n·wi)(n·wo) − wi·wo.
-    const double big_a = ri * ro, big_b = ri * ro * std::cos(psi_i - psi_o) - cosio;
+    const double big_b = a_cos_io - cosio;
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
     const double centre = 0.5 * (psi_i + psi_o);
@@ -142,7 +144,7 @@ struct PoulinFournier {
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
       double part = 0;
       for (int q = 0; q < (tail ? 4 : 8); ++q) {
-        const double r = big_a * cos_near_zero(2 * (mid + rad * x[q])) + big_b;
+        const double r = big_a * cos_within_pi(2 * (mid + rad * x[q])) + big_b;
         if (r > 0) part += rad * w[q] * power(r) * 0.5 * (r + cosio);
       }
       return part;
