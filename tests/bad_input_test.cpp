@@ -143,6 +143,28 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   EXPECT_NE(bound.find("slice 2 has an envelope that does not match its leaves"), std::string::npos) << bound;
 }
 
+// Settings the FlatBuffers verifier accepts but sampling could not use: an azimuthal period of
+// zero, tiny (the azimuth's reduction by it must stay in range), or beyond a full turn.
+TEST(BadBakedFile, AnAzimuthalPeriodOutOfRangeIsRejected) {
+  TempDir dir;
+  const CatalogueEntry* aniso = nullptr;
+  for (const CatalogueEntry& c : analytic_catalogue())
+    if (c.anisotropic && !c.expensive && aniso == nullptr) aniso = &c;
+  ASSERT_NE(aniso, nullptr);
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(bake_json(dir, library_json({aniso->json}, R"({"slices": 3, "phi_slices": 3})")), &error)) << error;
+  const Material& m = lib.material(0);
+  for (const float period : {0.0f, 1e-30f, 7.0f}) {
+    std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
+    ASSERT_TRUE(flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_settings()->mutate_phi_period(period));
+    write_single_section_file(dir.path("period.brdfbake"), m, copy);
+    Library t;
+    EXPECT_FALSE(t.open(dir.path("period.brdfbake"), &error)) << period;
+    EXPECT_NE(error.find("azimuthal period"), std::string::npos) << period << ": " << error;
+  }
+}
+
 TEST(BadBake, ABakeThatFailsLeavesNoOutputFile) {
   TempDir dir;
   const std::string out = dir.path("out.brdfbake");

@@ -53,7 +53,7 @@ class EvaluationImage {
   std::vector<std::size_t> level_offset_;
 };
 
-// g at disk point p for the incident direction of `at` (brdf.incident(wo)), with the checks
+// g at disk point p for the incident direction of `incident` (brdf.incident(wo)), with the checks
 // every bake applies to a value (used by the probes).
 double disk_function(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py,
                      const std::string& label);

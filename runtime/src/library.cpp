@@ -97,7 +97,8 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   const int nt = set->theta_slices(), np = set->phi_slices();
   if (set->disk_map() > fb::DiskMap::MAX) return "has an unknown disk map";
   if (nt < 1 || np < 1) return "has a slice count of zero";
-  if (!(set->phi_period() > 0) || !std::isfinite(set->phi_period()) || set->phi_period() > 6.2832f) return "has an azimuthal period outside (0, 2π]";
+  // (A lower limit keeps the hot path's reduction of an azimuth by the period within int range.)
+  if (!(set->phi_period() >= 1e-6f) || !(set->phi_period() <= 6.2832f)) return "has an azimuthal period outside [1e-6, 2π]";
   if (!std::isfinite(set->phi_origin())) return "has a non-finite symmetry axis";
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
   const float* measured = nullptr;
