@@ -23,6 +23,19 @@ TEST(Elementary, WholePowerMatchesPow) {
   }
 }
 
+// Squaring for whole exponents up to 4096, pow for the rest (fractional, larger).
+TEST(Elementary, LobePowerSquaresWholeExponentsOnly) {
+  LobePower p;
+  p.set(50);
+  EXPECT_EQ(p.whole, 50);
+  EXPECT_EQ(p(0.9), whole_power(0.9, 50));
+  for (const double n : {50.5, 1e4, 0.25}) {
+    p.set(n);
+    EXPECT_EQ(p.whole, -1) << n;
+    EXPECT_EQ(p(0.9), std::pow(0.9, n)) << n;
+  }
+}
+
 // Within 2e-15 of std::cos on the Taylor range, 3e-14 out to 3.2 (two doublings), equal to it
 // beyond, NaN for NaN.
 TEST(Elementary, CosWithinPiMatchesCos) {

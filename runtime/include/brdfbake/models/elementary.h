@@ -15,6 +15,18 @@ inline double whole_power(double x, int e) {
   return result;
 }
 
+// x^n for an exponent fixed per material (a lobe's n): by squaring when n is a whole number up
+// to 4096 (the usual exponents), std::pow otherwise.
+struct LobePower {
+  double n = 0;
+  int whole = -1;
+  void set(double exponent) {
+    n = exponent;
+    whole = n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1;
+  }
+  double operator()(double x) const { return whole >= 0 ? whole_power(x, whole) : std::pow(x, n); }
+};
+
 // cos x without libm for |x| ≤ 3.2 (a lobe's nodes, |x| ≤ π): the Taylor series through x¹⁴
 // for |x| ≤ 0.8 (remainder ≤ 0.8¹⁶/16! < 1.4e-15), and beyond, one or two doublings
 // cos x = 2 cos²(x/2) − 1, each of which at most quadruples an absolute error (< 3e-14 in

@@ -3,23 +3,26 @@
 #pragma once
 #include <cstddef>
 #include <cmath>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
 
 struct Lewis {
   double kd = 0.5, ks = 0.5, n = 100;
+  LobePower power;
   static constexpr std::size_t kCoefficients = 3;
   // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
   static constexpr unsigned kLinearCoefficients = 0b11;
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2];
+    power.set(n);
     return n >= 0;
   }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const double c = dot(reflect_about_normal(wo), wi);
-    const double lobe = c > 0 ? std::pow(c, n) : 0.0;
+    const double lobe = c > 0 ? power(c) : 0.0;
     return kd * kInvPi + ks * (n + 2) / (2 * kPi) * lobe;
   }
 };

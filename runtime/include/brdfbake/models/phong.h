@@ -5,6 +5,7 @@
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -14,15 +15,17 @@ struct Phong {
   // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
   static constexpr unsigned kLinearCoefficients = 0b11;
   double kd = 0.5, ks = 0.5, n = 100;
+  LobePower power;
 
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2];
+    power.set(n);
     return n >= 0;
   }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const double c = dot(reflect_about_normal(wo), wi);
-    return kd * kInvPi + (c > 0 ? ks * std::pow(c, n) : 0.0);
+    return kd * kInvPi + (c > 0 ? ks * power(c) : 0.0);
   }
 };
 

@@ -30,7 +30,7 @@ struct PoulinFournier {
   static constexpr unsigned kLinearCoefficients = 0b11;
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
-  int whole_n = -1;  // n when it is a whole number up to 4096 (powers by squaring), else −1
+  LobePower power;  // r^n
 
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2], period = 2 + c[3], height = c[4], tangent = c[5];
@@ -38,7 +38,7 @@ struct PoulinFournier {
     psi_max = std::acos(std::clamp(-height, -1.0, 1.0));
     floor_half = std::sqrt(std::max(0.0, 1 - height * height));
     lobe_norm = ks * (n + 2) / (2 * kPi);
-    whole_n = n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1;
+    power.set(n);
     return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
   }
   bool anisotropic() const { return height > -1; }
@@ -117,8 +117,6 @@ struct PoulinFournier {
   }
 
  private:
-  // r^n: by squaring for a whole n (the usual exponents; see elementary.h), pow otherwise.
-  double power(double r) const { return whole_n >= 0 ? whole_power(r, whole_n) : std::pow(r, n); }
   // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B, where
   // A = ri ro and A cos(ψi − ψo) = a_cos_io (ri, ro: the lengths of the cross-section
   // components of wi and wo), B = A cos(ψi − ψo) − wi·wo.
