@@ -1,5 +1,6 @@
-// Two elementary functions cheaper than libm's where lobe models call them most: inside the
-// quadrature of Poulin–Fournier's arc, cos and pow were ~70 % of an evaluation.
+// Powers and cosines cheaper than libm's where lobe models call them most: pow was the bulk of
+// a Phong-type lobe's evaluation, and inside the quadrature of Poulin–Fournier's arc, cos and
+// pow were ~70 % of an evaluation.
 #pragma once
 #include <cmath>
 
