@@ -70,7 +70,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
   // mirror images (the centre is then π or 2π), and every stride's node set is closed under
   // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
-  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
+  const bool mirrored = slice_mirrored(brdf, wo);
   auto ring_sum = [&](Ring& g, int first, int stride) {
     double sum = 0;
     if (!mirrored) {

@@ -87,7 +87,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   // direction, so that cells cut by the circle see the function they cover.
   // A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this
   // dyadic grid) evaluates the lower half and copies it: rows, and the cells' bounds below.
-  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
+  const bool mirrored = slice_mirrored(brdf, wo);
   const int rows = mirrored ? res_ / 2 + 1 : n;
   // Only vertices within one step of a cell that meets the disk are ever read (cell corners,
   // their neighbours for the curvature, the neighbour max of measured data): the corners of

@@ -53,6 +53,11 @@ class EvaluationImage {
   std::vector<std::size_t> level_offset_;
 };
 
+// Whether the slice of incident direction wo is symmetric about the plane y = 0 (a model
+// unchanged by that mirror, wo in the plane): its image, probes and albedo rings then evaluate
+// one half and mirror the other.
+inline bool slice_mirrored(const BrdfModel& brdf, const Dir& wo) { return brdf.mirror_symmetric() && wo.y == 0; }
+
 // g at disk point p for the incident direction of `incident` (brdf.incident(wo)), with the checks
 // every bake applies to a value (used by the probes).
 double disk_function(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py,

@@ -109,7 +109,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // A slice symmetric about y = 0 (its image is, row for row) has mirror-image leaves: square
   // (depth, ix, iy) and (depth, ix, 2^depth − 1 − iy) bound the same values, so the probes of
   // whichever comes first bound both (half the probing of every isotropic slice).
-  const bool mirrored = brdf.mirror_symmetric() && wo.y == 0;
+  const bool mirrored = slice_mirrored(brdf, wo);
   std::unordered_map<std::uint64_t, double> probed_twin;
   auto twin_key = [](const PendingNode& n) {
     const int iy = std::min(n.iy, (1 << n.depth) - 1 - n.iy);

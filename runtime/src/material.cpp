@@ -59,7 +59,7 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   if (m.phi_slices <= 1) return;  // isotropic: no azimuth to find
   // The azimuth from the symmetry axis, reduced to [0, period]: it lies within a few periods
   // (|atan2| ≤ π, the origin reduced at open), so truncation does it without libm's fmod.
-  double rel = coarse_atan2(wo.y, wo.x) - m.phi_origin_reduced;
+  double rel = coarse_atan2(wo.y, wo.x) - m.phi_origin;
   rel -= m.phi_period * static_cast<int>(rel * m.inv_phi_period);
   if (rel < 0) rel += m.phi_period;
   if (m.phi_mirror) {

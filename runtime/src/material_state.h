@@ -49,10 +49,11 @@ struct Material::State {
   bool phi_mirror = false;
   bool blend_slices = false;  // SliceChoice::blend, else the nearest slice alone
   detail::NearestElevation nearest_theta;
-  double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;  // the mirror across azimuth phi_origin
-  // For the hot path: phi_origin reduced into (−period, period), and the reciprocals of the
-  // period and of the slice step (products, not divisions, place wo's azimuth).
-  double phi_origin_reduced = 0, inv_phi_period = 0, inv_phi_step = 0;
+  // The symmetry axis: its azimuth reduced into (−period, period) for the hot path, and the mirror
+  // across it. The reciprocals of the period and of the slice step: products, not divisions,
+  // place wo's azimuth.
+  double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;
+  double inv_phi_period = 0, inv_phi_step = 0;
   std::vector<detail::SliceState> slices;
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
   const fb::MaterialData* data = nullptr;
