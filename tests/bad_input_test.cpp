@@ -165,6 +165,26 @@ TEST(BadBakedFile, AnAzimuthalPeriodOutOfRangeIsRejected) {
   }
 }
 
+// A coefficient the verifier cannot judge (Lambert's albedo 1e40: f beyond float range) must
+// not come back as an Inf sample: sample reports out_of_range instead.
+TEST(BadBakedFile, AParameterBeyondFloatRangeGivesAReportedFailureNotInf) {
+  TempDir dir;
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[0].json}, R"({"slices": 3})")), &error)) << error;
+  const Material& m = lib.material(0);
+  ASSERT_EQ(m.model(), ModelId::lambert);
+  std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
+  flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_coefficients()->Mutate(0, 1e40);
+  write_single_section_file(dir.path("huge.brdfbake"), m, copy);
+  Library t;
+  ASSERT_TRUE(t.open(dir.path("huge.brdfbake"), &error)) << error;
+  for (const float u : {0.1f, 0.5f, 0.9f}) {
+    const BsdfSample s = t.material(0).sample(incident(35), u, 0.4f);
+    EXPECT_EQ(s.status, SampleStatus::out_of_range) << u;
+  }
+}
+
 TEST(BadBake, ABakeThatFailsLeavesNoOutputFile) {
   TempDir dir;
   const std::string out = dir.path("out.brdfbake");

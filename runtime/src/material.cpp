@@ -28,6 +28,8 @@ using detail::SliceMixture;
 using detail::SliceState;
 
 bool above_horizon(const Vec3& w) { return std::isfinite(w.x) && std::isfinite(w.y) && w.z > 0 && std::isfinite(w.z); }
+bool finite(float v) { return std::isfinite(v); }
+bool finite(const Rgb& c) { return finite(c.r) && finite(c.g) && finite(c.b); }
 
 // Mirror across the material's symmetry axis (an involution).
 Dir mirror(const Material::State& m, const Dir& w) {
@@ -194,14 +196,17 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
   const double pdf = mixture_pdf(m, mix, out.wi, component, cand.f);
   const Rgb f = m.brdf.eval_rgb(wi_f, wo);
   out.trials = static_cast<std::uint16_t>(trials);
-  if (!(pdf > 0) || !std::isfinite(pdf)) {  // an accepted trial had f > 0 here: a last guard against overflow
-    out.status = SampleStatus::too_many_trials;
+  const double k = wi_f.z / pdf;
+  const Rgb weight{static_cast<float>(f.r * k), static_cast<float>(f.g * k), static_cast<float>(f.b * k)};
+  // An accepted trial had f > 0 here, so only a value beyond float range fails this (parameters
+  // no library entry allows, e.g. a damaged file): reported, never returned as Inf or NaN.
+  if (!(pdf > 0) || !finite(static_cast<float>(pdf)) || !finite(f) || !finite(weight)) {
+    out.status = SampleStatus::out_of_range;
     return out;
   }
   out.pdf = static_cast<float>(pdf);
   out.f = f;
-  const double k = wi_f.z / pdf;
-  out.weight = {static_cast<float>(f.r * k), static_cast<float>(f.g * k), static_cast<float>(f.b * k)};
+  out.weight = weight;
   out.status = SampleStatus::ok;
   return out;
 }

@@ -26,6 +26,7 @@ enum class SampleStatus : std::uint8_t {
   below_horizon,       // wo.z <= 0 (or not finite): nothing is reflected
   no_energy,           // f_r is zero for this wo everywhere on the hemisphere
   too_many_trials,     // rejection gave up after kMaxTrials (never observed for valid bakes)
+  out_of_range,        // f or the pdf exceeds float range (parameters no library allows: a damaged file)
 };
 
 struct BsdfSample {
