@@ -13,6 +13,7 @@ add_executable(brdfbake_tests
   model_stress_test.cpp
   model_fuzz_test.cpp
   nearest_elevation_test.cpp
+  poulin_fournier_test.cpp
   energy_test.cpp
   htsg_series_test.cpp
   quadtree_bounds_test.cpp

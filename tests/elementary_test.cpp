@@ -23,6 +23,26 @@ TEST(Elementary, WholePowerMatchesPow) {
   }
 }
 
+// The side-by-side form gives each value exactly what the one-at-a-time form gives, for any
+// count up to 8 and through LobePower::apply (pow for a fractional exponent).
+TEST(Elementary, PowersOfSeveralValuesMatchOneAtATime) {
+  detail::Pcg32 rng(12);
+  for (int k = 0; k < 2000; ++k) {
+    const int e = static_cast<int>(rng.next_u32() % 4097), count = 1 + k % 8;
+    double x[8], y[8];
+    for (int q = 0; q < count; ++q) x[q] = y[q] = rng.next_double();
+    whole_powers(x, count, e);
+    for (int q = 0; q < count; ++q) ASSERT_EQ(x[q], whole_power(y[q], e)) << y[q] << "^" << e;
+  }
+  LobePower p;
+  p.set(2.5);
+  double x[3] = {0.25, 0.5, 0.0};
+  p.apply(x, 3);
+  EXPECT_EQ(x[0], std::pow(0.25, 2.5));
+  EXPECT_EQ(x[1], std::pow(0.5, 2.5));
+  EXPECT_EQ(x[2], 0.0);
+}
+
 // Squaring for whole exponents up to 4096, pow for the rest (fractional, larger).
 TEST(Elementary, LobePowerSquaresWholeExponentsOnly) {
   LobePower p;

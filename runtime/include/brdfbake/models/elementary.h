@@ -16,6 +16,19 @@ inline double whole_power(double x, int e) {
   return result;
 }
 
+// x[k]^e for k < count ≤ 8, each exactly as whole_power computes it: the bits of e outermost,
+// so the products run across the values side by side (no branch per value, and vectorisable)
+// rather than one value's chain of squarings after another.
+inline void whole_powers(double* x, int count, int e) {
+  double result[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+  for (; e > 0; e >>= 1) {
+    if (e & 1)
+      for (int k = 0; k < count; ++k) result[k] *= x[k];
+    for (int k = 0; k < count; ++k) x[k] *= x[k];
+  }
+  for (int k = 0; k < count; ++k) x[k] = result[k];
+}
+
 // x^n for an exponent fixed per material (a lobe's n): by squaring when n is a whole number up
 // to 4096 (the usual exponents), std::pow otherwise.
 struct LobePower {
@@ -26,6 +39,11 @@ struct LobePower {
     whole = n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1;
   }
   double operator()(double x) const { return whole >= 0 ? whole_power(x, whole) : std::pow(x, n); }
+  // x[k] = x[k]^n for k < count ≤ 8 (a quadrature's nodes).
+  void apply(double* x, int count) const {
+    if (whole >= 0) return whole_powers(x, count, whole);
+    for (int k = 0; k < count; ++k) x[k] = std::pow(x[k], n);
+  }
 };
 
 // cos x without libm for |x| ≤ 3.2 (a lobe's nodes, |x| ≤ π): the Taylor series through x¹⁴

@@ -135,16 +135,22 @@ struct PoulinFournier {
     // by 8. With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo), (n·wi)(n·wo) = (r + wi·wo)/2
     // and r = A cos 2δ + B: the integrand depends on cos 2δ alone (one cosine a node), and when
     // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
+    // A piece's nodes go through each step together (the powers' squarings side by side).
     auto piece = [&](double from, double to, bool tail) {
       if (!(to > from)) return 0.0;
+      const int count = tail ? 4 : 8;
       const double* x = tail ? kGauss4Nodes : kGauss8Nodes;
       const double* w = tail ? kGauss4Weights : kGauss8Weights;
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
-      double part = 0;
-      for (int q = 0; q < (tail ? 4 : 8); ++q) {
-        const double r = big_a * cos_within_pi(2 * (mid + rad * x[q])) + big_b;
-        if (r > 0) part += rad * w[q] * power(r) * 0.5 * (r + cosio);
+      double r[8], lobe[8];
+      for (int q = 0; q < count; ++q) {
+        r[q] = big_a * cos_within_pi(2 * (mid + rad * x[q])) + big_b;
+        lobe[q] = std::max(r[q], 0.0);
       }
+      power.apply(lobe, count);
+      double part = 0;
+      for (int q = 0; q < count; ++q)
+        if (r[q] > 0) part += rad * w[q] * lobe[q] * 0.5 * (r[q] + cosio);
       return part;
     };
     const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;

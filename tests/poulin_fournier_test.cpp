@@ -1,0 +1,105 @@
+// Poulin–Fournier's f against its definition integrated by brute force: points spread densely
+// over one period of the cross-section (the cylinder's exposed arc and the floor between two
+// cylinders), each counted when rays towards wi and wo leave it without hitting a cylinder (a
+// 2D ray–circle test, independent of the model's lit intervals), weighted by the Phong lobe
+// about its own normal. The model's closed-form Lambert part, its lit and seen arcs, floor
+// shadows and its Gauss–Legendre lobe quadrature all have to agree with that.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "brdfbake/models/poulin_fournier.h"
+#include "brdfbake/random.h"
+
+namespace brdfbake::test {
+namespace {
+
+struct Cylinders {
+  double kd, ks, n, spacing, height, tangent;
+};
+
+// Whether the ray from (u, z) along (du, dz) meets the circle of radius 1 about (cu, cz) ahead.
+bool hits_circle(double u, double z, double du, double dz, double cu, double cz) {
+  const double ou = u - cu, oz = z - cz;
+  const double a = du * du + dz * dz, b = ou * du + oz * dz, c = ou * ou + oz * oz - 1;
+  const double disc = b * b - a * c;
+  if (disc <= 0) return false;
+  const double far = (-b + std::sqrt(disc)) / a;
+  return far > 1e-12 && (c > 1e-12 || -b > 0);  // outside and ahead, or leaving from inside
+}
+
+double brute_force(const Cylinders& p, const Dir& wi, const Dir& wo, int points) {
+  const double tx = std::cos(p.tangent), ty = std::sin(p.tangent), period = 2 + p.spacing;
+  const Dir across{-ty, tx, 0};  // the cross-section's u axis in 3D
+  auto cross = [&](const Dir& w, double* du, double* dz) { *du = dot(w, across), *dz = w.z; };
+  double iu, iz, ou, oz;
+  cross(wi, &iu, &iz);
+  cross(wo, &ou, &oz);
+  // A point leaves towards a direction when no cylinder of the neighbourhood blocks the ray.
+  auto clear = [&](double u, double z, double du, double dz, int own) {
+    for (int k = -2; k <= 3; ++k)
+      if (k != own && hits_circle(u, z, du, dz, k * period, p.height)) return false;
+    return true;
+  };
+  auto local = [&](const Dir& normal) {
+    const double ni = dot(normal, wi), no = dot(normal, wo);
+    if (ni <= 0 || no <= 0) return 0.0;
+    const Dir r{2 * no * normal.x - wo.x, 2 * no * normal.y - wo.y, 2 * no * normal.z - wo.z};
+    const double lobe = std::max(0.0, dot(r, wi));
+    return (p.kd / kPi + p.ks * (p.n + 2) / (2 * kPi) * std::pow(lobe, p.n)) * ni * no;
+  };
+  double sum = 0;
+  const double psi_max = std::acos(std::clamp(-p.height, -1.0, 1.0));
+  const double arc_step = 2 * psi_max / points;
+  for (int j = 0; j < points; ++j) {  // the exposed arc of cylinder 0, midpoints in ψ
+    const double psi = -psi_max + (j + 0.5) * arc_step;
+    const double u = std::sin(psi), z = p.height + std::cos(psi);
+    if (!clear(u, z, iu, iz, 0) || !clear(u, z, ou, oz, 0)) continue;
+    const Dir normal{across.x * std::sin(psi), across.y * std::sin(psi), std::cos(psi)};
+    sum += local(normal) * arc_step;
+  }
+  const double foot = std::sqrt(std::max(0.0, 1 - p.height * p.height));
+  const double floor_step = (period - 2 * foot) / points;
+  for (int j = 0; j < points; ++j) {  // the floor between cylinders 0 and 1
+    const double u = foot + (j + 0.5) * floor_step;
+    if (!clear(u, 0, iu, iz, 99) || !clear(u, 0, ou, oz, 99)) continue;
+    sum += local(Dir{0, 0, 1}) * floor_step;
+  }
+  return sum / (period * wi.z * wo.z);
+}
+
+Dir random_direction(detail::Pcg32& rng) {
+  const double z = 0.02 + 0.98 * rng.next_double(), phi = 2 * kPi * rng.next_double(), s = std::sqrt(1 - z * z);
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+TEST(PoulinFournier, MatchesABruteForceIntegralOfItsDefinition) {
+  // Midpoint sums cut off at the visibility edges are off by ~one step's share (1/20000) of a
+  // term: the tolerance allows that, not an arc, a shadow or a lobe wrongly computed.
+  const Cylinders sets[] = {
+      {0.5, 0.5, 50, 0.5, 0, 0},          // half-cylinders touching (MODELS.md's defaults)
+      {0.2, 0.8, 10, 2.0, -0.5, 0.52},    // low, widely spaced, tangent 30°
+      {0.4, 0.6, 200, 0.3, 0.6, 1.2},     // tall, close, sharp lobe
+      {0.0, 1.0, 1, 1.0, -1.0, 0.0},      // flat floor alone
+      {0.0, 1.0, 50, 0.5, 0.0, 0.3},      // the lobe alone
+  };
+  detail::Pcg32 rng(20261215);
+  for (const Cylinders& p : sets) {
+    models::PoulinFournier model;
+    const double c[6] = {p.kd, p.ks, p.n, p.spacing, p.height, p.tangent};
+    ASSERT_TRUE(model.load(c));
+    double worst = 0;
+    for (int k = 0; k < 60; ++k) {
+      const Dir wi = random_direction(rng), wo = random_direction(rng);
+      const double expected = brute_force(p, wi, wo, 20000), got = model.eval(wi, wo);
+      const double error = std::fabs(got - expected) / std::max(expected, 1e-3);
+      worst = std::max(worst, error);
+      EXPECT_LT(error, 2e-3) << "height " << p.height << " n " << p.n << ": f " << got << " vs " << expected << " wi (" << wi.x
+                             << ", " << wi.y << ", " << wi.z << ") wo (" << wo.x << ", " << wo.y << ", " << wo.z << ")";
+    }
+    RecordProperty("worst_relative_error_height_" + std::to_string(p.height), std::to_string(worst));
+  }
+}
+
+}  // namespace
+}  // namespace brdfbake::test
