@@ -12,7 +12,8 @@
 // (tan ψ_w = w_u / w_z), the point is lit when δ = ψ − ψ_w ∈ (−π/2, π/2) and the ray misses
 // the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
 // The Lambert part of the arc integral is closed-form; the lobe is integrated by Gauss–Legendre
-// on pieces split at its peak and at ±4 widths (8 points within, 4 in the tails).
+// on pieces split at its peak and at ±4 widths (8 points within), and beyond by a rule that
+// follows its decay (Gauss–Laguerre in its decay length where it falls by more than e^16).
 // Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
 #pragma once
 #include <algorithm>
@@ -131,33 +132,69 @@ struct PoulinFournier {
     if (!(hi > lo)) return 0.0;
     // Near the peak the lobe is ≈ exp(−(ψ − ψ*)² / (2 w²)), w² = peak / (4 n A).
     const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
-    // Pieces in δ = ψ − ψ*: the tails [lo, −4w] and [4w, hi] by 4 points, [−4w, 0] and [0, 4w]
-    // by 8. With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo), (n·wi)(n·wo) = (r + wi·wo)/2
+    // Pieces in δ = ψ − ψ*: [−4w, 0] and [0, 4w] by 8 points, the tails beyond by decaying().
+    // With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo), (n·wi)(n·wo) = (r + wi·wo)/2
     // and r = A cos 2δ + B: the integrand depends on cos 2δ alone (one cosine a node), and when
     // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
-    // A piece's nodes go through each step together (the powers' squarings side by side).
-    auto piece = [&](double from, double to, bool tail) {
-      if (!(to > from)) return 0.0;
-      const int count = tail ? 4 : 8;
-      const double* x = tail ? kGauss4Nodes : kGauss8Nodes;
-      const double* w = tail ? kGauss4Weights : kGauss8Weights;
-      const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
+    // A rule's nodes go through each step together (the powers' squarings side by side).
+    auto nodes = [&](const double* at, const double* weight, int count, double scale) {
       double r[8], lobe[8];
       for (int q = 0; q < count; ++q) {
-        r[q] = big_a * cos_within_pi(2 * (mid + rad * x[q])) + big_b;
+        r[q] = big_a * cos_within_pi(2 * at[q]) + big_b;
         lobe[q] = std::max(r[q], 0.0);
       }
       power.apply(lobe, count);
       double part = 0;
       for (int q = 0; q < count; ++q)
-        if (r[q] > 0) part += rad * w[q] * lobe[q] * 0.5 * (r[q] + cosio);
-      return part;
+        if (r[q] > 0) part += weight[q] * lobe[q] * 0.5 * (r[q] + cosio);
+      return scale * part;
+    };
+    auto legendre = [&](double from, double to) {
+      if (!(to > from)) return 0.0;
+      const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
+      double at[8];
+      for (int q = 0; q < 8; ++q) at[q] = mid + rad * kGauss8Nodes[q];
+      return nodes(at, kGauss8Weights, 8, rad);
+    };
+    // ∫ from δ = start outwards (direction ±1) to infinity of an integrand falling like
+    // e^{−|δ − start|/decay}: Gauss–Laguerre in units of the decay length.
+    auto laguerre = [&](double start, double direction, double decay) {
+      double at[6];
+      for (int q = 0; q < 6; ++q) at[q] = start + direction * decay * kLaguerre6Nodes[q];
+      return nodes(at, kLaguerre6ScaledWeights, 6, decay);
+    };
+    // r^n falls away from the peak with decay length r / (n |dr/dδ|), |dr/dδ| = 2A |sin 2δ|
+    // (infinite where r^n is flat; unused where r ≤ 0, beyond the lobe's support).
+    auto decay_at = [&](double d) {
+      const double c = cos_within_pi(2 * d), r = big_a * c + big_b;
+      const double slope = 2 * big_a * std::sqrt(std::max(0.0, 1 - c * c)) * std::max(n, 0.0);
+      return r > 0 && slope > 0 ? r / slope : HUGE_VAL;
+    };
+    // ∫ between `near` (the end nearer the peak) and `far` of the falling lobe. Where it falls
+    // by less than e^8 over the piece, Gauss–Legendre on it; where by more than e^16,
+    // Gauss–Laguerre from `near` (its nodes reach 16 decay lengths, inside the piece; what lies
+    // beyond `far` is below e^-16 of the start, and falling); in between, Gauss–Legendre steps
+    // of 8 decay lengths until one of those holds. Not Laguerre from `far` subtracted: beyond `far`, r^n
+    // need not keep falling (r is periodic in δ, lowest at δ = ±π/2). (A 4-point rule once took
+    // such pieces: f 8.95e-5 where the definition gives 2.109e-4, for an arc that excludes
+    // the peak.)
+    auto decaying = [&](double near, double far) {
+      const double direction = far > near ? 1.0 : -1.0;
+      double part = 0;
+      for (;;) {
+        const double length = std::fabs(far - near), decay = decay_at(near);
+        if (!(length > 8 * decay)) return part + (direction > 0 ? legendre(near, far) : legendre(far, near));
+        if (length >= 16 * decay) return part + laguerre(near, direction, decay);
+        const double step = near + direction * 8 * decay;
+        part += direction > 0 ? legendre(near, step) : legendre(step, near);
+        near = step;
+      }
     };
     const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
     auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
-    double sum = piece(dlo, clip(-w4), true) + piece(clip(w4), dhi, true);
-    if (dlo <= -w4 && dhi >= w4) sum += 2 * piece(0, w4, false);
-    else sum += piece(clip(-w4), clip(0), false) + piece(clip(0), clip(w4), false);
+    double sum = decaying(clip(-w4), dlo) + decaying(clip(w4), dhi);
+    if (dlo <= -w4 && dhi >= w4) sum += 2 * legendre(0, w4);
+    else sum += legendre(clip(-w4), clip(0)) + legendre(clip(0), clip(w4));
     return sum;
   }
 };
