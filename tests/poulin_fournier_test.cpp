@@ -109,8 +109,11 @@ TEST(PoulinFournier, ArcsThatExcludeTheLobesPeakMatchTheDefinition) {
   models::PoulinFournier model;
   const double c[6] = {lobe.kd, lobe.ks, lobe.n, lobe.spacing, lobe.height, lobe.tangent};
   ASSERT_TRUE(model.load(c));
-  const Dir found[2][2] = {{{-0.92395047306663269, 0.3671139918530732, 0.10743761122459546}, {0.55545483448603239, 0.76690487026854437, 0.32144493588246403}},
-                           {{0.57226614781475682, 0.79764377297486577, 0.1904622469143942}, {-0.92099832749218713, 0.36065122396311089, 0.14728467473061757}}};
+  const Dir found[2][2] = {  // {wi, wo}
+      {{-0.92395047306663269, 0.3671139918530732, 0.10743761122459546},
+       {0.55545483448603239, 0.76690487026854437, 0.32144493588246403}},
+      {{0.57226614781475682, 0.79764377297486577, 0.1904622469143942},
+       {-0.92099832749218713, 0.36065122396311089, 0.14728467473061757}}};
   for (const auto& pair : found) {
     const Dir wi = normalize(pair[0]), wo = normalize(pair[1]);
     const double expected = brute_force(lobe, wi, wo, 200000);
@@ -125,11 +128,12 @@ TEST(PoulinFournier, ArcsThatExcludeTheLobesPeakMatchTheDefinition) {
     for (int k = 0; k < 40; ++k) {
       const Dir wo = random_direction(rng), spread = random_direction(rng);
       const double t = 0.4 * rng.next_double();  // wi between wo's mirror and a random direction
-      const Dir wi = normalize(Dir{-wo.x + t * (spread.x + wo.x), -wo.y + t * (spread.y + wo.y), std::max(0.02, wo.z + t * (spread.z - wo.z))});
+      const Dir wi = normalize(Dir{-wo.x + t * (spread.x + wo.x), -wo.y + t * (spread.y + wo.y),
+                                   std::max(0.02, wo.z + t * (spread.z - wo.z))});
       const double expected = brute_force(p, wi, wo, 20000), got = model.eval(wi, wo);
       EXPECT_LT(std::fabs(got - expected), 2e-3 * std::max(expected, 1e-3))
-          << "n " << n << ": f " << got << " vs " << expected << " wi (" << wi.x << ", " << wi.y << ", " << wi.z << ") wo (" << wo.x << ", "
-          << wo.y << ", " << wo.z << ")";
+          << "n " << n << ": f " << got << " vs " << expected << " wi (" << wi.x << ", " << wi.y << ", " << wi.z
+          << ") wo (" << wo.x << ", " << wo.y << ", " << wo.z << ")";
     }
   }
 }

@@ -174,10 +174,10 @@ struct PoulinFournier {
     // by less than e^8 over the piece, Gauss–Legendre on it; where by more than e^16,
     // Gauss–Laguerre from `near` (its nodes reach 16 decay lengths, inside the piece; what lies
     // beyond `far` is below e^-16 of the start, and falling); in between, Gauss–Legendre steps
-    // of 8 decay lengths until one of those holds. Not Laguerre from `far` subtracted: beyond `far`, r^n
-    // need not keep falling (r is periodic in δ, lowest at δ = ±π/2). (A 4-point rule once took
-    // such pieces: f 8.95e-5 where the definition gives 2.109e-4, for an arc that excludes
-    // the peak.)
+    // of 8 decay lengths (each at least halves what is left) until one of those holds. Not a
+    // Laguerre sum from `far` subtracted: beyond `far`, r^n need not keep falling (r is
+    // periodic in δ, lowest at δ = ±π/2). (A 4-point rule once took such pieces: f 8.95e-5
+    // where the definition gives 2.109e-4, for an arc that excludes the peak.)
     auto decaying = [&](double near, double far) {
       const double direction = far > near ? 1.0 : -1.0;
       double part = 0;
