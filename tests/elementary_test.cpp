@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "brdfbake/models/elementary.h"
+#include "brdfbake/models/lafortune.h"
 #include "brdfbake/random.h"
 
 namespace brdfbake::models {
@@ -41,6 +42,14 @@ TEST(Elementary, PowersOfSeveralValuesMatchOneAtATime) {
   EXPECT_EQ(x[0], std::pow(0.25, 2.5));
   EXPECT_EQ(x[1], std::pow(0.5, 2.5));
   EXPECT_EQ(x[2], 0.0);
+}
+
+// Lafortune's lobes (borrowed, no LobePower kept) choose the same way per call.
+TEST(Elementary, LafortuneLobesSquareWholeExponentsOnly) {
+  EXPECT_EQ(Lafortune::lobe_power(0.7, 20), whole_power(0.7, 20));
+  EXPECT_EQ(Lafortune::lobe_power(0.7, 0), 1.0);
+  EXPECT_EQ(Lafortune::lobe_power(0.7, 2.5), std::pow(0.7, 2.5));
+  EXPECT_EQ(Lafortune::lobe_power(0.999, 1e5), std::pow(0.999, 1e5));
 }
 
 // Squaring for whole exponents up to 4096, pow for the rest (fractional, larger).
