@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "brdfbake/models/elementary.h"
-#include "brdfbake/models/lafortune.h"
 #include "brdfbake/random.h"
 
 namespace brdfbake::models {
@@ -44,12 +43,16 @@ TEST(Elementary, PowersOfSeveralValuesMatchOneAtATime) {
   EXPECT_EQ(x[2], 0.0);
 }
 
-// Lafortune's lobes (borrowed, no LobePower kept) choose the same way per call.
-TEST(Elementary, LafortuneLobesSquareWholeExponentsOnly) {
-  EXPECT_EQ(Lafortune::lobe_power(0.7, 20), whole_power(0.7, 20));
-  EXPECT_EQ(Lafortune::lobe_power(0.7, 0), 1.0);
-  EXPECT_EQ(Lafortune::lobe_power(0.7, 2.5), std::pow(0.7, 2.5));
-  EXPECT_EQ(Lafortune::lobe_power(0.999, 1e5), std::pow(0.999, 1e5));
+// The per-call choice (Lafortune's borrowed lobes) is the one LobePower makes once.
+TEST(Elementary, PerCallPowerChoosesAsLobePowerDoes) {
+  EXPECT_EQ(lobe_power(0.7, 20), whole_power(0.7, 20));
+  EXPECT_EQ(lobe_power(0.7, 0), 1.0);
+  EXPECT_EQ(lobe_power(0.7, 2.5), std::pow(0.7, 2.5));
+  EXPECT_EQ(lobe_power(0.999, 1e5), std::pow(0.999, 1e5));
+  EXPECT_EQ(whole_exponent(4096), 4096);
+  EXPECT_EQ(whole_exponent(4097), -1);
+  EXPECT_EQ(whole_exponent(-1), -1);
+  EXPECT_EQ(whole_exponent(NAN), -1);
 }
 
 // Squaring for whole exponents up to 4096, pow for the rest (fractional, larger).

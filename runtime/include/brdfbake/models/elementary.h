@@ -29,15 +29,21 @@ inline void whole_powers(double* x, int count, int e) {
   for (int k = 0; k < count; ++k) x[k] = result[k];
 }
 
-// x^n for an exponent fixed per material (a lobe's n): by squaring when n is a whole number up
-// to 4096 (the usual exponents), std::pow otherwise.
+// n as the whole exponent whole_power takes when it is one from 0 to 4096 (the usual lobe
+// exponents), else −1: std::pow's case.
+inline int whole_exponent(double n) { return n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1; }
+
+// x^n, the choice made per call (for exponents not kept in a LobePower).
+inline double lobe_power(double x, double n) {
+  const int whole = whole_exponent(n);
+  return whole >= 0 ? whole_power(x, whole) : std::pow(x, n);
+}
+
+// x^n for an exponent fixed per material (a lobe's n), the choice made once.
 struct LobePower {
   double n = 0;
   int whole = -1;
-  void set(double exponent) {
-    n = exponent;
-    whole = n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1;
-  }
+  void set(double exponent) { n = exponent, whole = whole_exponent(n); }
   double operator()(double x) const { return whole >= 0 ? whole_power(x, whole) : std::pow(x, n); }
   // x[k] = x[k]^n for k < count ≤ 8 (a quadrature's nodes).
   void apply(double* x, int count) const {

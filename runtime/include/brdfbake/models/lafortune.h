@@ -35,11 +35,6 @@ struct Lafortune {
       if (lobes[i * kLobeCoefficients] != lobes[i * kLobeCoefficients + 1]) return true;
     return false;
   }
-  // d^n by squaring for a whole n ≤ 4096 (the lobes are borrowed, so no LobePower is kept).
-  static double lobe_power(double d, double n) {
-    const int whole = n >= 0 && n <= 4096 ? static_cast<int>(n) : -1;
-    return whole >= 0 && whole == n ? whole_power(d, whole) : std::pow(d, n);
-  }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const double px = wi.x * wo.x, py = wi.y * wo.y, pz = wi.z * wo.z;
@@ -47,7 +42,7 @@ struct Lafortune {
     for (std::size_t i = 0; i < lobe_count; ++i) {
       const double* l = lobes + i * kLobeCoefficients;
       const double d = l[0] * px + l[1] * py + l[2] * pz;
-      if (d > 0) f += l[4] * lobe_power(d, l[3]);
+      if (d > 0) f += l[4] * lobe_power(d, l[3]);  // lobes are borrowed: no LobePower kept
     }
     return f;
   }
