@@ -111,6 +111,14 @@ void write_single_section_file(const std::string& path, const Material& m, const
   write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
 
+// A file holding only a copy of m's section, changed in place by change(fb::MaterialData*).
+template <class Change>
+void write_tampered_copy(const std::string& path, const Material& m, Change&& change) {
+  std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
+  change(flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data()));
+  write_single_section_file(path, m, copy);
+}
+
 // Leaves that pass the FlatBuffers verifier but not the runtime's own checks: a rectangle past
 // the edge of [−1, 1]², a bound that no longer matches the slice's recorded envelope.
 TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
@@ -156,9 +164,8 @@ TEST(BadBakedFile, AnAzimuthalPeriodOutOfRangeIsRejected) {
   ASSERT_TRUE(lib.open(bake_json(dir, library_json({aniso->json}, R"({"slices": 3, "phi_slices": 3})")), &error)) << error;
   const Material& m = lib.material(0);
   for (const float period : {0.0f, 1e-30f, 7.0f}) {
-    std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
-    ASSERT_TRUE(flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_settings()->mutate_phi_period(period));
-    write_single_section_file(dir.path("period.brdfbake"), m, copy);
+    write_tampered_copy(dir.path("period.brdfbake"), m,
+                        [&](fb::MaterialData* d) { ASSERT_TRUE(d->mutable_settings()->mutate_phi_period(period)); });
     Library t;
     EXPECT_FALSE(t.open(dir.path("period.brdfbake"), &error)) << period;
     EXPECT_NE(error.find("azimuthal period"), std::string::npos) << period << ": " << error;
@@ -174,9 +181,7 @@ TEST(BadBakedFile, AParameterBeyondFloatRangeGivesAReportedFailureNotInf) {
   ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[0].json}, R"({"slices": 3})")), &error)) << error;
   const Material& m = lib.material(0);
   ASSERT_EQ(m.model(), ModelId::lambert);
-  std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
-  flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_coefficients()->Mutate(0, 1e40);
-  write_single_section_file(dir.path("huge.brdfbake"), m, copy);
+  write_tampered_copy(dir.path("huge.brdfbake"), m, [](fb::MaterialData* d) { d->mutable_coefficients()->Mutate(0, 1e40); });
   Library t;
   ASSERT_TRUE(t.open(dir.path("huge.brdfbake"), &error)) << error;
   for (const float u : {0.1f, 0.5f, 0.9f}) {
