@@ -54,20 +54,35 @@ double albedo_by_midpoints(const BrdfModel& brdf, const Dir& wo, int n) {
 
 TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
   TempDir dir;
-  // Ashikhmin–Shirley nu 10, nv 3000 at θ 60°, φ 22.5° (a slice of its default 5 azimuths):
-  // without the image the quadrature returned 0.384842, 2.8e-4 below the integral.
-  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})"}));
+  // Ward–Dür αx 0.01, αy 0.3 at θ 60°, φ 45°: the thin lobe crosses the rings obliquely and
+  // without the image the quadrature returned 0.5025175, 3.9e-3 below the integral.
+  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})"}));
   const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
   const BrdfModel brdf = compiler::make_brdf(specs[0]);
-  const double theta = kPi / 3, phi = kPi / 8;
+  const double theta = kPi / 3, phi = kPi / 4;
   const Dir wo{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
   const compiler::EvaluationImage image(brdf, wo, specs[0].disk_map, compiler::EvaluationImage::resolution_for(5), "m");
   std::uint64_t cost = 0;
   const double unguided = compiler::directional_albedo(brdf, wo, false, &cost);
   const double guided = compiler::directional_albedo(brdf, wo, false, &cost, &image);
-  const double reference = albedo_by_midpoints(brdf, wo, 3000);  // 0.3849512 (agrees at 8000 to 1e-8)
+  const double reference = albedo_by_midpoints(brdf, wo, 1000);  // 0.50448486 (2e-8 from 3000 and 6000)
   EXPECT_GT(std::fabs(unguided - reference), 1e-4 * reference) << "the case no longer needs the image";
   EXPECT_NEAR(guided, reference, 1e-5 * reference);
+}
+
+TEST(AlbedoQuadrature, AnAnisotropicLobeBetweenTheFirstNodesIsNotMissedByChance) {
+  TempDir dir;
+  // Ward–Dür αx 0.01, αy 0.3 at θ 30° in the plane y = 0: started at 32 azimuths a ring, the
+  // 32- and 64-node sums of some rings agreed by chance and the quadrature stopped 2.0e-4 low.
+  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})"}));
+  const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
+  const BrdfModel brdf = compiler::make_brdf(specs[0]);
+  const Dir wo{std::sin(kPi / 6), 0, std::cos(kPi / 6)};
+  const compiler::EvaluationImage image(brdf, wo, specs[0].disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+  std::uint64_t cost = 0;
+  const double albedo = compiler::directional_albedo(brdf, wo, false, &cost, &image);
+  const double thorough = compiler::directional_albedo(brdf, wo, true, &cost, &image);  // 512 azimuths to start
+  EXPECT_NEAR(albedo, thorough, 1e-5 * thorough);
 }
 
 }  // namespace

@@ -15,6 +15,11 @@ constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
+// An anisotropic lobe crosses a ring at an azimuth no node need sit on: with 32 and 64 nodes
+// both straddling it, their difference can vanish by chance (Ward–Dür αx 0.01, αy 0.3 at 30°:
+// 2.0e-4 of the albedo missed). Starting at 64 costs 3 % more evaluations over the stress
+// catalogue and leaves 6e-6.
+constexpr int kMinAnisotropicAzimuths = 64;
 constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a thorough pass
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
 constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
@@ -115,7 +120,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
       Ring g;
       g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
       g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
-      const int first = thorough ? kThoroughAzimuths : kMinAzimuths;
+      const int first = thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths;
       g.stride = kMaxAzimuths / first;
       g.seen = 0;
       g.sum = ring_sum(g, 0, g.stride);
