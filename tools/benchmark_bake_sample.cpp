@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <CLI/CLI.hpp>
+
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
@@ -158,8 +160,7 @@ void print_row(const Row& r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string library = argc > 1 ? argv[1] : "examples/library.json";
+int run_benchmark(const std::string& library, const std::string& measured_file) {
   const std::string dir = (std::filesystem::temp_directory_path() / "brdfbake-bench").string();
   std::filesystem::create_directories(dir);
   std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded)\n\n", library.c_str());
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
   if (!run(library)) return 1;
 
   // A measured material: its table (3 × 1 458 000 values) is embedded in the baked file.
-  std::string merl = argc > 2 ? argv[2] : "";
+  std::string merl = measured_file;
   if (merl.empty()) {
     merl = dir + "/synthetic.binary";
     write_synthetic_merl(merl);
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
   std::FILE* f = std::fopen(merl_library.c_str(), "w");
   if (!f) return 1;
   std::fprintf(f, "{ \"materials\": [ { \"name\": \"%s\", \"model\": \"merl\", \"file\": \"%s\" } ] }\n",
-               argc > 2 ? "measured" : "synthetic-merl", merl.c_str());
+               measured_file.empty() ? "synthetic-merl" : "measured", merl.c_str());
   std::fclose(f);
   if (!run(merl_library)) return 1;
 
@@ -204,4 +205,18 @@ int main(int argc, char** argv) {
   std::printf("paper (Montes et al. 2008, Table 1): average 62.58 s (60 QTs) and 94.69 s (90 QTs) per BRDF; ~445 KB per "
               "MERL material for 60 QTs.\n");
   return sink == 12345.678 ? 1 : 0;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"brdfbake_benchmark: bake time, bytes and sampling cost per material, beside cosine sampling"};
+  std::string library = "examples/library.json", merl;
+  app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
+  app.add_option("merl", merl, "a MERL .binary file (default: a synthetic table)")->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run_benchmark(library, merl);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "brdfbake_benchmark: %s\n", e.what());
+    return 1;
+  }
 }

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <map>
 
+#include <CLI/CLI.hpp>
+
 #include "brdfbake/compiler/bake.h"
 
 using namespace brdfbake;
@@ -38,8 +40,7 @@ double bake_seconds(const compiler::MaterialSpec& spec, const std::string& out, 
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string library = argc > 1 ? argv[1] : "examples/paper_models.json";
+int print_table(const std::string& library) {
   const std::string out = (std::filesystem::temp_directory_path() / "brdfbake-paper-table.brdfbake").string();
   compiler::SettingOverrides o60, o90;
   o60.theta_slices = 60;
@@ -66,4 +67,17 @@ int main(int argc, char** argv) {
   std::printf("\naverage: ours %.3f s (60) / %.3f s (90); paper %.2f s / %.2f s over its rows; slowest 90-slice bake %.3f s\n",
               sum60 / rows, sum90 / rows, paper60 / rows, paper90 / rows, worst90);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"brdfbake_paper_table: the paper's Table 1 beside this machine's one-thread bakes"};
+  std::string library = "examples/paper_models.json";
+  app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return print_table(library);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "brdfbake_paper_table: %s\n", e.what());
+    return 1;
+  }
 }
