@@ -1,6 +1,8 @@
 include(GoogleTest)
 add_executable(brdfbake_tests
   albedo_quadrature_test.cpp
+  gauss_kronrod_test.cpp
+  half_vector_albedo_test.cpp
   alias_table_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "brdfbake/models/gauss_legendre.h"
+#include "half_vector_albedo.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -47,6 +48,7 @@ thread_local std::vector<Ring> scratch_rings;
 
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
+  if (brdf.has_ridge()) return half_vector_albedo(brdf, wo, thorough, evaluations);
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u

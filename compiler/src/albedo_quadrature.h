@@ -18,6 +18,7 @@ namespace brdfbake::compiler {
 // stay far below the peak the image shows on it (a lobe between the nodes, away from the mirror
 // azimuth where they crowd: a narrow anisotropic lobe crossing a grazing ring) keeps doubling
 // until its nodes find that peak. `evaluations` receives the number of BRDF evaluations spent.
+// Models with a ridge (has_ridge) are integrated over the half vector instead (half_vector_albedo.h).
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image = nullptr);
 

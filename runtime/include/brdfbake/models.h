@@ -60,8 +60,9 @@ struct HasAnisotropic : std::false_type {};
 template <class M>
 struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotropic())>> : std::true_type {};
 
-// Models with a ridge thinner than any grid near some locus declare has_ridge() and ridge(),
-// a function whose zero set is that locus (used by the bake's bounds only).
+// Models with a ridge thinner than any grid declare has_ridge() and ridge(), a function whose
+// zero set is the ridge. The ridge lies along the half vectors with h.x = 0 (Schlick's
+// anisotropy): the bake's bounds look for it there and its albedo is integrated over h.
 template <class M, class = void>
 struct HasRidge : std::false_type {};
 template <class M>
@@ -268,7 +269,7 @@ class BrdfModel {
   bool mirror_symmetric() const {
     return visit(*this, [](const auto& m) { return m.mirror_y(); });
   }
-  // For the bake's bounds: whether f has a ridge narrower than any grid, along the zero set of ridge().
+  // For the bake: whether f has a ridge narrower than any grid along h.x = 0, the zero set of ridge().
   bool has_ridge() const {
     return visit(*this, [](const auto& m) { return m.has_ridge(); });
   }

@@ -1,0 +1,101 @@
+// The albedo over half vectors: for Schlick's anisotropy at small p (a crest along h.x = 0 that
+// narrows to nothing at the mirror direction) it must match a brute-force sum that follows the
+// crest; for models without a ridge it must agree with the ring quadrature, an independent
+// method in other coordinates, and with Lambert's closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "albedo_quadrature.h"
+#include "half_vector_albedo.h"
+#include "brdfbake/compiler/material_library.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+BrdfModel model_of(const TempDir& dir, const std::string& entry) {
+  write_text(dir.path("lib.json"), library_json({entry}));
+  return compiler::make_brdf(compiler::load_material_library(dir.path("lib.json"), {})[0]);
+}
+
+Dir incident_dir(double theta_deg, double phi_deg) {
+  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
+  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+}
+
+// Midpoints over (θh, φh): θh = (π/2) u² (fine at h = n), and on each side of the crest
+// φh = ±π/2 + (π/2) sinh(8 s)/sinh(8), s uniform in (−1, 1) (fine at the crest).
+double albedo_by_half_vector_midpoints(const BrdfModel& brdf, const Dir& wo, int n) {
+  const double k = 8;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = (i + 0.5) / n, theta = 0.5 * kPi * u * u, dtheta = kPi * u / n;
+    for (int side = 0; side < 2; ++side)
+      for (int j = 0; j < n; ++j) {
+        const double s = -1 + 2 * (j + 0.5) / n;
+        const double phi = (side ? -0.5 : 0.5) * kPi + 0.5 * kPi * std::sinh(k * s) / std::sinh(k);
+        const double dphi = 0.5 * kPi * k * std::cosh(k * s) / std::sinh(k) * 2.0 / n;
+        const Dir h{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+        const double oh = dot(wo, h);
+        const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
+        if (oh > 0 && wi.z > 0) sum += brdf.eval_luminance(wi, wo) * wi.z * 4 * oh * std::sin(theta) * dphi * dtheta;
+      }
+  }
+  return sum;
+}
+
+TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
+  TempDir dir;
+  const BrdfModel brdf = model_of(dir, R"({"name": "m", "model": "schlick_single", "params": {"c": 0.2, "r": 0.05, "p": 0.02}})");
+  ASSERT_TRUE(brdf.has_ridge());
+  // Rings about the normal overestimated the first by 1.1 % (0.1043657 against 0.1032726)
+  // and underestimated the second by 4.5e-4. The brute force is within 7e-6 at n = 600.
+  for (const auto& [theta, phi] : {std::pair{60.0, 90.0}, std::pair{60.0, 45.0}, std::pair{30.0, 90.0}}) {
+    const Dir wo = incident_dir(theta, phi);
+    std::uint64_t cost = 0;
+    const double albedo = compiler::directional_albedo(brdf, wo, false, &cost);
+    const double reference = albedo_by_half_vector_midpoints(brdf, wo, 600);
+    EXPECT_NEAR(albedo, reference, 3e-5 * reference) << "θ " << theta << " φ " << phi;
+  }
+}
+
+TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
+  TempDir dir;
+  const char* entries[] = {
+      R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.02, "n": 1.5}})",
+      R"({"name": "m", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.5, "alpha_x": 0.05}})",
+      R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.7, "n": 10000}})",
+      R"({"name": "m", "model": "oren_nayar", "params": {"rho": 0.8, "sigma_deg": 30}})"};
+  for (const char* entry : entries) {
+    const BrdfModel brdf = model_of(dir, entry);
+    for (double theta : {0.0, 45.0, 80.0}) {
+      const Dir wo = incident_dir(theta, 0);
+      std::uint64_t cost = 0;
+      const double rings = compiler::directional_albedo(brdf, wo, false, &cost);
+      const double half_vectors = compiler::half_vector_albedo(brdf, wo, false, &cost);
+      EXPECT_NEAR(half_vectors, rings, 2e-5 * rings) << entry << " θ " << theta;
+    }
+  }
+  // Anisotropic: the lobe stretches along the tangent frame's axes, where rings are cut
+  // (without those cuts 3.5e-4 low at 60°).
+  const BrdfModel brushed = model_of(dir, R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})");
+  for (double theta : {30.0, 60.0}) {
+    const Dir wo = incident_dir(theta, 22.5);
+    std::uint64_t cost = 0;
+    const double rings = compiler::directional_albedo(brushed, wo, false, &cost);
+    EXPECT_NEAR(compiler::half_vector_albedo(brushed, wo, false, &cost), rings, 2e-5 * rings) << "θ " << theta;
+  }
+}
+
+TEST(HalfVectorAlbedo, GivesLambertsAlbedoAtEveryIncidence) {
+  TempDir dir;
+  const BrdfModel brdf = model_of(dir, R"({"name": "m", "model": "lambert", "params": {"albedo": 0.6}})");
+  for (double theta : {0.0, 30.0, 60.0, 85.0, 89.5}) {
+    std::uint64_t cost = 0;
+    EXPECT_NEAR(compiler::half_vector_albedo(brdf, incident_dir(theta, 10), false, &cost), 0.6, 1e-5 * 0.6) << theta;
+  }
+}
+
+}  // namespace
+}  // namespace brdfbake::test
