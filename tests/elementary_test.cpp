@@ -79,5 +79,21 @@ TEST(Elementary, CosWithinPiMatchesCos) {
   EXPECT_TRUE(std::isnan(cos_within_pi(std::nan(""))));
 }
 
+// Against std::exp over [−708, 0] (random and the range's ends), within 1e-15 relative: a few
+// ulps, where a wrong table entry or reduction constant would be off by far more.
+TEST(Elementary, ExpOfNonPositiveArgumentsMatchesExp) {
+  detail::Pcg32 rng(11);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = i % 2 ? -708 * rng.next_double() : -rng.next_double();
+    worst = std::max(worst, std::fabs(exp_nonpositive(x) - std::exp(x)) / std::exp(x));
+  }
+  EXPECT_LT(worst, 1e-15);
+  EXPECT_EQ(exp_nonpositive(0.0), 1.0);
+  EXPECT_NEAR(exp_nonpositive(-708.0), std::exp(-708.0), 1e-15 * std::exp(-708.0));
+  EXPECT_EQ(exp_nonpositive(-709.0), 0.0);  // below the normal range
+  EXPECT_TRUE(std::isnan(exp_nonpositive(std::nan(""))));
+}
+
 }  // namespace
 }  // namespace brdfbake::models

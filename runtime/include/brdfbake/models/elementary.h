@@ -1,8 +1,11 @@
-// Powers and cosines cheaper than libm's where lobe models call them most: pow was the bulk of
-// a Phong-type lobe's evaluation, and inside the quadrature of Poulin–Fournier's arc, cos and
-// pow were ~70 % of an evaluation.
+// Powers, cosines and exponentials cheaper than libm's where models call them most: pow was
+// the bulk of a Phong-type lobe's evaluation, inside the quadrature of Poulin–Fournier's arc
+// cos and pow were ~70 % of an evaluation, and exp ~40 % of HTSG's.
 #pragma once
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace brdfbake::models {
 
@@ -64,6 +67,33 @@ inline double cos_within_pi(double x) {
   double c = 1 + y * (-1.0 / 2 + y * (1.0 / 24 + y * (-1.0 / 720 + y * (1.0 / 40320 + y * (-1.0 / 3628800 + y * (1.0 / 479001600 - y / 87178291200.0))))));
   for (int k = 0; k < doublings; ++k) c = 2 * c * c - 1;
   return c;
+}
+
+// e^x for x ≤ 0, inline and without errno, overflow or NaN-to-0 handling (0 below −708,
+// where e^x leaves the normal range; NaN stays NaN): HTSG's series takes ~20 exponentials an
+// evaluation, and libm's exp, called, was ~40 % of its time. e^x = 2^k · 2^(j/64) · e^r with
+// n = 64k + j the integer nearest to 64x/ln 2 and |r| ≤ ln 2/128; 2^(j/64) from a table,
+// e^r by its Taylor series through r⁵ (remainder < 4e-17). Within a few ulps of std::exp.
+inline double exp_nonpositive(double x) {
+  static const std::array<double, 64> powers = [] {
+    std::array<double, 64> t{};
+    for (int j = 0; j < 64; ++j) t[std::size_t(j)] = std::exp2(j / 64.0);
+    return t;
+  }();
+  if (x < -708) return 0.0;
+  constexpr double kScale = 64 / 0.69314718055994530942;            // 64 / ln 2
+  // ln 2 / 64 in two parts, the first with 32 bits so that n · kStepHi is exact (|n| < 2^21)
+  constexpr double kStepHi = 0x1.62e42fee00000p-7, kStepLo = 0x1.a39ef35793c76p-39;
+  constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer (|64x/ln 2| < 2^51)
+  const double n = (x * kScale + kRound) - kRound;
+  const double r = (x - n * kStepHi) - n * kStepLo;
+  const auto whole = static_cast<std::int64_t>(n);
+  const std::int64_t k = whole >> 6;  // floor(n / 64), also for negative n
+  const double p = 1 + r * (1 + r * (0.5 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120)))));
+  const std::uint64_t bits = std::uint64_t(k + 1023) << 52;
+  double scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return powers[std::size_t(whole & 63)] * p * scale;
 }
 
 }  // namespace brdfbake::models

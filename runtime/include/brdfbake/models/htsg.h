@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/models/fresnel.h"
 #include "brdfbake/vec.h"
 
@@ -50,7 +51,7 @@ struct Htsg {
     const double t = std::sqrt(1 - c * c) / c;  // tan θ
     if (!(t > 0)) return {};
     const double q = tau / (2 * sigma * t), e = std::erfc(q);
-    const double lambda_q = 0.5 * (std::exp(-q * q) / (std::sqrt(kPi) * q) - e);
+    const double lambda_q = 0.5 * (exp_nonpositive(-q * q) / (std::sqrt(kPi) * q) - e);
     return {(1 - 0.5 * e) / (lambda_q + 1), t * e};
   }
   // σ0 = σ / sqrt(1 + x²), x e^{x²/2} = (K(tan θi) + K(tan θo)) / √(8π).
@@ -59,8 +60,8 @@ struct Htsg {
     if (!(rhs > 0)) return sigma;
     double x = rhs <= 1 ? rhs : std::sqrt(2 * std::log(rhs));
     for (int step = 0; step < 40; ++step) {  // x e^{x²/2} is convex and increasing: Newton converges
-      const double e = std::exp(0.5 * x * x);
-      const double dx = (x * e - rhs) / ((1 + x * x) * e);
+      // Newton's step (x e − rhs) / ((1 + x²) e) with e = e^{x²/2}, written with 1/e.
+      const double dx = (x - rhs * exp_nonpositive(-0.5 * x * x)) / (1 + x * x);
       x -= dx;
       if (std::fabs(dx) <= 1e-13 * (1 + x)) break;
     }
@@ -80,12 +81,12 @@ struct Htsg {
   static double series_by_term(double g, double w) {
     const int first = std::max(1, static_cast<int>(g));
     const double x_up = 0.5 * (g + std::sqrt(g * g + 4 * w)), x_low = g - 2;
-    const double poisson = std::exp(-g + first * std::log(g) - log_factorial(double(first)));  // e^{−g} g^m / m!
+    const double poisson = exp_nonpositive(-g + first * std::log(g) - log_factorial(double(first)));  // e^{−g} g^m / m!
     const double inv_g = 1 / g;
     double sum = 0, term = poisson;
     for (int m = first; m < 1000; ++m) {
       const double inv_m = reciprocal(m);
-      const double t = term * inv_m * std::exp(-w * inv_m);
+      const double t = term * inv_m * exp_nonpositive(-w * inv_m);
       sum += t;
       if (m > x_up && t <= 1e-7 * sum) break;
       term *= g * reciprocal(m + 1);
@@ -94,7 +95,7 @@ struct Htsg {
     for (int m = first - 1; m >= 1; --m) {
       term *= (m + 1) * inv_g;
       const double inv_m = reciprocal(m);
-      const double t = term * inv_m * std::exp(-w * inv_m);
+      const double t = term * inv_m * exp_nonpositive(-w * inv_m);
       sum += t;
       if (m < x_low && t <= 1e-7 * sum) break;
     }
@@ -116,7 +117,7 @@ struct Htsg {
     const double x_up = 0.5 * (g + std::sqrt(g * g + 4 * w)), x_low = g - 2;
     auto term = [&](double m) {
       const double inv_m = 1 / m;
-      return std::exp(m * log_g - g - log_factorial(m) - w * inv_m) * inv_m;
+      return exp_nonpositive(m * log_g - g - log_factorial(m) - w * inv_m) * inv_m;  // ln of a Poisson term ≤ 0
     };
     const double first = std::floor(g);
     double sum = 0;
