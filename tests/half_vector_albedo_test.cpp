@@ -60,6 +60,23 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
   }
 }
 
+TEST(HalfVectorAlbedo, TakesOverFromRingsWhereALobeIsSqueezedAgainstTheHorizon) {
+  TempDir dir;
+  // Beyond 88.6° the rings' azimuths cannot crowd to a mirror lobe's width: they overestimated
+  // these by 3.3e-4 and 7.5e-2. The brute force is within 6e-6 at n = 1500.
+  const std::pair<const char*, double> cases[] = {
+      {R"({"name": "m", "model": "ward", "params": {"rho_d": 0, "rho_s": 0.3, "alpha_x": 0.01}})", 89.5},
+      {R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0, "rs": 1, "nu": 10000}})", 89.9}};
+  for (const auto& [entry, theta] : cases) {
+    const BrdfModel brdf = model_of(dir, entry);
+    const Dir wo = incident_dir(theta, 0);
+    std::uint64_t cost = 0;
+    const double albedo = compiler::directional_albedo(brdf, wo, false, &cost);
+    const double reference = albedo_by_half_vector_midpoints(brdf, wo, 1500);
+    EXPECT_NEAR(albedo, reference, 2e-5 * reference) << entry;
+  }
+}
+
 TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
   TempDir dir;
   const char* entries[] = {

@@ -25,6 +25,10 @@ constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a th
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
 constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
 constexpr double kThoroughTolerance = 1e-7;
+// The densest crowding of azimuths at the mirror direction (1/kMinCrowd times the mean): more
+// would starve the rest of a ring of nodes. It falls short of a lobe's ~cos θo width beyond
+// 2 cos θo < kMinCrowd (θo > 88.6°), where analytic models are integrated over the half vector.
+constexpr double kMinCrowd = 0.05;
 // A ring's nodes all below this share of the image's peak of g on it have missed a lobe. Only
 // gross misses: near the rim a cell spans a wide range of θ (g = 2 cos θ f grows inwards), so
 // the image's value on a ring can exceed the ring's own maximum severalfold.
@@ -48,12 +52,16 @@ thread_local std::vector<Ring> scratch_rings;
 
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
-  if (brdf.has_ridge()) return half_vector_albedo(brdf, wo, thorough, evaluations);
+  // Over the half vector a ridge keeps its width, and so does a lobe squeezed against the
+  // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
+  // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.
+  if (brdf.has_ridge() || (2 * wo.z < kMinCrowd && !brdf.piecewise_constant()))
+    return half_vector_albedo(brdf, wo, thorough, evaluations);
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
   // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
-  const double crowd = std::clamp(2 * wo.z, 0.05, 1.0);
+  const double crowd = std::clamp(2 * wo.z, kMinCrowd, 1.0);
   const double centre = std::atan2(wo.y, wo.x) + kPi;
   for (int j = 0; j < kMaxAzimuths; ++j) {
     const double u = -kPi + j * 2 * kPi / kMaxAzimuths;
