@@ -1,10 +1,10 @@
-// The directional albedo of a model with a ridge (Schlick's anisotropy at small p: a crest
-// along h.x = 0 whose width in wi shrinks to nothing at the mirror direction, where its lobe
-// peaks). Rings about the normal cross that crest at azimuths no node sits on and, at the
-// mirror direction, at every width at once: the ring quadrature overestimated such an albedo
-// by 1.1 % (p 0.02, r 0.05 at 60°). In half-vector coordinates the crest is the fixed
-// azimuths φh = ±π/2 and keeps its width: adaptive Gauss–Kronrod in θh, and in φh on every
-// ring between the crest and the horizon's arc ends.
+// The directional albedo over the half vector, for what rings about the normal cannot follow:
+// a ridge (Schlick's anisotropy at small p, a crest along h.x = 0 whose width in wi shrinks
+// to nothing at the mirror direction, where its lobe peaks: rings overestimated such an albedo
+// by 1.1 % at p 0.02, r 0.05, 60°) and a lobe squeezed against the horizon at grazing wo. In
+// half-vector coordinates the crest is the fixed azimuths φh = ±π/2 and a lobe about h = n
+// keeps its shape: adaptive Gauss–Kronrod in θh, and in φh on every ring's arc above the
+// horizon (see the .cpp for where the arcs are cut).
 #pragma once
 
 #include <cstdint>
