@@ -307,7 +307,11 @@ float Material::pdf(Vec3 wo, Vec3 wi) const noexcept {
 }
 
 Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {
-  return state_->brdf.eval_rgb(to_dir(wi), to_dir(wo));
+  // wo normalised as sample() takes it: near the horizon opposite wo, wi + wo nearly cancels
+  // and a float wo's length error of 2e-8 moved f by 2e-4 (Cook–Torrance at 89.2°), so that a
+  // sample's weight and eval · cos / pdf disagreed.
+  if (!above_horizon(wo) || !above_horizon(wi)) return {};
+  return state_->brdf.eval_rgb(to_dir(wi), normalize(to_dir(wo)));
 }
 
 // Batch (§3.6). Samples are first split over the mixture's slices (systematic sampling, so

@@ -102,7 +102,8 @@ class Material {
   BsdfSample sample(Vec3 wo, UniformSource uniform) const noexcept;
   // The solid-angle density sample() draws wi from (for MIS); 0 where it never samples.
   float pdf(Vec3 wo, Vec3 wi) const noexcept;
-  // f_r(wo, wi); zero below the horizon.
+  // f_r(wo, wi), with wo normalised as sample() takes it; zero below the horizon or for
+  // non-finite input.
   Rgb eval(Vec3 wo, Vec3 wi) const noexcept;
   // Fills out[0..count) with samples for one wo, spread over the leaves in proportion to their
   // probability (paper §3.6) before the rest is drawn independently; every sample has the
