@@ -59,7 +59,8 @@ TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
   const std::string path = bake_json(dir, library_json({c.json}));
   const auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
   detail::Pcg32 rng(99);
-  for (double theta : {0.0, 30.0, 45.5, 75.25, 88.0, 89.2}) {  // 89.2: the last slice, normalised over half vectors
+  // 89.2°: served by a 90-slice bake's last slice (89°), normalised over half vectors.
+  for (double theta : {0.0, 30.0, 45.5, 75.25, 88.0, 89.2}) {
     const Vec3 wo = incident(theta, 23);
     const int grid = c.expensive ? 600 : 1500;  // the µs-per-evaluation models get a coarser grid
     const double albedo = albedo_by_quadrature(*nearest->find(c.name), wo, grid, grid);
