@@ -13,6 +13,11 @@ namespace {
 //   ∫∫ f(wi, wo) cos θi · 4 (wo·h) · sin θ dφ dθ
 // over the half vectors whose wi is above the horizon: the cap θ < (π/2 + θo)/2, whole up
 // to θ = (π/2 − θo)/2 and beyond that an arc of φ about wo's azimuth (cos θi > 0 there).
+// A ring of half vectors, θ by its sine and cosine (computed once, used at every node).
+struct RingAngle {
+  double s, c;
+};
+
 struct HalfVectorDomain {
   Dir wo;
   double rho_o, phi_o, theta_o;
@@ -20,8 +25,8 @@ struct HalfVectorDomain {
   // The half-width about φo of the azimuths on the ring θ where cos θi > level (0: the arc
   // above the horizon; π: the whole ring, 0: none). cos θi = 2 (wo·h) cos θ − cos θo, so
   // cos θi > level ⇔ sin θ ρo cos(φ − φo) > (cos θo + level)/(2 cos θ) − cos θ cos θo.
-  double half_width(double theta, double level) const {
-    const double s = std::sin(theta), c = std::cos(theta);
+  double half_width(const RingAngle& at, double level) const {
+    const double s = at.s, c = at.c;
     const double rhs = (wo.z + level) / (2 * c) - c * wo.z, scale = s * rho_o;
     if (!(scale > 0)) return rhs < 0 ? kPi : 0.0;
     const double cosine = rhs / scale;
@@ -38,10 +43,9 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   std::uint64_t spent = 0;
 
   // The integrand at (θ, φ) without the sin θ of the outer integral.
-  auto value = [&](double theta, double phi) {
+  auto value = [&](const RingAngle& at, double phi) {
     ++spent;
-    const double s = std::sin(theta);
-    const Dir h{s * std::cos(phi), s * std::sin(phi), std::cos(theta)};
+    const Dir h{at.s * std::cos(phi), at.s * std::sin(phi), at.c};
     const double oh = dot(wo, h);
     const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
     if (!(wi.z > 0) || !(oh > 0)) return 0.0;
@@ -63,8 +67,8 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // shadowing min(1, 2 ch co/cd, 2 ch ci/cd) kinks where no cut is, and a kink within a
   // panel's outermost nodes escapes its estimate (m 1 at 89.5°: 4.8e-5 with one panel).
   constexpr int kFirstPanels = 4;
-  auto ring = [&](double theta, auto&& piece) {
-    const double arc = d.half_width(theta, 0);
+  auto ring = [&](const RingAngle& at, auto&& piece) {
+    const double arc = d.half_width(at, 0);
     double lo = d.phi_o - arc, hi = d.phi_o + arc;
     bool horizon_lo = arc < kPi, horizon_hi = arc < kPi;
     if (mirrored) {  // φo is 0 or π; the cut at 0 or π is the mirror, not the horizon
@@ -83,7 +87,7 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     };
     if (axis_step > 0)
       for (double cut = kPi / 2 + axis_step * std::ceil((lo - kPi / 2) / axis_step); cut < hi; cut += axis_step) cut_at(cut);
-    const double level = d.half_width(theta, wo.z);
+    const double level = d.half_width(at, wo.z);
     if (level > 0 && level < arc) cut_at(d.phi_o - level), cut_at(d.phi_o + level);
     if (n == 1 && horizon_lo && horizon_hi) cuts[n++] = 0.5 * (lo + hi);  // one end each
     cuts[n] = hi;
@@ -94,10 +98,18 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     return mirrored ? 2 * sum : sum;
   };
   // ∫_a^b of the ring θ's integrand in the variable of `crowd` (see ring), by `rule(g, from, to)`.
-  auto in_piece = [&](double theta, double a, double b, int crowd, auto&& rule) {
-    if (crowd == 0) return rule([&](double phi) { return value(theta, phi); }, a, b);
+  auto in_piece = [&](const RingAngle& at, double a, double b, int crowd, auto&& rule) {
+    if (crowd == 0) return rule([&](double phi) { return value(at, phi); }, a, b);
     const double length = b - a, end = crowd < 0 ? a : b, sign = crowd < 0 ? 1.0 : -1.0;
-    return rule([&](double t) { return value(theta, end + sign * length * t * t) * 2 * length * t; }, 0.0, 1.0);
+    return rule([&](double t) { return value(at, end + sign * length * t * t) * 2 * length * t; }, 0.0, 1.0);
+  };
+  // sin θ times ring θ's integral (the outer integrand), each piece by
+  // `rule(g, from, to, share)`, share = the piece's part of the whole circle.
+  auto weighted_ring = [&](double theta, auto&& rule) {
+    const RingAngle at{std::sin(theta), std::cos(theta)};
+    return at.s * ring(at, [&](double p0, double p1, int crowd) {
+             return in_piece(at, p0, p1, crowd, [&](auto&& g, double x0, double x1) { return rule(g, x0, x1, (p1 - p0) / (2 * kPi)); });
+           });
   };
   const double whole = 0.5 * (kPi / 2 - d.theta_o), end = 0.5 * (kPi / 2 + d.theta_o);
   // Panels in θ: the whole rings, then the rings cut by the horizon, graded geometrically
@@ -115,27 +127,19 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
 
   // A first estimate with single K15 panels sets the absolute tolerance.
   double rough = 0;
-  for (int p = 0; p < panels; ++p) {
-    auto outer = [&](double theta) {
-      return std::sin(theta) * ring(theta, [&](double p0, double p1, int crowd) {
-               return in_piece(theta, p0, p1, crowd, [](auto&& g, double x0, double x1) { return kronrod_panel(g, x0, x1).value; });
-             });
-    };
-    rough += kronrod_panel(outer, cuts[p], cuts[p + 1]).value;
-  }
+  auto one_panel = [](auto&& g, double x0, double x1, double) { return kronrod_panel(g, x0, x1).value; };
+  auto rough_outer = [&](double theta) { return weighted_ring(theta, one_panel); };
+  for (int p = 0; p < panels; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
   const double tolerance = std::max((thorough ? 1e-7 : 1e-5) * std::fabs(rough), 1e-14);
   const double ring_tolerance = 0.25 * tolerance / end;  // ∫ sin θ ε dθ over [0, end] ≤ ε end
 
   double total = 0;
-  for (int p = 0; p < panels; ++p) {
-    auto outer = [&](double theta) {
-      return std::sin(theta) * ring(theta, [&](double p0, double p1, int crowd) {
-               const double share = ring_tolerance * (p1 - p0) / (2 * kPi);
-               return in_piece(theta, p0, p1, crowd, [&](auto&& g, double x0, double x1) { return adaptive_kronrod(g, x0, x1, share, kFirstPanels); });
-             });
-    };
+  auto adaptive = [&](auto&& g, double x0, double x1, double share) {
+    return adaptive_kronrod(g, x0, x1, ring_tolerance * share, kFirstPanels);
+  };
+  auto outer = [&](double theta) { return weighted_ring(theta, adaptive); };
+  for (int p = 0; p < panels; ++p)
     total += adaptive_kronrod(outer, cuts[p], cuts[p + 1], 0.25 * tolerance * (cuts[p + 1] - cuts[p]) / end);
-  }
   *evaluations += spent;
   return total;
 }
