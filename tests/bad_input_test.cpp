@@ -129,11 +129,11 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   const Material& m = lib.material(0);
   const std::vector<std::uint8_t> section(m.section_data(), m.section_data() + m.section_size());
   auto tampered = [&](auto&& change) {
-    std::vector<std::uint8_t> copy = section;
-    auto* leaves = flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_slices()->GetMutableObject(2)->mutable_leaves();
-    change(leaves->GetMutableObject(leaves->size() / 2));
     const std::string path = dir.path("tampered.brdfbake");
-    write_single_section_file(path, m, copy);
+    write_tampered_copy(path, m, [&](fb::MaterialData* d) {
+      auto* leaves = d->mutable_slices()->GetMutableObject(2)->mutable_leaves();
+      change(leaves->GetMutableObject(leaves->size() / 2));
+    });
     Library t;
     EXPECT_FALSE(t.open(path, &error));
     return error;
