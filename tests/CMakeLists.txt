@@ -10,6 +10,7 @@ add_executable(brdfbake_tests
   command_line_test.cpp
   disk_geometry_test.cpp
   elementary_test.cpp
+  evaluation_image_test.cpp
   material_library_test.cpp
   merl_test.cpp
   model_stress_test.cpp

@@ -69,43 +69,127 @@ void pull_inside_rim(double* px, double* py) {
     *px *= k, *py *= k;
   }
 }
-constexpr int kRimSubgrid = 4;
+// A cell's bound is its corners' max plus a margin from the second differences, which assumes
+// g is resolved: a lobe or ridge about as narrow as the spacing bends more between the vertices
+// than they show. "Resolved" here: at every vertex where g matters (its 3×3 neighbourhood
+// reaches kNegligible of the peak), the margin its concavity would give is under kUnresolved
+// of the largest value around. Cells where that fails take the max over a subgrid (as rim cells
+// do): Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° has a ridge 1.5 cells wide on the 256 grid whose
+// crest, 35 % above the vertices beside it, left a leaf bound 1.1 % under g. A coarse grid that
+// fails it anywhere is refined (the same ridge on a 128 grid: leaf bounds 2e-3 under g).
+constexpr double kUnresolved = 0.05;
+constexpr double kNegligible = 0.01;
+template <class At>
+double concavity(const At& at, int i, int j) {
+  const double c = at(i, j);
+  return std::max(0.0, 2 * c - at(i + 1, j) - at(i - 1, j)) + std::max(0.0, 2 * c - at(i, j + 1) - at(i, j - 1));
+}
+// Whether the vertex grid of `side` cells resolves g, in the sense above. Only vertices inside
+// the disk and two steps from its rim: beyond it the values are continued from the rim (and
+// zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
+// function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
+// The cells there take subgrids anyway: those cut by the rim always, the others where their
+// own corners show them unresolved.
+bool resolves(const std::vector<double>& v, int side) {
+  const int n = side + 1;
+  const double h = 2.0 / side, rim_band = 1 - 2 * h;
+  auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
+  double peak = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) peak = std::max(peak, at(i, j));
+  for (int j = 1; j < side; ++j)
+    for (int i = 1; i < side; ++i) {
+      const double px = -1 + i * h, py = -1 + j * h;
+      if (px * px + py * py >= rim_band * rim_band) continue;
+      double local = 0;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
+      if (!(local >= kNegligible * peak) || !(local > 0)) continue;
+      if (kCurvatureFactor * concavity(at, i, j) > kUnresolved * local) return false;
+    }
+  return true;
+}
+
+constexpr int kSubgrid = 4;  // subgrid steps across a cell
 constexpr int kMirrorRing = 32;
 }  // namespace
 
 // At least 8 cells across a finest leaf for shallow trees, 256 cells from depth 5 (the paper's
 // default) on, 4 per finest leaf beyond.
 int EvaluationImage::resolution_for(int max_depth) { return max_depth < 5 ? 8 << max_depth : std::max(256, 4 << max_depth); }
+int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(resolution_for(max_depth) / 2, 4 << max_depth); }
 
-EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label)
-    : res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound), integral_(scratch.integral) {
-  const int n = res_ + 1;
-  const double h = 2.0 / res_;
-  const bool piecewise_constant = brdf.piecewise_constant();
-  const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
-  // Vertex values; outside the disk g is continued by its value at the rim point in the same
-  // direction, so that cells cut by the circle see the function they cover.
-  // A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this
-  // dyadic grid) evaluates the lower half and copies it: rows, and the cells' bounds below.
-  const bool mirrored = slice_mirrored(brdf, wo);
-  const int rows = mirrored ? res_ / 2 + 1 : n;
-  // Only vertices within one step of a cell that meets the disk are ever read (cell corners,
-  // their neighbours for the curvature, the neighbour max of measured data): the corners of
-  // the square beyond radius 1 + 3h are skipped.
-  const double reach2 = (1 + 3 * h) * (1 + 3 * h);
+// Vertex values; outside the disk g is continued by its value at the rim point in the same
+// direction, so that cells cut by the circle see the function they cover.
+// A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this dyadic
+// grid) evaluates the lower half and copies it.
+// With `try_coarse`, every other vertex is evaluated first: where that grid resolves g (see
+// resolves()), the image stays at half the resolution, a quarter of the evaluations (90-slice
+// bakes of the paper's models other than Poulin–Fournier: 5.1 s → 3.5 s; trials within 1 %).
+// Otherwise the rest are evaluated, nothing twice.
+void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                        const std::string& label, bool try_coarse) {
+  const int fine = res_, n = fine + 1;
+  const bool mirrored = slice_mirrored(brdf, incident.wo());
   std::vector<double>& v = scratch.vertices;
   v.assign(std::size_t(n) * n, 0.0);
   evaluations_ = 0;
-  for (int j = 0; j < rows; ++j) {
-    for (int i = 0; i < n; ++i) {
-      double px = -1 + i * h, py = -1 + j * h;
-      if (px * px + py * py > reach2) continue;
-      pull_inside_rim(&px, &py);
-      v[std::size_t(j) * n + i] = disk_function(brdf, incident, map, px, py, label);
-      ++evaluations_;
+  // Every `step`-th vertex (skipping those of the coarser grid when refining). Only vertices
+  // within one step of a cell that meets the disk are ever read (cell corners, their
+  // neighbours for the curvature, the neighbour max of measured data): the corners of the
+  // square beyond radius 1 + 3 steps are skipped.
+  auto evaluate = [&](int step, bool refining) {
+    const double h = 2.0 / fine, reach = 1 + 3 * step * h;
+    const int rows = mirrored ? fine / 2 + 1 : n;
+    for (int j = 0; j < rows; j += step)
+      for (int i = 0; i < n; i += step) {
+        if (refining && i % 2 == 0 && j % 2 == 0) continue;
+        double px = -1 + i * h, py = -1 + j * h;
+        if (px * px + py * py > reach * reach) continue;
+        pull_inside_rim(&px, &py);
+        v[std::size_t(j) * n + i] = disk_function(brdf, incident, map, px, py, label);
+        ++evaluations_;
+      }
+  };
+  auto mirror_rows = [&](int side) {  // side + 1 vertices a row, stored compactly
+    if (mirrored)
+      for (int j = side / 2 + 1; j <= side; ++j) std::copy_n(&v[std::size_t(side - j) * (side + 1)], side + 1, &v[std::size_t(j) * (side + 1)]);
+  };
+  if (try_coarse) {
+    evaluate(2, false);
+    // Gather the even vertices into a (fine/2 + 1)² grid, front to back (never overwriting
+    // one not yet moved); spread them back, back to front, if the coarse grid does not do.
+    const int coarse = fine / 2;
+    for (int j = 0; j <= coarse; ++j)
+      for (int i = 0; i <= coarse; ++i) v[std::size_t(j) * (coarse + 1) + i] = v[std::size_t(2 * j) * n + 2 * i];
+    mirror_rows(coarse);
+    if (resolves(v, coarse)) {
+      res_ = coarse;
+      return;
     }
+    for (int j = coarse; j >= 0; --j)
+      for (int i = coarse; i >= 0; --i) {
+        const double g = v[std::size_t(j) * (coarse + 1) + i];
+        v[std::size_t(j) * (coarse + 1) + i] = 0.0;
+        v[std::size_t(2 * j) * n + 2 * i] = g;
+      }
+    evaluate(1, true);
+  } else {
+    evaluate(1, false);
   }
-  for (int j = rows; j < n; ++j) std::copy_n(&v[std::size_t(res_ - j) * n], n, &v[std::size_t(j) * n]);
+  mirror_rows(fine);
+}
+
+EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
+                                 int coarsest)
+    : res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound), integral_(scratch.integral) {
+  const bool piecewise_constant = brdf.piecewise_constant();
+  const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
+  evaluate_vertices(brdf, incident, map, label, !piecewise_constant && 2 * coarsest == resolution);
+  const int n = res_ + 1;
+  const double h = 2.0 / res_;
+  std::vector<double>& v = scratch.vertices;
+  const bool mirrored = slice_mirrored(brdf, wo);  // cell rows mirror as the vertex rows do
   // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the albedo of anisotropic
   // models asks for it.
   radial_peak_.assign(brdf.anisotropic() ? std::size_t(res_ + 4) : 0, 0.0);
@@ -115,19 +199,21 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const auto band = static_cast<std::size_t>(r / (0.5 * h));
       if (band < radial_peak_.size()) radial_peak_[band] = std::max(radial_peak_[band], vertex_g(i, j));
     }
-  auto rim_cell_bound = [&](double x0, double y0, double curv) {
+  auto subgrid_bound = [&](double x0, double y0, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
-    // a peak just inside the rim (a grazing lobe): take the max over a 4×4 grid of its points
-    // inside the disk, with the curvature term of that 4× finer spacing.
+    // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
+    // of its crest: take the max over a 5×5 grid of its points inside the disk (edges too: a
+    // crest rising across the cell peaks on one), with the curvature term of that 4× finer
+    // spacing.
     double m = 0;
-    for (int b2 = 0; b2 < kRimSubgrid; ++b2)
-      for (int a2 = 0; a2 < kRimSubgrid; ++a2) {
-        const double px = x0 + (a2 + 0.5) * h / kRimSubgrid, py = y0 + (b2 + 0.5) * h / kRimSubgrid;
+    for (int b2 = 0; b2 <= kSubgrid; ++b2)
+      for (int a2 = 0; a2 <= kSubgrid; ++a2) {
+        const double px = x0 + a2 * h / kSubgrid, py = y0 + b2 * h / kSubgrid;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
         m = std::max(m, disk_function(brdf, incident, map, px, py, label));
         ++evaluations_;
       }
-    return m + kCurvatureFactor * curv / (kRimSubgrid * kRimSubgrid);
+    return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
   };
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
 
@@ -158,10 +244,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const double x0 = -1 + i * h, y0 = -1 + j * h;
       const double area = cell_disk_area(x0, y0, h);
       if (!(area > 0)) continue;
-      double corner_max = 0, neighbour_max = 0, curv = 0, sum = 0;
+      double corner_max = 0, neighbour_max = 0, curv = 0, concave = 0, sum = 0;
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
           corner_max = std::max(corner_max, at(i + di, j + dj));
+          concave = std::max(concave, concavity(at, i + di, j + dj));
           sum += at(i + di, j + dj);
           curv = std::max(curv, curvature[std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_)]);
         }
@@ -170,7 +257,8 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
       double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
-      if (area < h * h) bound = std::max(bound, rim_cell_bound(x0, y0, curv));
+      const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolved * corner_max;
+      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(x0, y0, curv));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }

@@ -15,12 +15,15 @@ namespace brdfbake::compiler {
 class EvaluationImage {
  public:
   // Cells per side for a depth limit: 8 cells per finest leaf up to depth 4, 256 at depth 5,
-  // 4 per finest leaf beyond.
+  // 4 per finest leaf beyond. The coarsest: half that where it still leaves 4 per finest leaf.
   static int resolution_for(int max_depth);
+  static int coarsest_resolution_for(int max_depth);
 
   // Evaluates the model for incident direction `wo`; throws InputError (with `label`) when f is
-  // NaN, infinite or negative at some direction.
-  EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label);
+  // NaN, infinite or negative at some direction. With coarsest = resolution / 2, the image
+  // stays at that resolution when it resolves the slice's g (analytic models only).
+  EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
+                  int coarsest = 0);
 
   int resolution() const { return res_; }
   DiskMap map() const { return map_; }
@@ -35,6 +38,8 @@ class EvaluationImage {
   double ring_peak(double z, double below) const;
 
  private:
+  void evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
+                         bool try_coarse);
   void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk

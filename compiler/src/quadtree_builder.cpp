@@ -103,7 +103,8 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   out.phi = phi;
   const double st = std::sin(double(theta));
   const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
-  const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label);
+  const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label,
+                              EvaluationImage::coarsest_resolution_for(settings.max_depth));
   const BrdfModel::Incident incident = brdf.incident(wo);
   out.evaluations = image.evaluations();
   // A slice symmetric about y = 0 (its image is, row for row) has mirror-image leaves: square
