@@ -11,8 +11,10 @@ inline constexpr double kGauss8Weights[8] = {0.1012285362903763, 0.2223810344533
 inline constexpr double kGauss4Nodes[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
 inline constexpr double kGauss4Weights[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
 
-// Gauss–Laguerre, 6 points: ∫_0^∞ e^{−t} h(t) dt ≈ Σ w_k h(t_k). Stored as w_k e^{t_k}, the
-// weights of ∫_0^∞ F(t) dt ≈ Σ (w_k e^{t_k}) F(t_k) for an F that decays like e^{−t}.
+// Gauss–Laguerre, 3 and 6 points: ∫_0^∞ e^{−t} h(t) dt ≈ Σ w_k h(t_k). Stored as w_k e^{t_k},
+// the weights of ∫_0^∞ F(t) dt ≈ Σ (w_k e^{t_k}) F(t_k) for an F that decays like e^{−t}.
+inline constexpr double kLaguerre3Nodes[3] = {0.4157745567834791, 2.2942803602790423, 6.2899450829374800};
+inline constexpr double kLaguerre3ScaledWeights[3] = {1.0776928592709225, 2.7621429619015876, 5.6010946254344370};
 inline constexpr double kLaguerre6Nodes[6] = {0.22284660417926069, 1.1889321016726231, 2.9927363260593141,
                                               5.7751435691045101,  9.8374674183825892, 15.982873980601703};
 inline constexpr double kLaguerre6ScaledWeights[6] = {0.57353550742273807, 1.3692525907123045, 2.2606845933826722,

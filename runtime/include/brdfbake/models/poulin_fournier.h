@@ -157,11 +157,16 @@ struct PoulinFournier {
       return nodes(at, kGauss8Weights, 8, rad);
     };
     // ∫ from δ = start outwards (direction ±1) to infinity of an integrand falling like
-    // e^{−|δ − start|/decay}: Gauss–Laguerre in units of the decay length.
-    auto laguerre = [&](double start, double direction, double decay) {
+    // e^{−|δ − start|/decay}: Gauss–Laguerre in units of the decay length. Beyond a whole
+    // inner piece (start = ±4w) the tail is ~e^-8 of the peak and ~3e-5 of the lobe, and near
+    // Gaussian: e^{−s − s²/32} in decay lengths s, which 3 points integrate within 6e-5 (6 points:
+    // 5e-8), 2e-9 of the lobe. Where the arc cuts into the lobe the tail is all of it: 6 points.
+    auto laguerre = [&](double start, double direction, double decay, bool after_core) {
       double at[6];
-      for (int q = 0; q < 6; ++q) at[q] = start + direction * decay * kLaguerre6Nodes[q];
-      return nodes(at, kLaguerre6ScaledWeights, 6, decay);
+      const int count = after_core ? 3 : 6;
+      const double* node = after_core ? kLaguerre3Nodes : kLaguerre6Nodes;
+      for (int q = 0; q < count; ++q) at[q] = start + direction * decay * node[q];
+      return nodes(at, after_core ? kLaguerre3ScaledWeights : kLaguerre6ScaledWeights, count, decay);
     };
     // r^n falls away from the peak with decay length r / (n |dr/dδ|), |dr/dδ| = 2A |sin 2δ|
     // (infinite where r^n is flat; unused where r ≤ 0, beyond the lobe's support).
@@ -178,13 +183,13 @@ struct PoulinFournier {
     // Laguerre sum from `far` subtracted: beyond `far`, r^n need not keep falling (r is
     // periodic in δ, lowest at δ = ±π/2). (A 4-point rule once took such pieces: f 8.95e-5
     // where the definition gives 2.109e-4, for an arc that excludes the peak.)
-    auto decaying = [&](double near, double far) {
+    auto decaying = [&](double near, double far, bool after_core) {
       const double direction = far > near ? 1.0 : -1.0;
       double part = 0;
-      for (;;) {
+      for (;; after_core = false) {
         const double length = std::fabs(far - near), decay = decay_at(near);
         if (!(length > 8 * decay)) return part + (direction > 0 ? legendre(near, far) : legendre(far, near));
-        if (length >= 16 * decay) return part + laguerre(near, direction, decay);
+        if (length >= 16 * decay) return part + laguerre(near, direction, decay, after_core);
         const double step = near + direction * 8 * decay;
         part += direction > 0 ? legendre(near, step) : legendre(step, near);
         near = step;
@@ -192,7 +197,7 @@ struct PoulinFournier {
     };
     const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
     auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
-    double sum = decaying(clip(-w4), dlo) + decaying(clip(w4), dhi);
+    double sum = decaying(clip(-w4), dlo, dlo <= -w4) + decaying(clip(w4), dhi, dhi >= w4);
     if (dlo <= -w4 && dhi >= w4) sum += 2 * legendre(0, w4);
     else sum += legendre(clip(-w4), clip(0)) + legendre(clip(0), clip(w4));
     return sum;
