@@ -6,6 +6,7 @@ add_library(brdfbake_compiler
   src/baked_file_writer.cpp
   src/evaluation_image.cpp
   src/half_vector_albedo.cpp
+  src/axial_albedo.cpp
   src/material_library.cpp
   src/merl_file.cpp
   src/model_parameters.cpp

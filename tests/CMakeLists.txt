@@ -1,6 +1,7 @@
 include(GoogleTest)
 add_executable(brdfbake_tests
   albedo_quadrature_test.cpp
+  axial_albedo_test.cpp
   gauss_kronrod_test.cpp
   half_vector_albedo_test.cpp
   alias_table_test.cpp

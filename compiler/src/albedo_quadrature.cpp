@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "brdfbake/models/gauss_legendre.h"
+#include "axial_albedo.h"
 #include "half_vector_albedo.h"
 
 namespace brdfbake::compiler {
@@ -52,11 +53,17 @@ thread_local std::vector<Ring> scratch_rings;
 
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
+  // Parallel cylinders' kinks are lines about their axis (rings crossed them at every radius).
+  if (brdf.cross_section_axis(nullptr)) return axial_albedo(brdf, wo, thorough, evaluations);
   // Over the half vector a ridge keeps its width, and so does a lobe squeezed against the
   // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
   // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.
   if (brdf.has_ridge() || (2 * wo.z < kMinCrowd && !brdf.piecewise_constant()))
     return half_vector_albedo(brdf, wo, thorough, evaluations);
+  return ring_albedo(brdf, wo, thorough, evaluations, image);
+}
+
+double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
   // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
   // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u

@@ -18,7 +18,12 @@ namespace brdfbake::compiler {
 // stay far below the peak the image shows on it (a lobe between the nodes, away from the mirror
 // azimuth where they crowd: a narrow anisotropic lobe crossing a grazing ring) keeps doubling
 // until its nodes find that peak. `evaluations` receives the number of BRDF evaluations spent.
-// Models with a ridge (has_ridge) are integrated over the half vector instead (half_vector_albedo.h).
+double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
+                   const EvaluationImage* image = nullptr);
+
+// The albedo by the rule that suits the model and wo: about the cylinders' axis for models with
+// one (axial_albedo.h); over the half vector for models with a ridge and for analytic models at
+// grazing wo, 2 cos θo < 0.05 (half_vector_albedo.h); rings about the normal otherwise.
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image = nullptr);
 

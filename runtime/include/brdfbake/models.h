@@ -60,6 +60,14 @@ struct HasAnisotropic : std::false_type {};
 template <class M>
 struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotropic())>> : std::true_type {};
 
+// Models of a surface of parallel grooves or cylinders declare cross_section_axis(): f depends
+// on wi through its angle about that axis in the surface (Poulin–Fournier: its shadows kink f
+// along the great circles through the axis), and the bake integrates its albedo about it.
+template <class M, class = void>
+struct HasCrossSectionAxis : std::false_type {};
+template <class M>
+struct HasCrossSectionAxis<M, std::void_t<decltype(std::declval<const M&>().cross_section_axis(nullptr))>> : std::true_type {};
+
 // Models with a ridge thinner than any grid declare has_ridge() and ridge(), a function whose
 // zero set is the ridge. The ridge lies along the half vectors with h.x = 0 (Schlick's
 // anisotropy): the bake's bounds look for it there and its albedo is integrated over h.
@@ -205,6 +213,19 @@ struct Channels {
       return !anisotropic();
     }
   }
+  // The channels' common axis (x, y in the surface), when every channel has the same one.
+  bool cross_section_axis(double* axis) const {
+    if constexpr (HasCrossSectionAxis<M>::value) {
+      double first[2], other[2];
+      if (!channel[0].cross_section_axis(first)) return false;
+      for (int k = 1; k < count; ++k)
+        if (!channel[k].cross_section_axis(other) || other[0] != first[0] || other[1] != first[1]) return false;
+      if (axis != nullptr) axis[0] = first[0], axis[1] = first[1];
+      return true;
+    } else {
+      return false;
+    }
+  }
 };
 
 // The measured table is RGB by itself.
@@ -217,6 +238,7 @@ struct MerlChannels {
   bool mirror_y() const { return false; }  // a measured table's noise is not symmetric
   bool has_ridge() const { return false; }
   double ridge(const Dir&, const Dir&) const { return 1.0; }
+  bool cross_section_axis(double*) const { return false; }
 };
 
 }  // namespace models
@@ -268,6 +290,11 @@ class BrdfModel {
   // model, and the anisotropic ones whose tangent is the x axis. Measured tables are not assumed to be.
   bool mirror_symmetric() const {
     return visit(*this, [](const auto& m) { return m.mirror_y(); });
+  }
+  // For the bake: whether f depends on wi through its angle about an axis in the surface
+  // (parallel cylinders); if so, the axis as (x, y) in `axis` (may be null).
+  bool cross_section_axis(double* axis) const {
+    return visit(*this, [&](const auto& m) { return m.cross_section_axis(axis); });
   }
   // For the bake: whether f has a ridge narrower than any grid along h.x = 0, the zero set of ridge().
   bool has_ridge() const {

@@ -44,6 +44,10 @@ struct PoulinFournier {
   }
   bool anisotropic() const { return height > -1; }
   bool mirror_y() const { return ty == 0; }  // cylinders along x: the mirror across them
+  bool cross_section_axis(double* axis) const {  // the cylinders' (with any: height > −1)
+    if (axis != nullptr) axis[0] = tx, axis[1] = ty;
+    return anisotropic();
+  }
 
   struct Interval {
     double lo, hi;

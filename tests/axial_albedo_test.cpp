@@ -1,0 +1,76 @@
+// The albedo about a cylinder axis (Poulin–Fournier): against a brute-force sum in other
+// coordinates where rings about the normal were 6.3e-3 high, and against the thorough
+// ring (or, at grazing wo, half-vector) quadrature across cylinder shapes, tangents and
+// incidences, including a slice symmetric about y = 0 (half the ψ range, doubled).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "albedo_quadrature.h"
+#include "axial_albedo.h"
+#include "half_vector_albedo.h"
+#include "brdfbake/compiler/material_library.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+BrdfModel make_model(const char* material) {
+  TempDir dir;
+  write_text(dir.path("lib.json"), library_json({material}));
+  return compiler::make_brdf(compiler::load_material_library(dir.path("lib.json"), {})[0]);
+}
+
+Dir direction(double theta_deg, double phi_deg) {
+  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
+  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+}
+
+TEST(AxialAlbedo, MatchesABruteForceWhereRingsAboutTheNormalWereHigh) {
+  // n 10⁴ at 80°, φ 112.5°: the ring quadrature gave 0.6144726 (thorough: 0.6144726); midpoint
+  // sums give 0.6106150 in (t = sqrt(cos θ), φ) at 1000², 2000² and 4000² (within 2e-8), and in
+  // the axial coordinates at 2000² and 4000².
+  const BrdfModel brdf = make_model(
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.05, "ks": 0.95, "n": 10000, "spacing": 1, "height": 0}})");
+  ASSERT_TRUE(brdf.cross_section_axis(nullptr));
+  const Dir wo = direction(80, 112.5);
+  constexpr int kN = 1000;
+  double brute = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double t = (i + 0.5) / kN, z = t * t, r = std::sqrt(1 - z * z);
+    for (int j = 0; j < kN; ++j) {
+      const double phi = (j + 0.5) * 2 * kPi / kN;
+      brute += brdf.eval_luminance(Dir{r * std::cos(phi), r * std::sin(phi), z}, wo) * z * 2 * t;
+    }
+  }
+  brute *= 2 * kPi / (double(kN) * kN);
+  std::uint64_t cost = 0;
+  EXPECT_NEAR(compiler::directional_albedo(brdf, wo, false, &cost), brute, 1e-5 * brute);
+}
+
+TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
+  const char* materials[] = {
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.3, "ks": 0.6, "n": 40, "spacing": 0.5, "height": 0, "tangent_deg": 30}})",
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.1, "ks": 0.9, "n": 1000, "spacing": 2, "height": -0.5, "tangent_deg": -20}})",
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.8, "ks": 0.2, "n": 5, "spacing": 0, "height": 0.9}})"};
+  int mirrored = 0;
+  for (const char* material : materials) {
+    const BrdfModel brdf = make_model(material);
+    for (const auto& [theta, phi] : {std::pair{0.0, 0.0}, {45.0, 0.0}, {80.0, 60.0}, {89.9, 150.0}}) {
+      const Dir wo = direction(theta, phi);
+      mirrored += compiler::slice_mirrored(brdf, wo);
+      std::uint64_t cost = 0;
+      const double axial = compiler::axial_albedo(brdf, wo, false, &cost);
+      // The rings cannot crowd to a lobe squeezed against the horizon: beyond 88.6° the
+      // half-vector rule is the independent one. (For n 10⁴ the rings are off at mid angles
+      // too, 5.2e-4 at 80°, φ 90°, where the thorough half-vector rule agrees with this one.)
+      const double reference = 2 * wo.z < 0.05 ? compiler::half_vector_albedo(brdf, wo, true, &cost)
+                                               : compiler::ring_albedo(brdf, wo, true, &cost);
+      EXPECT_NEAR(axial, reference, 1e-5 * reference) << material << " θ " << theta << " φ " << phi;
+    }
+  }
+  EXPECT_GE(mirrored, 2);  // the tall cylinders along x at φ 0
+}
+
+}  // namespace
+}  // namespace brdfbake::test
