@@ -71,20 +71,26 @@ void pull_inside_rim(double* px, double* py) {
 }
 // A cell's bound is its corners' max plus a margin from the second differences, which assumes
 // g is resolved: a lobe or ridge about as narrow as the spacing bends more between the vertices
-// than they show. "Resolved" here: at every vertex where g matters (its 3×3 neighbourhood
-// reaches kNegligible of the peak), the margin its concavity would give is under kUnresolved
-// of the largest value around. Cells where that fails take the max over a subgrid (as rim cells
-// do): Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° has a ridge 1.5 cells wide on the 256 grid whose
-// crest, 35 % above the vertices beside it, left a leaf bound 1.1 % under g. A coarse grid that
-// fails it anywhere is refined (the same ridge on a 128 grid: leaf bounds 2e-3 under g).
-constexpr double kUnresolved = 0.05;
+// than they show. The measure here: the margin a vertex's concavity would give, as a share of
+// the largest value around it. A cell where it exceeds kUnresolvedCell at a corner takes the
+// max over a subgrid (as rim cells do): Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° has a ridge
+// 1.5 cells wide on the 256 grid whose crest, 35 % above the vertices beside it, left a leaf
+// bound 1.1 % under g. A coarse grid where it exceeds kUnresolvedGrid at any vertex where g
+// matters (its 3×3 neighbourhood reaches kNegligible of the peak) is refined: the same ridge on
+// a 128 grid, subgrids or not, left leaf bounds 2e-3 under g. On 128 grids the measure's
+// largest value a slice is 0.009 (median), 0.033 (90th percentile) over the paper's models
+// without Poulin–Fournier, whose shadows near the rim give 0.064 and 0.107; such slices keep
+// the coarse grid, their bent cells subgridded (Poulin–Fournier's bake −14 %; no probe over a
+// bound: 59 stress materials at 90 slices, 256 random probes a leaf).
+constexpr double kUnresolvedCell = 0.05;
+constexpr double kUnresolvedGrid = 0.15;
 constexpr double kNegligible = 0.01;
 template <class At>
 double concavity(const At& at, int i, int j) {
   const double c = at(i, j);
   return std::max(0.0, 2 * c - at(i + 1, j) - at(i - 1, j)) + std::max(0.0, 2 * c - at(i, j + 1) - at(i, j - 1));
 }
-// Whether the vertex grid of `side` cells resolves g, in the sense above. Only vertices inside
+// Whether the vertex grid of `side` cells resolves g well enough to keep. Only vertices inside
 // the disk and two steps from its rim: beyond it the values are continued from the rim (and
 // zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
 // function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
@@ -105,7 +111,7 @@ bool resolves(const std::vector<double>& v, int side) {
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
       if (!(local >= kNegligible * peak) || !(local > 0)) continue;
-      if (kCurvatureFactor * concavity(at, i, j) > kUnresolved * local) return false;
+      if (kCurvatureFactor * concavity(at, i, j) > kUnresolvedGrid * local) return false;
     }
   return true;
 }
@@ -257,7 +263,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
       double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
-      const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolved * corner_max;
+      const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
       if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(x0, y0, curv));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
