@@ -101,6 +101,28 @@ TEST(PoulinFournier, MatchesABruteForceIntegralOfItsDefinition) {
   }
 }
 
+// Near the mirror configuration of a small incidence the whole lobe lies inside the lit and
+// seen arc, where it is integrated by Gauss–Hermite (n κ ≥ 20): against the definition summed
+// at 200 000 points (edge error ~5e-6 of a term), within 1e-4 — a rule off by more than that
+// (a width off by 3 % fails it).
+TEST(PoulinFournier, AWholeLobeInsideTheArcMatchesTheDefinitionClosely) {
+  Cylinders lobe{0.0, 1.0, 50, 0.5, 0.0, 0.0};
+  detail::Pcg32 rng(31);
+  for (const double n : {20.0, 50.0, 1000.0}) {
+    lobe.n = n;
+    models::PoulinFournier model;
+    const double c[6] = {lobe.kd, lobe.ks, lobe.n, lobe.spacing, lobe.height, lobe.tangent};
+    ASSERT_TRUE(model.load(c));
+    for (int k = 0; k < 8; ++k) {
+      const double theta = 0.2 + 0.4 * rng.next_double(), phi = 2 * kPi * rng.next_double(), spread = 0.02 * rng.next_double();
+      const Dir wo{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+      const Dir wi = normalize(Dir{-wo.x + spread, -wo.y, wo.z});
+      const double expected = brute_force(lobe, wi, wo, 200000), got = model.eval(wi, wo);
+      EXPECT_NEAR(got, expected, 1e-4 * expected) << "n " << n << " wo (" << wo.x << ", " << wo.y << ", " << wo.z << ")";
+    }
+  }
+}
+
 // Where the lit and seen arc excludes the lobe's peak the whole arc is one falling tail: pairs
 // found where a 4-point tail rule was 58 % and 8 % low, then pairs near the mirror
 // configuration (where most of the lobe's pieces are tails), the lobe alone (kd = 0).

@@ -20,4 +20,11 @@ inline constexpr double kLaguerre6Nodes[6] = {0.22284660417926069, 1.18893210167
 inline constexpr double kLaguerre6ScaledWeights[6] = {0.57353550742273807, 1.3692525907123045, 2.2606845933826722,
                                                       3.3505245823554568,  4.8868268002108248, 7.8490159455958217};
 
+// Gauss–Hermite, 10 points (weight e^{−t²}), the positive half: ∫ F(t) dt ≈ Σ ±(w_k e^{t_k²})
+// F(±t_k) for an F that falls like e^{−t²}; stored, like Laguerre's, as w_k e^{t_k²}.
+inline constexpr double kHermite10Nodes[5] = {0.3429013272237046, 1.0366108297895136, 1.7566836492998816,
+                                              2.5327316742327897, 3.4361591188377380};
+inline constexpr double kHermite10ScaledWeights[5] = {0.6870818539512734, 0.7032963231049063, 0.7414419319435656,
+                                                      0.8206661264048175, 1.0254516913657360};
+
 }  // namespace brdfbake::models

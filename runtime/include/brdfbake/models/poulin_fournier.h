@@ -29,6 +29,9 @@ struct PoulinFournier {
   static constexpr std::size_t kCoefficients = 6;
   // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
   static constexpr unsigned kLinearCoefficients = 0b11;
+  // A lobe this many widths inside the arc and its support is whole (e^-18 beyond), and one
+  // with n κ ≥ kHermiteExponent is Gaussian enough for 10 Gauss–Hermite points.
+  static constexpr double kWholeLobe = 6, kHermiteExponent = 20;
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
   LobePower power;  // r^n
@@ -200,6 +203,15 @@ struct PoulinFournier {
       }
     };
     const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
+    if (dlo <= -kWholeLobe * width && dhi >= kWholeLobe * width && n * big_a >= kHermiteExponent * peak) {
+      // The whole lobe lies inside the arc and the support: Gauss–Hermite over δ = √2 w t,
+      // even in δ, so 5 cosines for 10 points (against 8 + 3 + 3 for the pieces). In t the lobe
+      // is e^{−t²} times ≈ e^{−t⁴/(2 n κ)}, κ = A / (A + B) (n κ is the exponent seen near the
+      // peak); n κ ≥ 20 keeps that within 3e-8 of the pieces' value (4e-10 at 50).
+      double at[5];
+      for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
+      return 2 * nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
+    }
     auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
     double sum = decaying(clip(-w4), dlo, dlo <= -w4) + decaying(clip(w4), dhi, dhi >= w4);
     if (dlo <= -w4 && dhi >= w4) sum += 2 * legendre(0, w4);
