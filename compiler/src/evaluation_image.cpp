@@ -85,6 +85,8 @@ void pull_inside_rim(double* px, double* py) {
 constexpr double kUnresolvedCell = 0.05;
 constexpr double kUnresolvedGrid = 0.15;
 constexpr double kNegligible = 0.01;
+// How far g bends down at vertex (i, j): the negative parts of its second differences. Only
+// where g is concave can its max over a cell exceed the corners' (a convex tail peaks at one).
 template <class At>
 double concavity(const At& at, int i, int j) {
   const double c = at(i, j);
@@ -131,7 +133,7 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // grid) evaluates the lower half and copies it.
 // With `try_coarse`, every other vertex is evaluated first: where that grid resolves g (see
 // resolves()), the image stays at half the resolution, a quarter of the evaluations (90-slice
-// bakes of the paper's models other than Poulin–Fournier: 5.1 s → 3.5 s; trials within 1 %).
+// bakes of the paper's models other than Poulin–Fournier ~38 % faster, trials within 1 %).
 // Otherwise the rest are evaluated, nothing twice.
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool try_coarse) {

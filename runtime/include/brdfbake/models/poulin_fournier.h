@@ -11,9 +11,10 @@
 // height + cos ψ) with normal (sin ψ, cos ψ). For a direction with cross-section angle ψ_w
 // (tan ψ_w = w_u / w_z), the point is lit when δ = ψ − ψ_w ∈ (−π/2, π/2) and the ray misses
 // the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
-// The Lambert part of the arc integral is closed-form; the lobe is integrated by Gauss–Legendre
-// on pieces split at its peak and at ±4 widths (8 points within), and beyond by a rule that
-// follows its decay (Gauss–Laguerre in its decay length where it falls by more than e^16).
+// The Lambert part of the arc integral is closed-form; a lobe whole inside the arc by 10-point
+// Gauss–Hermite (it is near Gaussian); one the arc cuts into by Gauss–Legendre on pieces split
+// at its peak and at ±4 widths (8 points within), and beyond by a rule that follows its decay
+// (Gauss–Laguerre in its decay length where it falls by more than e^16).
 // Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
 #pragma once
 #include <algorithm>
@@ -207,7 +208,8 @@ struct PoulinFournier {
       // The whole lobe lies inside the arc and the support: Gauss–Hermite over δ = √2 w t,
       // even in δ, so 5 cosines for 10 points (against 8 + 3 + 3 for the pieces). In t the lobe
       // is e^{−t²} times ≈ e^{−t⁴/(2 n κ)}, κ = A / (A + B) (n κ is the exponent seen near the
-      // peak); n κ ≥ 20 keeps that within 3e-8 of the pieces' value (4e-10 at 50).
+      // peak); for cosⁿ 2δ the rule is within 3.3e-8 of the integral at n 20, 3.9e-10 at 50, and
+      // over 10 parameter sets f moved at most 5.3e-8 from the pieces' value.
       double at[5];
       for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
       return 2 * nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
