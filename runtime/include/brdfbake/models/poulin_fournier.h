@@ -107,10 +107,13 @@ struct PoulinFournier {
     const Interval li = arc_lit(psi_i, ci / ri);
     const double a = std::max(li.lo, o.arc.lo), b = std::min(li.hi, o.arc.hi);
     if (b > a) {
-      // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2]
-      const double s = psi_i + o.psi;
+      // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2],
+      // the sines' difference as cos(a + b − ψi − ψo) sin(b − a): two short series (absolute
+      // error < 3e-14) where libm's two sines were 9 % of a bake.
+      double m = a + b - psi_i - o.psi;  // within ±3π: reduced to ±π for the series
+      m -= 2 * kPi * std::nearbyint(m * (0.5 * kInvPi));
       const double cos_io = (ci * co + iu * o.u) / (ri * o.r);  // cos(ψi − ψo) from the projections
-      const double cosine = 0.5 * ri * o.r * ((b - a) * cos_io + 0.5 * (std::sin(2 * b - s) - std::sin(2 * a - s)));
+      const double cosine = 0.5 * ri * o.r * ((b - a) * cos_io + cos_within_pi(m) * cos_within_pi(b - a - kPi / 2));
       total += kd * kInvPi * cosine;
       if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, o.psi, ri * o.r, ri * o.r * cos_io, cosio);
     }
