@@ -16,6 +16,8 @@ constexpr int kMeasuredPanels = 64;  // measured data is piecewise constant: Gau
 constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed points do (64·8
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
+constexpr int kMinGrading = 2;       // graded levels always taken (then as deep as needed)
+constexpr double kFlat = 0.01;       // rings this close to the point's: no finer levels
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 // An anisotropic lobe crosses a ring at an azimuth no node need sit on: with 32 and 64 nodes
 // both straddling it, their difference can vanish by chance (Ward–Dür αx 0.01, αy 0.3 at 30°:
@@ -110,18 +112,45 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
   // weighted by the ring's share of the integral, is within an equal slice of the tolerance:
   // the total error stays ≤ kTolerance · albedo, and smooth rings stop early.
   // Panels in t: uniform, plus panels graded geometrically towards the mirror elevation
-  // t_m = sqrt(cos θo) and towards t = 1 (the normal), where lobes concentrate, down to
-  // 2^-kGrading of a panel: a lobe far narrower than a panel (exponents of 10⁴) is resolved.
+  // t_m = sqrt(cos θo) (from both sides) and towards t = 1 (the normal), where lobes
+  // concentrate, down to 2^-kGrading of a panel: a lobe far narrower than a panel (exponents
+  // of 10⁴) is resolved. Only as deep as the function has structure there: from level
+  // kMinGrading on, a sequence ends one level after the first whose ring is within kFlat of the
+  // ring at its point (first trapezoids of both), where finer panels would refine a flat
+  // stretch; a lobe narrower than that level keeps it going. Over the stress catalogue (0°–88°)
+  // −22 % of the evaluations, errors against the thorough pass still within the tolerance
+  // (largest 1.1e-5, was 7.1e-6: fewer rings, each a larger share). Measured data and the
+  // thorough pass grade to the finest level.
   std::vector<double>& cuts = scratch_cuts;
   cuts.clear();
   const bool measured = brdf.piecewise_constant();
   const int panels = measured ? kMeasuredPanels : kPanels, finest = measured ? kMeasuredStride : 1;
+  const int first_azimuths = thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths;
   for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
   const double tm = std::sqrt(std::max(wo.z, 0.0));
-  for (int k = 0; k <= kGrading; ++k) {
-    const double d = std::ldexp(1.0 / kPanels, -k);
-    for (double c : {tm - d, tm + d, 1 - d})
-      if (c > 0 && c < 1) cuts.push_back(c);
+  auto first_value = [&](double t) {  // ring t after the first two trapezoids
+    Ring g;
+    g.z = t * t, g.r = std::sqrt(std::max(0.0, 1 - g.z * g.z)), g.seen = 0;
+    g.stride = kMaxAzimuths / first_azimuths;
+    const double sum = ring_sum(g, 0, g.stride) + ring_sum(g, g.stride / 2, g.stride);
+    return sum * 2 * kPi * (g.stride / 2) / kMaxAzimuths;
+  };
+  for (const auto& [point, side] : {std::pair{tm, -1.0}, {tm, 1.0}, {1.0, -1.0}}) {
+    auto level = [&, point = point, side = side](int k) { return point + side * std::ldexp(1.0 / kPanels, -k); };
+    int deepest = kGrading;
+    if (!measured && !thorough && (side < 0 ? point > 0 : point < 1)) {
+      const double at_point = first_value(point);
+      for (int k = kMinGrading; k < kGrading; ++k) {
+        if (!(level(k) > 0 && level(k) < 1)) continue;
+        const double v = first_value(level(k));
+        if (std::fabs(v - at_point) <= kFlat * std::max(std::fabs(at_point), std::fabs(v))) {
+          deepest = k + 1;
+          break;
+        }
+      }
+    }
+    for (int k = 0; k <= deepest; ++k)
+      if (level(k) > 0 && level(k) < 1) cuts.push_back(level(k));
   }
   cuts.push_back(tm);
   std::sort(cuts.begin(), cuts.end());
@@ -137,11 +166,10 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
       Ring g;
       g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
       g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
-      const int first = thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths;
-      g.stride = kMaxAzimuths / first;
+      g.stride = kMaxAzimuths / first_azimuths;
       g.seen = 0;
       g.sum = ring_sum(g, 0, g.stride);
-      const double coarse = g.sum * 2 * kPi / first;
+      const double coarse = g.sum * 2 * kPi / first_azimuths;
       g.sum += ring_sum(g, g.stride / 2, g.stride);
       g.stride /= 2;
       g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
