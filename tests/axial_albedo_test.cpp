@@ -1,7 +1,8 @@
 // The albedo about a cylinder axis (Poulin–Fournier): against a brute-force sum in other
 // coordinates where rings about the normal were 6.3e-3 high, and against the thorough
 // ring (or, at grazing wo, half-vector) quadrature across cylinder shapes, tangents and
-// incidences, including a slice symmetric about y = 0 (half the ψ range, doubled).
+// incidences, including a slice symmetric about y = 0 (half the ψ range, doubled) and wo
+// across the axis (half the λ range, doubled).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,7 +57,10 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
   int mirrored = 0;
   for (const char* material : materials) {
     const BrdfModel brdf = make_model(material);
-    for (const auto& [theta, phi] : {std::pair{0.0, 0.0}, {45.0, 0.0}, {80.0, 60.0}, {89.9, 150.0}}) {
+    double axis[2];
+    ASSERT_TRUE(brdf.cross_section_axis(axis));
+    const double across_deg = std::atan2(axis[1], axis[0]) * 180 / kPi + 90;  // wo across the axis
+    for (const auto& [theta, phi] : {std::pair{0.0, 0.0}, {45.0, 0.0}, {80.0, 60.0}, {89.9, 150.0}, {60.0, across_deg}}) {
       const Dir wo = direction(theta, phi);
       mirrored += compiler::slice_mirrored(brdf, wo);
       std::uint64_t cost = 0;

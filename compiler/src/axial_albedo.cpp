@@ -22,7 +22,7 @@ constexpr int kFirstOuterPanels = 4;
 // over the square ψ, λ ∈ (−π/2, π/2) (the upper hemisphere). The outer integral runs over ψ,
 // cut at 0 and at ±ψo (the floor's mirror direction has ψ = −ψo); the inner over λ, cut at
 // −λo, where the lobes peak. A slice symmetric about y = 0 (axis x, wo.y = 0) has f even in ψ:
-// the half ψ > 0, doubled.
+// the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
 double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
   double axis[2] = {1, 0};
   brdf.cross_section_axis(axis);
@@ -42,10 +42,14 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
     const Dir wi{sl * tx - across * ty, sl * ty + across * tx, z};
     return brdf.eval_luminance(wi, incident) * z * cl;
   };
-  // The inner integral at ψ, each of its two pieces by `rule(g, from, to)`.
+  // The inner integral at ψ, each of its two pieces by `rule(g, from, to)`. A surface of
+  // parallel cylinders is its own mirror image across the cross-section plane, so with wo in
+  // that plane (λo = 0, to rounding) f is even in λ: one piece, doubled.
+  const bool across = std::fabs(lambda_o) < 1e-12;
   auto inner = [&](double psi, auto&& rule) {
     const double c = std::cos(psi), s = std::sin(psi);
     auto g = [&](double lambda) { return value(c, s, lambda); };
+    if (across) return 2 * rule(g, 0.0, kPi / 2);
     return rule(g, -kPi / 2, -lambda_o) + rule(g, -lambda_o, kPi / 2);
   };
   double cuts[5];

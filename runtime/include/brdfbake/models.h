@@ -62,7 +62,9 @@ struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotrop
 
 // Models of a surface of parallel grooves or cylinders declare cross_section_axis(): f depends
 // on wi through its angle about that axis in the surface (Poulin–Fournier: its shadows kink f
-// along the great circles through the axis), and the bake integrates its albedo about it.
+// along the great circles through the axis), and the bake integrates its albedo about it. Such
+// a surface is its own mirror image across the cross-section plane: f is unchanged when both
+// directions are reflected across it.
 template <class M, class = void>
 struct HasCrossSectionAxis : std::false_type {};
 template <class M>
