@@ -128,13 +128,21 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
   const int first_azimuths = thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths;
   for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
   const double tm = std::sqrt(std::max(wo.z, 0.0));
-  auto first_value = [&](double t) {  // ring t after the first two trapezoids
+  // The ring t = sqrt(cos θ) after its first two nested trapezoids: their finer value, and
+  // the change from the coarser one as its error estimate.
+  auto start_ring = [&](double t, double weight) {
     Ring g;
-    g.z = t * t, g.r = std::sqrt(std::max(0.0, 1 - g.z * g.z)), g.seen = 0;
+    g.z = t * t, g.r = std::sqrt(std::max(0.0, 1 - g.z * g.z)), g.weight = weight, g.seen = 0;
     g.stride = kMaxAzimuths / first_azimuths;
-    const double sum = ring_sum(g, 0, g.stride) + ring_sum(g, g.stride / 2, g.stride);
-    return sum * 2 * kPi * (g.stride / 2) / kMaxAzimuths;
+    g.sum = ring_sum(g, 0, g.stride);
+    const double coarse = g.sum * 2 * kPi / first_azimuths;
+    g.sum += ring_sum(g, g.stride / 2, g.stride);
+    g.stride /= 2;
+    g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
+    g.change = std::fabs(g.value - coarse);
+    return g;
   };
+  auto first_value = [&](double t) { return start_ring(t, 0).value; };
   for (const auto& [point, side] : {std::pair{tm, -1.0}, {tm, 1.0}, {1.0, -1.0}}) {
     auto level = [&, point = point, side = side](int k) { return point + side * std::ldexp(1.0 / kPanels, -k); };
     int deepest = kGrading;
@@ -163,17 +171,7 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
     const double a = cuts[p], b = cuts[p + 1];
     for (int k = 0; k < 8; ++k) {
       const double t = 0.5 * (a + b) + 0.5 * (b - a) * models::kGauss8Nodes[k];
-      Ring g;
-      g.z = t * t, g.r = std::sqrt(1 - g.z * g.z);
-      g.weight = 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * g.z;
-      g.stride = kMaxAzimuths / first_azimuths;
-      g.seen = 0;
-      g.sum = ring_sum(g, 0, g.stride);
-      const double coarse = g.sum * 2 * kPi / first_azimuths;
-      g.sum += ring_sum(g, g.stride / 2, g.stride);
-      g.stride /= 2;
-      g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
-      g.change = std::fabs(g.value - coarse);
+      const Ring g = start_ring(t, 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * (t * t));
       total += g.weight * g.value;
       rings.push_back(g);
     }
