@@ -56,7 +56,7 @@ namespace {
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
-  std::vector<double> vertices, curvature, bound, integral, ridge_side;
+  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side;
 };
 thread_local Scratch scratch;
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
@@ -136,9 +136,8 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // bakes of the paper's models other than Poulin–Fournier ~38 % faster, trials within 1 %).
 // Otherwise the rest are evaluated, nothing twice.
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
-                                        const std::string& label, bool try_coarse) {
+                                        const std::string& label, bool mirrored, bool try_coarse) {
   const int fine = res_, n = fine + 1;
-  const bool mirrored = slice_mirrored(brdf, incident.wo());
   std::vector<double>& v = scratch.vertices;
   v.assign(std::size_t(n) * n, 0.0);
   evaluations_ = 0;
@@ -193,11 +192,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     : res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound), integral_(scratch.integral) {
   const bool piecewise_constant = brdf.piecewise_constant();
   const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
-  evaluate_vertices(brdf, incident, map, label, !piecewise_constant && 2 * coarsest == resolution);
+  const bool mirrored = slice_mirrored(brdf, wo);  // vertex rows, then cell rows, mirror
+  evaluate_vertices(brdf, incident, map, label, mirrored, !piecewise_constant && 2 * coarsest == resolution);
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   std::vector<double>& v = scratch.vertices;
-  const bool mirrored = slice_mirrored(brdf, wo);  // cell rows mirror as the vertex rows do
   // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the albedo of anisotropic
   // models asks for it.
   radial_peak_.assign(brdf.anisotropic() ? std::size_t(res_ + 4) : 0, 0.0);
@@ -225,13 +224,18 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   };
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
 
+  // Per interior vertex, from its second differences: their sizes (the bound's margin) and how
+  // far they bend down (concavity(), whether the margin can be trusted). The vertices on the
+  // square's edge keep 0: every cell they corner is cut by the rim and takes its subgrid anyway.
   std::vector<double>& curvature = scratch.curvature;
+  std::vector<double>& concave_at = scratch.concavity;
   curvature.assign(std::size_t(n) * n, 0.0);
+  concave_at.assign(std::size_t(n) * n, 0.0);
   for (int j = 1; j < res_; ++j)
     for (int i = 1; i < res_; ++i) {
-      const double c = at(i, j);
-      curvature[std::size_t(j) * n + i] =
-          std::fabs(at(i + 1, j) - 2 * c + at(i - 1, j)) + std::fabs(at(i, j + 1) - 2 * c + at(i, j - 1));
+      const double c = at(i, j), dx = at(i + 1, j) - 2 * c + at(i - 1, j), dy = at(i, j + 1) - 2 * c + at(i, j - 1);
+      curvature[std::size_t(j) * n + i] = std::fabs(dx) + std::fabs(dy);
+      concave_at[std::size_t(j) * n + i] = std::max(0.0, -dx) + std::max(0.0, -dy);
     }
 
   levels_ = 0;
@@ -255,10 +259,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       double corner_max = 0, neighbour_max = 0, curv = 0, concave = 0, sum = 0;
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
+          const std::size_t corner = std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_);
           corner_max = std::max(corner_max, at(i + di, j + dj));
-          concave = std::max(concave, concavity(at, i + di, j + dj));
           sum += at(i + di, j + dj);
-          curv = std::max(curv, curvature[std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_)]);
+          curv = std::max(curv, curvature[corner]);
+          concave = std::max(concave, concave_at[corner]);
         }
       if (piecewise_constant)
         for (int dj = -1; dj <= 2; ++dj)

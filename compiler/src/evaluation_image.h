@@ -39,7 +39,7 @@ class EvaluationImage {
 
  private:
   void evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
-                         bool try_coarse);
+                         bool mirrored, bool try_coarse);
   void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
