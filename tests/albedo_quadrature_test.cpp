@@ -11,20 +11,17 @@
 
 #include "albedo_quadrature.h"
 #include "evaluation_image.h"
-#include "brdfbake/compiler/material_library.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
 
 TEST(AlbedoQuadrature, HalfRingsForASymmetricSliceMatchFullRingsAtARotatedIncidence) {
-  TempDir dir;
   int compared = 0;
   for (const CatalogueEntry& c : analytic_catalogue()) {
     if (c.anisotropic || c.expensive) continue;
-    write_text(dir.path("lib.json"), library_json({c.json}));
-    const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
-    const BrdfModel brdf = compiler::make_brdf(specs[0]);
+    const auto material = parse_material(c.json);
+    const BrdfModel& brdf = material->brdf;
     ASSERT_TRUE(brdf.mirror_symmetric()) << c.name;
     for (double theta : {0.3, 1.0, 1.45}) {
       const double s = std::sin(theta), z = std::cos(theta);
@@ -53,15 +50,13 @@ double albedo_by_midpoints(const BrdfModel& brdf, const Dir& wo, int n) {
 }
 
 TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
-  TempDir dir;
   // Ward–Dür αx 0.01, αy 0.3 at θ 60°, φ 45°: the thin lobe crosses the rings obliquely and
   // without the image the quadrature returned 0.5025175, 3.9e-3 below the integral.
-  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})"}));
-  const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
-  const BrdfModel brdf = compiler::make_brdf(specs[0]);
+  const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})");
+  const BrdfModel& brdf = material->brdf;
   const double theta = kPi / 3, phi = kPi / 4;
   const Dir wo{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-  const compiler::EvaluationImage image(brdf, wo, specs[0].disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+  const compiler::EvaluationImage image(brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
   std::uint64_t cost = 0;
   const double unguided = compiler::directional_albedo(brdf, wo, false, &cost);
   const double guided = compiler::directional_albedo(brdf, wo, false, &cost, &image);
@@ -71,14 +66,12 @@ TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazi
 }
 
 TEST(AlbedoQuadrature, AnAnisotropicLobeBetweenTheFirstNodesIsNotMissedByChance) {
-  TempDir dir;
   // Ward–Dür αx 0.01, αy 0.3 at θ 30° in the plane y = 0: started at 32 azimuths a ring, the
   // 32- and 64-node sums of some rings agreed by chance and the quadrature stopped 2.0e-4 low.
-  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})"}));
-  const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
-  const BrdfModel brdf = compiler::make_brdf(specs[0]);
+  const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})");
+  const BrdfModel& brdf = material->brdf;
   const Dir wo{std::sin(kPi / 6), 0, std::cos(kPi / 6)};
-  const compiler::EvaluationImage image(brdf, wo, specs[0].disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+  const compiler::EvaluationImage image(brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
   std::uint64_t cost = 0;
   const double albedo = compiler::directional_albedo(brdf, wo, false, &cost, &image);
   const double thorough = compiler::directional_albedo(brdf, wo, true, &cost, &image);  // 512 azimuths to start

@@ -10,31 +10,20 @@
 #include "albedo_quadrature.h"
 #include "axial_albedo.h"
 #include "half_vector_albedo.h"
-#include "brdfbake/compiler/material_library.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
 
-BrdfModel make_model(const char* material) {
-  TempDir dir;
-  write_text(dir.path("lib.json"), library_json({material}));
-  return compiler::make_brdf(compiler::load_material_library(dir.path("lib.json"), {})[0]);
-}
-
-Dir direction(double theta_deg, double phi_deg) {
-  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
-  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
-}
-
 TEST(AxialAlbedo, MatchesABruteForceWhereRingsAboutTheNormalWereHigh) {
   // n 10⁴ at 80°, φ 112.5°: the ring quadrature gave 0.6144726 (thorough: 0.6144726); midpoint
   // sums give 0.6106150 in (t = sqrt(cos θ), φ) at 1000², 2000² and 4000² (within 2e-8), and in
   // the axial coordinates at 2000² and 4000².
-  const BrdfModel brdf = make_model(
+  const auto material = parse_material(
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.05, "ks": 0.95, "n": 10000, "spacing": 1, "height": 0}})");
+  const BrdfModel& brdf = material->brdf;
   ASSERT_TRUE(brdf.cross_section_axis(nullptr));
-  const Dir wo = direction(80, 112.5);
+  const Dir wo = incident_dir(80, 112.5);
   constexpr int kN = 1000;
   double brute = 0;
   for (int i = 0; i < kN; ++i) {
@@ -55,13 +44,14 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.1, "ks": 0.9, "n": 1000, "spacing": 2, "height": -0.5, "tangent_deg": -20}})",
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.8, "ks": 0.2, "n": 5, "spacing": 0, "height": 0.9}})"};
   int mirrored = 0;
-  for (const char* material : materials) {
-    const BrdfModel brdf = make_model(material);
+  for (const char* entry : materials) {
+    const auto material = parse_material(entry);
+    const BrdfModel& brdf = material->brdf;
     double axis[2];
     ASSERT_TRUE(brdf.cross_section_axis(axis));
     const double across_deg = std::atan2(axis[1], axis[0]) * 180 / kPi + 90;  // wo across the axis
     for (const auto& [theta, phi] : {std::pair{0.0, 0.0}, {45.0, 0.0}, {80.0, 60.0}, {89.9, 150.0}, {60.0, across_deg}}) {
-      const Dir wo = direction(theta, phi);
+      const Dir wo = incident_dir(theta, phi);
       mirrored += compiler::slice_mirrored(brdf, wo);
       std::uint64_t cost = 0;
       const double axial = compiler::axial_albedo(brdf, wo, false, &cost);
@@ -70,7 +60,7 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
       // too, 5.2e-4 at 80°, φ 90°, where the thorough half-vector rule agrees with this one.)
       const double reference = 2 * wo.z < 0.05 ? compiler::half_vector_albedo(brdf, wo, true, &cost)
                                                : compiler::ring_albedo(brdf, wo, true, &cost);
-      EXPECT_NEAR(axial, reference, 1e-5 * reference) << material << " θ " << theta << " φ " << phi;
+      EXPECT_NEAR(axial, reference, 1e-5 * reference) << entry << " θ " << theta << " φ " << phi;
     }
   }
   EXPECT_GE(mirrored, 2);  // the tall cylinders along x at φ 0

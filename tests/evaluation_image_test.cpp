@@ -8,7 +8,6 @@
 #include <cmath>
 
 #include "evaluation_image.h"
-#include "brdfbake/compiler/material_library.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -19,20 +18,15 @@ constexpr const char* kThinRidge =
     R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})";
 
 struct Slice {
-  BrdfModel brdf;
-  DiskMap map;
+  std::unique_ptr<const ParsedMaterial> material;
   Dir wo;
+  const BrdfModel& brdf() const { return material->brdf; }
+  DiskMap map() const { return material->spec.disk_map; }
 };
-Slice make_slice(const char* material, double theta_deg, double phi_deg) {
-  TempDir dir;
-  write_text(dir.path("lib.json"), library_json({material}));
-  const auto specs = compiler::load_material_library(dir.path("lib.json"), {});
-  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
-  return {compiler::make_brdf(specs[0]), specs[0].disk_map, Dir{std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)}};
-}
+Slice make_slice(const char* entry, double theta_deg, double phi_deg) { return {parse_material(entry), incident_dir(theta_deg, phi_deg)}; }
 
 compiler::EvaluationImage adaptive_image(const Slice& s) {
-  return compiler::EvaluationImage(s.brdf, s.wo, s.map, compiler::EvaluationImage::resolution_for(kDepth), "m",
+  return compiler::EvaluationImage(s.brdf(), s.wo, s.map(), compiler::EvaluationImage::resolution_for(kDepth), "m",
                                    compiler::EvaluationImage::coarsest_resolution_for(kDepth));
 }
 
@@ -53,7 +47,7 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
     for (double theta : {0.0, 40.0, 60.0}) {
       const Slice s = make_slice(material, theta, 30);
       const compiler::EvaluationImage image = adaptive_image(s);
-      const compiler::EvaluationImage direct(s.brdf, s.wo, s.map, coarse, "m");
+      const compiler::EvaluationImage direct(s.brdf(), s.wo, s.map(), coarse, "m");
       EXPECT_EQ(image.resolution(), coarse) << material << " θ " << theta;
       EXPECT_EQ(image.evaluations(), direct.evaluations()) << material << " θ " << theta;
       expect_same_nodes(image, direct, std::string(material) + " θ " + std::to_string(theta));
@@ -66,7 +60,7 @@ TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
   for (const char* material : {R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 10000}})", kThinRidge}) {
     const Slice s = make_slice(material, 40, 30);
     const compiler::EvaluationImage image = adaptive_image(s);
-    const compiler::EvaluationImage direct(s.brdf, s.wo, s.map, fine, "m");
+    const compiler::EvaluationImage direct(s.brdf(), s.wo, s.map(), fine, "m");
     EXPECT_EQ(image.resolution(), fine) << material;
     // The coarse pass reaches a little further out beyond the rim: a few vertices never read.
     EXPECT_GE(image.evaluations(), direct.evaluations()) << material;
@@ -81,7 +75,7 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
   // it. Corner max plus curvature margin bounded node (11, 10) by 19.59; g reaches 20.80.
   const Slice s = make_slice(kThinRidge, 84, 67.5);
   const compiler::EvaluationImage image = adaptive_image(s);
-  const BrdfModel::Incident incident = s.brdf.incident(s.wo);
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
   const double size = 2.0 / (1 << kDepth);
   constexpr int kScan = 400;
   for (int iy = 9; iy <= 11; ++iy)
@@ -90,7 +84,7 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
       for (int j = 0; j <= kScan; ++j)
         for (int i = 0; i <= kScan; ++i) {
           const double px = -1 + (ix + double(i) / kScan) * size, py = -1 + (iy + double(j) / kScan) * size;
-          if (px * px + py * py < 1) peak = std::max(peak, compiler::disk_function(s.brdf, incident, s.map, px, py, "m"));
+          if (px * px + py * py < 1) peak = std::max(peak, compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m"));
         }
       EXPECT_GE(image.node_bound(kDepth, ix, iy), peak) << "node " << ix << ", " << iy;
       if (ix == 11 && iy == 10) {

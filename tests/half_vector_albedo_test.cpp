@@ -8,21 +8,10 @@
 
 #include "albedo_quadrature.h"
 #include "half_vector_albedo.h"
-#include "brdfbake/compiler/material_library.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
-
-BrdfModel model_of(const TempDir& dir, const std::string& entry) {
-  write_text(dir.path("lib.json"), library_json({entry}));
-  return compiler::make_brdf(compiler::load_material_library(dir.path("lib.json"), {})[0]);
-}
-
-Dir incident_dir(double theta_deg, double phi_deg) {
-  const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
-  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
-}
 
 // Midpoints over (θh, φh): θh = (π/2) u² (fine at h = n), and on each side of the crest
 // φh = ±π/2 + (π/2) sinh(8 s)/sinh(8), s uniform in (−1, 1) (fine at the crest).
@@ -46,8 +35,8 @@ double albedo_by_half_vector_midpoints(const BrdfModel& brdf, const Dir& wo, int
 }
 
 TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
-  TempDir dir;
-  const BrdfModel brdf = model_of(dir, R"({"name": "m", "model": "schlick_single", "params": {"c": 0.2, "r": 0.05, "p": 0.02}})");
+  const auto material = parse_material(R"({"name": "m", "model": "schlick_single", "params": {"c": 0.2, "r": 0.05, "p": 0.02}})");
+  const BrdfModel& brdf = material->brdf;
   ASSERT_TRUE(brdf.has_ridge());
   // Rings about the normal overestimated the first by 1.1 % (0.1043657 against 0.1032726)
   // and underestimated the second by 4.5e-4. The brute force is within 7e-6 at n = 600.
@@ -61,14 +50,14 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
 }
 
 TEST(HalfVectorAlbedo, TakesOverFromRingsWhereALobeIsSqueezedAgainstTheHorizon) {
-  TempDir dir;
   // Beyond 88.6° the rings' azimuths cannot crowd to a mirror lobe's width: they overestimated
   // these by 3.3e-4 and 7.5e-2. The brute force is within 6e-6 at n = 1500.
   const std::pair<const char*, double> cases[] = {
       {R"({"name": "m", "model": "ward", "params": {"rho_d": 0, "rho_s": 0.3, "alpha_x": 0.01}})", 89.5},
       {R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0, "rs": 1, "nu": 10000}})", 89.9}};
   for (const auto& [entry, theta] : cases) {
-    const BrdfModel brdf = model_of(dir, entry);
+    const auto material = parse_material(entry);
+    const BrdfModel& brdf = material->brdf;
     const Dir wo = incident_dir(theta, 0);
     std::uint64_t cost = 0;
     const double albedo = compiler::directional_albedo(brdf, wo, false, &cost);
@@ -78,14 +67,14 @@ TEST(HalfVectorAlbedo, TakesOverFromRingsWhereALobeIsSqueezedAgainstTheHorizon) 
 }
 
 TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
-  TempDir dir;
   const char* entries[] = {
       R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.02, "n": 1.5}})",
       R"({"name": "m", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.5, "alpha_x": 0.05}})",
       R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.7, "n": 10000}})",
       R"({"name": "m", "model": "oren_nayar", "params": {"rho": 0.8, "sigma_deg": 30}})"};
   for (const char* entry : entries) {
-    const BrdfModel brdf = model_of(dir, entry);
+    const auto material = parse_material(entry);
+    const BrdfModel& brdf = material->brdf;
     for (double theta : {0.0, 45.0, 80.0}) {
       const Dir wo = incident_dir(theta, 0);
       std::uint64_t cost = 0;
@@ -96,7 +85,8 @@ TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
   }
   // Anisotropic: the lobe stretches along the tangent frame's axes, where rings are cut
   // (without those cuts 3.5e-4 low at 60°).
-  const BrdfModel brushed = model_of(dir, R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})");
+  const auto brushed_material = parse_material(R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})");
+  const BrdfModel& brushed = brushed_material->brdf;
   for (double theta : {30.0, 60.0}) {
     const Dir wo = incident_dir(theta, 22.5);
     std::uint64_t cost = 0;
@@ -106,8 +96,8 @@ TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
 }
 
 TEST(HalfVectorAlbedo, GivesLambertsAlbedoAtEveryIncidence) {
-  TempDir dir;
-  const BrdfModel brdf = model_of(dir, R"({"name": "m", "model": "lambert", "params": {"albedo": 0.6}})");
+  const auto material = parse_material(R"({"name": "m", "model": "lambert", "params": {"albedo": 0.6}})");
+  const BrdfModel& brdf = material->brdf;
   for (double theta : {0.0, 30.0, 60.0, 85.0, 89.5}) {
     std::uint64_t cost = 0;
     EXPECT_NEAR(compiler::half_vector_albedo(brdf, incident_dir(theta, 10), false, &cost), 0.6, 1e-5 * 0.6) << theta;

@@ -50,8 +50,22 @@ std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choic
 }
 
 Vec3 incident(double theta_deg, double phi_deg) {
+  const Dir d = incident_dir(theta_deg, phi_deg);
+  return {float(d.x), float(d.y), float(d.z)};
+}
+
+Dir incident_dir(double theta_deg, double phi_deg) {
   const double t = theta_deg * kPi / 180, p = phi_deg * kPi / 180;
-  return {float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t))};
+  return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+}
+
+std::unique_ptr<const ParsedMaterial> parse_material(const std::string& entry) {
+  TempDir dir;
+  write_text(dir.path("lib.json"), library_json({entry}));
+  auto parsed = std::make_unique<ParsedMaterial>();
+  parsed->spec = std::move(compiler::load_material_library(dir.path("lib.json"), {}).at(0));
+  parsed->brdf = compiler::make_brdf(parsed->spec);
+  return parsed;
 }
 
 }  // namespace brdfbake::test

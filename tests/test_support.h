@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "brdfbake/compiler/material_library.h"
 #include "brdfbake/runtime.h"
 
 namespace brdfbake::test {
@@ -31,8 +32,17 @@ std::string bake_json(const TempDir& dir, const std::string& library_json, int t
 // Opens a baked file (serving wo between slices by `choice`) or fails the test.
 std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice = SliceChoice::nearest);
 
-// Unit incident direction for angles in degrees.
+// Unit incident direction for angles in degrees; in double precision, for the compiler's parts.
 Vec3 incident(double theta_deg, double phi_deg = 0);
+Dir incident_dir(double theta_deg, double phi_deg = 0);
+
+// One library entry (JSON) parsed as the compiler parses it, with its evaluator. The evaluator
+// borrows the spec's measured table, so the two are kept together, behind a pointer.
+struct ParsedMaterial {
+  compiler::MaterialSpec spec;
+  BrdfModel brdf;
+};
+std::unique_ptr<const ParsedMaterial> parse_material(const std::string& entry);
 
 }  // namespace brdfbake::test
 
