@@ -66,5 +66,24 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
   EXPECT_GE(mirrored, 2);  // the tall cylinders along x at φ 0
 }
 
+// Cut at the kinks of its shadows (cross_section_regime) the rule's 1e-4 error estimate is far
+// from its error: against its own thorough run (1e-7) within 2e-7, across shapes and incidences.
+// Without the cuts it is 1e-5 off (checked).
+TEST(AxialAlbedo, CutAtTheShadowsKinksItIsFarWithinItsEstimate) {
+  const char* materials[] = {
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 50, "spacing": 0.5, "height": 0}})",
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.2, "ks": 0.8, "n": 200, "spacing": 0.3, "height": 0.6, "tangent_deg": 40}})"};
+  for (const char* entry : materials) {
+    const auto material = parse_material(entry);
+    for (const auto& [theta, phi] : {std::pair{10.0, 0.0}, {40.0, 45.0}, {70.0, 100.0}, {85.0, 30.0}}) {
+      const Dir wo = incident_dir(theta, phi);
+      std::uint64_t cost = 0;
+      const double thorough = compiler::axial_albedo(material->brdf, wo, true, &cost);
+      EXPECT_NEAR(compiler::axial_albedo(material->brdf, wo, false, &cost), thorough, 2e-7 * thorough)
+          << entry << " θ " << theta << " φ " << phi;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace brdfbake::test

@@ -160,5 +160,28 @@ TEST(PoulinFournier, ArcsThatExcludeTheLobesPeakMatchTheDefinition) {
   }
 }
 
+// Half-cylinders spaced 0.5 apart (period P 2.5) seen from the normal: along ψ > 0 the lit
+// arc runs from the terminator to the floor contact, past where the neighbour's shadow starts
+// (cos ψ = 2/P, beyond the contact: no change), until that shadow reaches the contact at
+// cos ψ = 1/(P − 1), where it also covers the whole floor. The regime changes there and nowhere
+// else in (0, π/2), and f there (Lambert only, along λ = 0) kinks: its one-sided slopes differ.
+TEST(PoulinFournier, ItsSectionRegimeChangesWhereTheNeighboursShadowReachesTheFloor) {
+  models::PoulinFournier model;
+  const double c[6] = {1.0, 0.0, 1, 0.5, 0.0, 0.0};
+  ASSERT_TRUE(model.load(c));
+  const Dir wo{0, 0, 1};
+  const models::PoulinFournier::Incident in = model.incident(wo);
+  const double kink = std::acos(1 / 1.5);
+  auto regime = [&](double psi) { return model.section_regime(psi, in); };
+  auto f = [&](double psi) { return model.eval(Dir{0, std::sin(psi), std::cos(psi)}, wo, in) * std::cos(psi); };
+  EXPECT_NE(regime(kink - 1e-9), regime(kink + 1e-9));
+  const double h = 1e-5, left = (f(kink) - f(kink - h)) / h, right = (f(kink + h) - f(kink)) / h;
+  EXPECT_GT(std::fabs(left - right), 0.1 * std::fabs(left)) << "slopes " << left << ", " << right;
+  for (const auto& [a, b] : {std::pair{1e-6, kink - 1e-6}, {kink + 1e-6, kPi / 2 - 1e-6}}) {
+    const unsigned code = regime(a);
+    for (int i = 1; i <= 400; ++i) EXPECT_EQ(regime(a + (b - a) * i / 400), code) << "ψ " << a + (b - a) * i / 400;
+  }
+}
+
 }  // namespace
 }  // namespace brdfbake::test

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "evaluation_image.h"
 #include "gauss_kronrod.h"
@@ -9,18 +10,48 @@
 namespace brdfbake::compiler {
 namespace {
 
-// Every piece of either integral starts as this many panels, a floor on the resolution (a kink
-// between a panel's outermost node and its end escapes the estimate): 2 inner and 4 outer kept
-// Poulin–Fournier within 4.4e-6 of a 1e-8 run at 0°…89.9°, where 1 inner or 2 outer gave 1.1e-5.
+// The outer integral starts with one panel between kinks, the inner ones with two a piece (a
+// lobe at one end of its piece). Cut at the kinks the outer integrand is smooth, and the K15/G7
+// estimate of the error is pessimistic: at 1e-4 the result was within 8.3e-7 of a 1e-10 run for
+// Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴), where without the cuts a 1e-5 estimate
+// (4 outer panels) left 6.2e-6 and took twice the evaluations (base shape: 24 645 → 11 200 a wo).
 constexpr int kFirstInnerPanels = 2;
-constexpr int kFirstOuterPanels = 4;
+constexpr int kFirstOuterPanels = 1;
+constexpr double kTolerance = 1e-4, kThoroughTolerance = 1e-7;
+// Regime changes are looked for at this many steps over ψ, then bisected: a regime narrower
+// than a step (0.35°) may be missed, and is left to the adaptive rule.
+constexpr int kRegimeSteps = 512;
+
+// Where the model's regime changes along ψ in (from, to), appended to `cuts`: every change seen
+// between two scan points, bisected to 1e-13.
+void append_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to,
+                  std::vector<double>* cuts) {
+  auto regime = [&](double psi) { return brdf.cross_section_regime(psi, incident); };
+  double at = from;
+  unsigned code = regime(at);
+  for (int k = 1; k <= kRegimeSteps; ++k) {
+    const double next = from + (to - from) * k / kRegimeSteps;
+    const unsigned next_code = regime(next);
+    while (next_code != code) {  // several changes within a step: one by one, left to right
+      double a = at, b = next;
+      while (b - a > 1e-13) {
+        const double mid = 0.5 * (a + b);
+        (regime(mid) == code ? a : b) = mid;
+      }
+      cuts->push_back(0.5 * (a + b));
+      at = b, code = regime(b);
+    }
+    at = next;
+  }
+}
 
 }  // namespace
 
 // With t the axis and û = n × t the direction across it in the surface,
 //   wi(ψ, λ) = cos λ (sin ψ û + cos ψ n) + sin λ t,   dωi = cos λ dλ dψ,   cos θi = cos λ cos ψ,
 // over the square ψ, λ ∈ (−π/2, π/2) (the upper hemisphere). The outer integral runs over ψ,
-// cut at 0 and at ±ψo (the floor's mirror direction has ψ = −ψo); the inner over λ, cut at
+// cut at 0, at ±ψo (the floor's mirror direction has ψ = −ψo) and at the model's kinks
+// (BrdfModel::cross_section_regime, where its shadows and masking switch); the inner over λ, cut at
 // −λo, where the lobes peak. A slice symmetric about y = 0 (axis x, wo.y = 0) has f even in ψ:
 // the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
 double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
@@ -52,12 +83,16 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
     if (across) return 2 * rule(g, 0.0, kPi / 2);
     return rule(g, -kPi / 2, -lambda_o) + rule(g, -lambda_o, kPi / 2);
   };
-  double cuts[5];
-  int pieces = 0;
-  cuts[0] = mirrored ? 0.0 : -kPi / 2;
-  for (double c : {-std::fabs(psi_o), 0.0, std::fabs(psi_o)})
-    if (c > cuts[pieces] + 1e-12 && c < kPi / 2) cuts[++pieces] = c;
-  cuts[++pieces] = kPi / 2;
+  // Cut at 0, at ±ψo and wherever the model's expression changes along ψ (its kinks).
+  const double first = mirrored ? 0.0 : -kPi / 2, inset = 1e-12;
+  std::vector<double> candidates = {-std::fabs(psi_o), 0.0, std::fabs(psi_o)};
+  append_kinks(brdf, incident, first + inset, kPi / 2 - inset, &candidates);
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<double> cuts = {first};
+  for (double c : candidates)
+    if (c > cuts.back() + 1e-9 && c < kPi / 2 - 1e-9) cuts.push_back(c);
+  cuts.push_back(kPi / 2);
+  const int pieces = static_cast<int>(cuts.size()) - 1;
   const double span = cuts[pieces] - cuts[0];
 
   // A first estimate with single K15 panels sets the absolute tolerance.
@@ -65,7 +100,7 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   auto rough_outer = [&](double psi) { return inner(psi, one_panel); };
   double rough = 0;
   for (int p = 0; p < pieces; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
-  const double tolerance = std::max((thorough ? 1e-7 : 1e-5) * std::fabs(rough), 1e-14);
+  const double tolerance = std::max((thorough ? kThoroughTolerance : kTolerance) * std::fabs(rough), 1e-14);
   // A quarter of the budget to the outer rule, a quarter spread over the inner integrals (two
   // pieces at every ψ); the rest is margin for the estimates.
   const double piece_tolerance = 0.125 * tolerance / span;

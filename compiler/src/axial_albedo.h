@@ -14,8 +14,9 @@
 
 namespace brdfbake::compiler {
 
-// ∫ f cos θi dωi to a relative error estimate of 1e-5 (1e-7 when `thorough`) for a model with
-// a cross-section axis; adds the evaluations spent to `evaluations`.
+// ∫ f cos θi dωi to a relative error estimate of 1e-4 (1e-7 when `thorough`; with the cuts at
+// the model's kinks the estimate is pessimistic, see axial_albedo.cpp) for a model with a
+// cross-section axis; adds the evaluations spent to `evaluations`.
 double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations);
 
 }  // namespace brdfbake::compiler

@@ -228,6 +228,14 @@ struct Channels {
       return false;
     }
   }
+  // The channels' regimes (M::section_regime) mixed into one code that changes where any does.
+  unsigned cross_section_regime(double psi, const Incident& in) const {
+    unsigned code = 0;
+    if constexpr (HasCrossSectionAxis<M>::value) {
+      for (int k = 0; k < count; ++k) code = code * 0x9E3779B1u ^ channel[k].section_regime(psi, in.channel[k]);
+    }
+    return code;
+  }
 };
 
 // The measured table is RGB by itself.
@@ -345,6 +353,9 @@ class BrdfModel {
       return m.luminance(wi, in.wo_);
     });
   }
+  // For the bake, with a cross-section axis: a code for the expression f(·, in.wo()) follows
+  // along the line of wi at angle psi about the axis; where it changes, f kinks along that line.
+  unsigned cross_section_regime(double psi, const Incident& in) const;
 
  private:
   ModelId id_ = ModelId::lambert;
@@ -369,6 +380,16 @@ class BrdfModel {
   models::Channels<models::SchlickDouble> schlick_double_;
   models::Channels<models::Strauss> strauss_;
 };
+
+inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) const {
+  return visit(*this, [&](const auto& m) -> unsigned {
+    using C = std::decay_t<decltype(m)>;
+    if constexpr (C::kHasIncident) {
+      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.cross_section_regime(psi, *data);
+    }
+    return 0;
+  });
+}
 
 inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,
                                          BrdfModel* out) {

@@ -56,24 +56,39 @@ struct PoulinFournier {
   struct Interval {
     double lo, hi;
   };
+  // Which expression gives each end of a lit interval, for section_regime() (f kinks where
+  // one takes over from another).
+  struct Ends {
+    unsigned lo = 0, hi = 0;
+  };
   // Cylinder points lit along a direction of cross-section angle psi_w (cos_w = cos psi_w).
-  Interval arc_lit(double psi_w, double cos_w) const {
+  // Ends: 0 the terminator (ψ_w ± π/2), 1 the neighbour's shadow, 2 where the cylinder meets the floor.
+  Interval arc_lit(double psi_w, double cos_w, Ends* ends = nullptr) const {
     const double reach = period * cos_w - 1;  // sin δ beyond this hits the neighbour
     const double limit = reach >= 1 ? kPi / 2 : std::asin(std::max(reach, -1.0));
     double lo = -kPi / 2, hi = kPi / 2;
     if (psi_w > 0) hi = std::min(hi, limit);
     if (psi_w < 0) lo = std::max(lo, -limit);
+    if (ends != nullptr) {
+      ends->lo = psi_w + lo < -psi_max ? 2 : psi_w < 0 && reach < 1 ? 1 : 0;
+      ends->hi = psi_w + hi > psi_max ? 2 : psi_w > 0 && reach < 1 ? 1 : 0;
+    }
     return {std::max(psi_w + lo, -psi_max), std::min(psi_w + hi, psi_max)};
   }
   // Floor points (u in [floor_half, P − floor_half]) outside the shadows of the cylinders at
   // 0 and P, for a direction with tan ψ_w = t. The shadow of a cylinder's above-floor part
   // is the range of u − z t over it; its ends are the tangent points if above the floor.
-  Interval floor_lit(double t) const {
+  // Ends: 0 the cylinder's foot, 1 its shadow (2, 3: the same for t < 0, mirrored).
+  Interval floor_lit(double t, Ends* ends = nullptr) const {
     const double a = std::fabs(t), sec = std::sqrt(1 + a * a), sn = a / sec;
     const double right = height - sn >= 0 ? sec - height * a : floor_half;  // cylinder 0's shadow end
     const double left = height + sn >= 0 ? -sec - height * a : -floor_half;  // cylinder P's, minus P
     Interval r{std::max(floor_half, right), std::min(period - floor_half, period + left)};
-    if (t < 0) r = {period - r.hi, period - r.lo};
+    if (ends != nullptr) *ends = {right > floor_half ? 1u : 0u, left < -floor_half ? 1u : 0u};
+    if (t < 0) {
+      r = {period - r.hi, period - r.lo};
+      if (ends != nullptr) *ends = {2 + ends->hi, 2 + ends->lo};
+    }
     return r;
   }
 
@@ -94,6 +109,20 @@ struct PoulinFournier {
     in.floor = floor_lit(in.u / wo.z);
     in.mirror = reflect_about_normal(wo);
     return in;
+  }
+  // Which expression f follows along the line of wi with cross-section angle psi, as a code:
+  // which expressions end the lit-and-seen arc and floor span eval integrates over (or that one
+  // is empty). For this wo, f kinks along every psi where the code changes, and otherwise only
+  // where a lobe's support meets an end (where the lobe is 0 to order n).
+  unsigned section_regime(double psi, const Incident& o) const {
+    Ends arc, floor;
+    const Interval li = arc_lit(psi, std::cos(psi), &arc), fi = floor_lit(std::tan(psi), &floor);
+    auto code = [](const Interval& lit, const Interval& seen, Ends ends) -> unsigned {
+      if (!(std::min(lit.hi, seen.hi) > std::max(lit.lo, seen.lo))) return 0;
+      const unsigned lo = seen.lo > lit.lo ? 4 : ends.lo, hi = seen.hi < lit.hi ? 4 : ends.hi;  // 4: wo's end
+      return 1 + lo + 5 * hi;
+    };
+    return code(li, o.arc, arc) + 32 * code(fi, o.floor, floor);
   }
   double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
   double eval(const Dir& wi, const Dir& wo, const Incident& o) const {
