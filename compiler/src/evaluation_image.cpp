@@ -56,7 +56,8 @@ namespace {
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
-  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side;
+  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge;
+  std::vector<int> shared_edge_row;
 };
 thread_local Scratch scratch;
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
@@ -206,23 +207,51 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const auto band = static_cast<std::size_t>(r / (0.5 * h));
       if (band < radial_peak_.size()) radial_peak_[band] = std::max(radial_peak_[band], vertex_g(i, j));
     }
-  auto subgrid_bound = [&](double x0, double y0, double curv) {
+  auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
+  // Subgrid points on a cell's edge are shared with the neighbour across it and its corners are
+  // vertices: each is evaluated once. Cells go row by row, so a cell finds its lower edge among
+  // the upper edges of the row below (shared_edge, on the subgrid's columns, valid where
+  // shared_edge_row names this row) and its left edge in the cell before it (left_edge).
+  std::vector<double>& shared_edge = scratch.shared_edge;
+  std::vector<int>& shared_edge_row = scratch.shared_edge_row;
+  shared_edge.assign(std::size_t(kSubgrid) * res_ + 1, 0.0);
+  shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
+  double left_edge[kSubgrid + 1] = {};
+  int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
+  auto subgrid_bound = [&](int i, int j, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
     // of its crest: take the max over a 5×5 grid of its points inside the disk (edges too: a
     // crest rising across the cell peaks on one), with the curvature term of that 4× finer
     // spacing.
+    // Positions from the subgrid's own integer coordinates: a shared point (a vertex too) is
+    // the same double in every cell, inside the rim for all or none.
+    const double step = h / kSubgrid;
+    const bool left_known = left_edge_cell == i - 1 + res_ * j;
     double m = 0;
     for (int b2 = 0; b2 <= kSubgrid; ++b2)
       for (int a2 = 0; a2 <= kSubgrid; ++a2) {
-        const double px = x0 + a2 * h / kSubgrid, py = y0 + b2 * h / kSubgrid;
+        const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
-        m = std::max(m, disk_function(brdf, incident, map, px, py, label));
-        ++evaluations_;
+        const std::size_t column = std::size_t(kSubgrid) * i + a2;
+        double g;
+        if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid)) {
+          g = at(i + a2 / kSubgrid, j + b2 / kSubgrid);  // inside the rim: the vertex itself
+        } else if (b2 == 0 && shared_edge_row[column] == j) {
+          g = shared_edge[column];
+        } else if (a2 == 0 && left_known) {
+          g = left_edge[b2];
+        } else {
+          g = disk_function(brdf, incident, map, px, py, label);
+          ++evaluations_;
+        }
+        if (b2 == kSubgrid) shared_edge[column] = g, shared_edge_row[column] = j + 1;
+        if (a2 == kSubgrid) left_edge[b2] = g;
+        m = std::max(m, g);
       }
+    left_edge_cell = i + res_ * j;
     return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
   };
-  auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
 
   // Per interior vertex, from its second differences: their sizes (the bound's margin) and how
   // far they bend down (concavity(), whether the margin can be trusted). The vertices on the
@@ -271,7 +300,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const std::size_t c = std::size_t(j) * res_ + i;
       double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
-      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(x0, y0, curv));
+      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
