@@ -11,6 +11,7 @@
 
 #include "albedo_quadrature.h"
 #include "evaluation_image.h"
+#include "half_vector_albedo.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -76,6 +77,27 @@ TEST(AlbedoQuadrature, AnAnisotropicLobeBetweenTheFirstNodesIsNotMissedByChance)
   const double albedo = compiler::directional_albedo(brdf, wo, false, &cost, &image);
   const double thorough = compiler::directional_albedo(brdf, wo, true, &cost, &image);  // 512 azimuths to start
   EXPECT_NEAR(albedo, thorough, 1e-5 * thorough);
+}
+
+// The first pass's adaptive radii against the thorough half-vector rule (independent of any
+// radii): slices where the fixed radii were 1.2e-5 (Cook–Torrance m 0.02 at 88°) and 2.5e-5
+// (Ward–Dür αx 0.01 at 80°, φ 67.5°) off, and a lobe about the normal (Lewis n 10⁴ at 0°:
+// without the change to u, the nodes in t stepped over it and the rule returned 0).
+TEST(AlbedoQuadrature, AdaptiveRadiiMatchTheThoroughHalfVectorRule) {
+  const std::pair<const char*, std::pair<double, double>> cases[] = {
+      {R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.02, "n": 1.5}})", {88.0, 0.0}},
+      {R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})", {80.0, 67.5}},
+      {R"({"name": "m", "model": "lewis", "params": {"kd": 0, "ks": 1, "n": 10000}})", {0.0, 0.0}},
+      {R"({"name": "m", "model": "coupled", "params": {"rd": 0.8, "f0": 0.04, "roughness": 0.03}})", {0.0, 0.0}}};
+  for (const auto& [entry, angles] : cases) {
+    const auto material = parse_material(entry);
+    const Dir wo = incident_dir(angles.first, angles.second);
+    const compiler::EvaluationImage image(material->brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+    std::uint64_t cost = 0;
+    const double rings = compiler::ring_albedo(material->brdf, wo, false, &cost, &image);
+    const double reference = compiler::half_vector_albedo(material->brdf, wo, true, &cost);
+    EXPECT_NEAR(rings, reference, 1e-5 * reference) << entry << " θ " << angles.first;
+  }
 }
 
 }  // namespace

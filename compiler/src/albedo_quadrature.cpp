@@ -6,6 +6,7 @@
 
 #include "brdfbake/models/gauss_legendre.h"
 #include "axial_albedo.h"
+#include "gauss_kronrod.h"
 #include "half_vector_albedo.h"
 
 namespace brdfbake::compiler {
@@ -16,8 +17,13 @@ constexpr int kMeasuredPanels = 64;  // measured data is piecewise constant: Gau
 constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed points do (64·8
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
-constexpr int kMinGrading = 2;       // graded levels always taken (then as deep as needed)
-constexpr double kFlat = 0.01;       // rings this close to the point's: no finer levels
+// The adaptive rule in t's place (analytic models, first pass): its K15/G7 estimates are
+// pessimistic where f is smooth, not where it kinks (Cook–Torrance's masking, the coupled
+// model): at 1e-5 a few slices came out 1.9e-5 off, at 3e-6 the largest error over the stress
+// catalogue (0°…88°, every azimuth slice) was 6.1e-6 against the thorough half-vector rule, with
+// 0.35× the evaluations of the fixed radii (whose own largest error there was 2.5e-5).
+constexpr double kAdaptiveTolerance = 3e-6;
+constexpr int kFirstRadialPanels = 2;
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 // An anisotropic lobe crosses a ring at an azimuth no node need sit on: with 32 and 64 nodes
 // both straddling it, their difference can vanish by chance (Ward–Dür αx 0.01, αy 0.3 at 30°:
@@ -26,7 +32,7 @@ constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 constexpr int kMinAnisotropicAzimuths = 64;
 constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a thorough pass
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
-constexpr double kTolerance = 1e-5;  // relative error aimed at for the albedo
+constexpr double kTolerance = 1e-5;  // relative error aimed at by the fixed radii (measured data)
 constexpr double kThoroughTolerance = 1e-7;
 // The densest crowding of azimuths at the mirror direction (1/kMinCrowd times the mean): more
 // would starve the rest of a ring of nodes. It falls short of a lobe's ~cos θo width beyond
@@ -65,141 +71,209 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   return ring_albedo(brdf, wo, thorough, evaluations, image);
 }
 
-double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
-  // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
-  // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
-  // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
-  // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
-  const double crowd = std::clamp(2 * wo.z, kMinCrowd, 1.0);
-  const double centre = std::atan2(wo.y, wo.x) + kPi;
-  for (int j = 0; j < kMaxAzimuths; ++j) {
-    const double u = -kPi + j * 2 * kPi / kMaxAzimuths;
-    double phi, jac;
-    if (j == 0) {  // u = −π: tan(u/2) is infinite; the map's limit
-      phi = centre - kPi, jac = 1 / crowd;
-    } else {
-      const double tu = std::tan(0.5 * u);
-      phi = centre + 2 * std::atan(crowd * tu);
-      jac = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
-    }
-    nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
-  }
-  std::uint64_t spent = 0;
-  const BrdfModel::Incident incident = brdf.incident(wo);
-  auto node_value = [&](Ring& g, int j) {
-    const double f = brdf.eval_luminance(Dir{g.r * nodes.cos_phi[j], g.r * nodes.sin_phi[j], g.z}, incident);
-    g.seen = std::max(g.seen, f);
-    return nodes.jacobian[j] * f;
-  };
-  // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
-  // mirror images (the centre is then π or 2π), and every stride's node set is closed under
-  // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
-  const bool mirrored = slice_mirrored(brdf, wo);
-  auto ring_sum = [&](Ring& g, int first, int stride) {
-    double sum = 0;
-    if (!mirrored) {
-      for (int j = first; j < kMaxAzimuths; j += stride) sum += node_value(g, j);
-      spent += (kMaxAzimuths - first + stride - 1) / stride;
-      return sum;
-    }
-    for (int j = first; j <= kMaxAzimuths / 2; j += stride, ++spent)
-      sum += (j == 0 || j == kMaxAzimuths / 2 ? 1 : 2) * node_value(g, j);
-    return sum;
-  };
+namespace {
 
-  // Every ring (a Gauss–Legendre radius) starts with two nested trapezoids in u; their
-  // difference estimates the coarser one's error. Rings are then doubled until that estimate,
-  // weighted by the ring's share of the integral, is within an equal slice of the tolerance:
-  // the total error stays ≤ kTolerance · albedo, and smooth rings stop early.
-  // Panels in t: uniform, plus panels graded geometrically towards the mirror elevation
-  // t_m = sqrt(cos θo) (from both sides) and towards t = 1 (the normal), where lobes
-  // concentrate, down to 2^-kGrading of a panel: a lobe far narrower than a panel (exponents
-  // of 10⁴) is resolved. Only as deep as the function has structure there: from level
-  // kMinGrading on, a sequence ends one level after the first whose ring is within kFlat of the
-  // ring at its point (first trapezoids of both), where finer panels would refine a flat
-  // stretch; a lobe narrower than that level keeps it going. Over the stress catalogue (0°–88°)
-  // −22 % of the evaluations, errors against the thorough pass still within the tolerance
-  // (largest 1.1e-5, was 7.1e-6: fewer rings, each a larger share). Measured data and the
-  // thorough pass grade to the finest level.
-  std::vector<double>& cuts = scratch_cuts;
-  cuts.clear();
-  const bool measured = brdf.piecewise_constant();
-  const int panels = measured ? kMeasuredPanels : kPanels, finest = measured ? kMeasuredStride : 1;
-  const int first_azimuths = thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths;
-  for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
-  const double tm = std::sqrt(std::max(wo.z, 0.0));
+// The rings of one slice: azimuth nodes crowded at the mirror azimuth, the two first nested
+// trapezoids of a ring, and its doubling until the error estimate fits a budget.
+class Rings {
+ public:
+  Rings(const BrdfModel& brdf, const Dir& wo, bool thorough, const EvaluationImage* image)
+      : brdf_(brdf), incident_(brdf.incident(wo)), mirrored_(slice_mirrored(brdf, wo)),
+        first_azimuths_(thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths),
+        guide_(brdf.anisotropic() ? image : nullptr) {  // isotropic lobes peak where nodes crowd
+    // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
+    // only ~cos θo wide there (Ward α = 0.1 at 88°: 0.007 rad). The circle map
+    // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
+    // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
+    const double crowd = std::clamp(2 * wo.z, kMinCrowd, 1.0);
+    const double centre = std::atan2(wo.y, wo.x) + kPi;
+    for (int j = 0; j < kMaxAzimuths; ++j) {
+      const double u = -kPi + j * 2 * kPi / kMaxAzimuths;
+      double phi, jac;
+      if (j == 0) {  // u = −π: tan(u/2) is infinite; the map's limit
+        phi = centre - kPi, jac = 1 / crowd;
+      } else {
+        const double tu = std::tan(0.5 * u);
+        phi = centre + 2 * std::atan(crowd * tu);
+        jac = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
+      }
+      nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
+    }
+  }
+
   // The ring t = sqrt(cos θ) after its first two nested trapezoids: their finer value, and
   // the change from the coarser one as its error estimate.
-  auto start_ring = [&](double t, double weight) {
+  Ring start(double t, double weight) {
     Ring g;
     g.z = t * t, g.r = std::sqrt(std::max(0.0, 1 - g.z * g.z)), g.weight = weight, g.seen = 0;
-    g.stride = kMaxAzimuths / first_azimuths;
-    g.sum = ring_sum(g, 0, g.stride);
-    const double coarse = g.sum * 2 * kPi / first_azimuths;
-    g.sum += ring_sum(g, g.stride / 2, g.stride);
+    g.stride = kMaxAzimuths / first_azimuths_;
+    g.sum = sum(g, 0, g.stride);
+    const double coarse = g.sum * 2 * kPi / first_azimuths_;
+    g.sum += sum(g, g.stride / 2, g.stride);
     g.stride /= 2;
     g.value = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
     g.change = std::fabs(g.value - coarse);
     return g;
-  };
-  auto first_value = [&](double t) { return start_ring(t, 0).value; };
-  for (const auto& [point, side] : {std::pair{tm, -1.0}, {tm, 1.0}, {1.0, -1.0}}) {
-    auto level = [&, point = point, side = side](int k) { return point + side * std::ldexp(1.0 / kPanels, -k); };
-    int deepest = kGrading;
-    if (!measured && !thorough && (side < 0 ? point > 0 : point < 1)) {
-      const double at_point = first_value(point);
-      for (int k = kMinGrading; k < kGrading; ++k) {
-        if (!(level(k) > 0 && level(k) < 1)) continue;
-        const double v = first_value(level(k));
-        if (std::fabs(v - at_point) <= kFlat * std::max(std::fabs(at_point), std::fabs(v))) {
-          deepest = k + 1;
-          break;
-        }
-      }
-    }
-    for (int k = 0; k <= deepest; ++k)
-      if (level(k) > 0 && level(k) < 1) cuts.push_back(level(k));
   }
-  cuts.push_back(tm);
-  std::sort(cuts.begin(), cuts.end());
-  cuts.erase(std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < 1e-12; }), cuts.end());
-
-  std::vector<Ring>& rings = scratch_rings;
-  rings.clear();
-  double total = 0;
-  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
-    const double a = cuts[p], b = cuts[p + 1];
-    for (int k = 0; k < 8; ++k) {
-      const double t = 0.5 * (a + b) + 0.5 * (b - a) * models::kGauss8Nodes[k];
-      const Ring g = start_ring(t, 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * (t * t));
-      total += g.weight * g.value;
-      rings.push_back(g);
-    }
-  }
-  const double tolerance = thorough ? kThoroughTolerance : kTolerance;
-  const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(rings.size());  // 1e-14: an albedo of ~0
-  // Nodes below kMissedPeak of the image's peak on the ring, where that peak over the whole ring
-  // would matter: the lobe lies between them, and the error estimate cannot see it.
-  const EvaluationImage* guide = brdf.anisotropic() ? image : nullptr;  // isotropic lobes peak where nodes crowd
-  auto missed_peak = [&](const Ring& g) {
-    if (guide == nullptr) return false;
-    const double to_g = disk_function_value(guide->map(), Dir{0, 0, g.z}, 1.0);  // g = f · to_g on the ring
-    const double peak = guide->ring_peak(g.z, g.seen * to_g / kMissedPeak);
-    return g.seen * to_g < kMissedPeak * peak && g.weight * 2 * kPi * peak / to_g > budget;
-  };
-  total = 0;
-  for (Ring& g : rings) {
-    while (g.stride > finest && (measured || g.weight * g.change > budget || missed_peak(g))) {
-      g.sum += ring_sum(g, g.stride / 2, g.stride);
+  // Doubles the ring's azimuths (down to stride `finest`) while its weighted error estimate
+  // exceeds `budget` (always, with `always`), or while its nodes have missed the image's peak.
+  void refine(Ring& g, double budget, int finest = 1, bool always = false) {
+    while (g.stride > finest && (always || g.weight * g.change > budget || missed_peak(g, budget))) {
+      g.sum += sum(g, g.stride / 2, g.stride);
       g.stride /= 2;
       const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
       g.change = std::fabs(finer - g.value);
       g.value = finer;
     }
+  }
+  std::uint64_t spent() const { return spent_; }
+
+ private:
+  double node_value(Ring& g, int j) {
+    const double f = brdf_.eval_luminance(Dir{g.r * nodes.cos_phi[j], g.r * nodes.sin_phi[j], g.z}, incident_);
+    g.seen = std::max(g.seen, f);
+    return nodes.jacobian[j] * f;
+  }
+  // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
+  // mirror images (the centre is then π or 2π), and every stride's node set is closed under
+  // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
+  double sum(Ring& g, int first, int stride) {
+    double total = 0;
+    if (!mirrored_) {
+      for (int j = first; j < kMaxAzimuths; j += stride) total += node_value(g, j);
+      spent_ += (kMaxAzimuths - first + stride - 1) / stride;
+      return total;
+    }
+    for (int j = first; j <= kMaxAzimuths / 2; j += stride, ++spent_)
+      total += (j == 0 || j == kMaxAzimuths / 2 ? 1 : 2) * node_value(g, j);
+    return total;
+  }
+  // Nodes below kMissedPeak of the image's peak on the ring, where that peak over the whole ring
+  // would matter: the lobe lies between them, and the error estimate cannot see it.
+  bool missed_peak(const Ring& g, double budget) const {
+    if (guide_ == nullptr) return false;
+    const double to_g = disk_function_value(guide_->map(), Dir{0, 0, g.z}, 1.0);  // g = f · to_g on the ring
+    const double peak = guide_->ring_peak(g.z, g.seen * to_g / kMissedPeak);
+    return g.seen * to_g < kMissedPeak * peak && g.weight * 2 * kPi * peak / to_g > budget;
+  }
+
+  const BrdfModel& brdf_;
+  const BrdfModel::Incident incident_;
+  const bool mirrored_;
+  const int first_azimuths_;
+  const EvaluationImage* guide_;
+  std::uint64_t spent_ = 0;
+};
+
+// Fixed radii: Gauss–Legendre panels in t, uniform, plus panels graded geometrically towards
+// the mirror elevation t_m = sqrt(cos θo) (from both sides) and towards t = 1 (the normal),
+// where lobes concentrate, down to 2^-kGrading of a panel: a lobe far narrower than a panel
+// (exponents of 10⁴) is resolved. Every ring is then doubled until its error estimate,
+// weighted by the ring's share of the integral, is within an equal slice of the tolerance.
+// Measured data (piecewise constant: 64 panels, every ring to a quarter of the finest
+// azimuths) and the thorough pass (512 azimuths to start, 100× tighter) take this rule: with
+// no error estimate in t it is blind to nothing wider than its radii.
+double fixed_radii(Rings& rings, const Dir& wo, bool measured, double tolerance) {
+  std::vector<double>& cuts = scratch_cuts;
+  cuts.clear();
+  const int panels = measured ? kMeasuredPanels : kPanels;
+  for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
+  const double tm = std::sqrt(std::max(wo.z, 0.0));
+  for (const auto& [point, side] : {std::pair{tm, -1.0}, {tm, 1.0}, {1.0, -1.0}})
+    for (int k = 0; k <= kGrading; ++k) {
+      const double level = point + side * std::ldexp(1.0 / kPanels, -k);
+      if (level > 0 && level < 1) cuts.push_back(level);
+    }
+  cuts.push_back(tm);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end(), [](double a, double b) { return b - a < 1e-12; }), cuts.end());
+
+  std::vector<Ring>& started = scratch_rings;
+  started.clear();
+  double total = 0;
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+    const double a = cuts[p], b = cuts[p + 1];
+    for (int k = 0; k < 8; ++k) {
+      const double t = 0.5 * (a + b) + 0.5 * (b - a) * models::kGauss8Nodes[k];
+      const Ring g = rings.start(t, 0.5 * (b - a) * models::kGauss8Weights[k] * 2 * t * (t * t));
+      total += g.weight * g.value;
+      started.push_back(g);
+    }
+  }
+  const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(started.size());  // 1e-14: an albedo of ~0
+  total = 0;
+  for (Ring& g : started) {
+    rings.refine(g, budget, measured ? kMeasuredStride : 1, measured);
     total += g.weight * g.value;
   }
-  *evaluations += spent;
   return total;
+}
+
+// Adaptive radii, in u = (2/π) asin t (t = sin(πu/2), cos θ = t²): near the horizon u is
+// proportional to t, which keeps f cos θ dω smooth where f ~ 1/sqrt(cos θ) (Ward) or 1/cos θ
+// (Ward–Dür); near the normal it is proportional to θ, where in t a lobe about the normal is a
+// boundary layer of width ~θ²/4. The pieces [0, um] and [um, 1] about the mirror elevation are
+// each integrated in s with u = um ∓ L s², which crowds the nodes quadratically towards um
+// (a lobe there of width w becomes one of width ~sqrt(w/L) in s): `rule(g, L)` integrates
+// g(s) over [0, 1] for the piece of length L; `ring_in_u(u)` is a ring times its weight in u.
+template <class RingInU, class Rule>
+double about_mirror_elevation(const Dir& wo, RingInU&& ring_in_u, Rule&& rule) {
+  const double um = 2 / kPi * std::asin(std::sqrt(std::clamp(wo.z, 0.0, 1.0)));
+  double total = 0;
+  for (const double side : {-1.0, 1.0}) {
+    const double length = side < 0 ? um : 1 - um;
+    if (!(length > 1e-12)) continue;
+    auto in_s = [&](double s) { return ring_in_u(um + side * length * s * s) * 2 * length * s; };
+    total += rule(in_s, length);
+  }
+  return total;
+}
+// The ring at u, weighted by cos θ dz/du.
+Ring ring_at(Rings& rings, double u) {
+  const double t = std::sin(0.5 * kPi * u);
+  return rings.start(t, t * t * 0.5 * kPi * std::sin(kPi * u));
+}
+
+// Adaptive Gauss–Kronrod in s from kFirstRadialPanels panels a piece, every node a ring doubled
+// until its share of the error fits; `estimate` (the albedo to within a few per cent) scales the
+// absolute tolerances.
+double adaptive_radii(Rings& rings, const Dir& wo, double estimate) {
+  const double tolerance = std::max(kAdaptiveTolerance * std::fabs(estimate), 1e-14);
+  const double ring_budget = 0.25 * tolerance;  // on a ring's value times its weight in u
+  auto ring_in_u = [&](double u) {
+    Ring g = ring_at(rings, u);
+    rings.refine(g, ring_budget);
+    return g.weight * g.value;
+  };
+  return about_mirror_elevation(wo, ring_in_u, [&](auto& in_s, double length) {
+    return adaptive_kronrod(in_s, 0.0, 1.0, 0.5 * tolerance * length, kFirstRadialPanels);
+  });
+}
+
+// A first estimate for those tolerances where there is no image: one Kronrod panel a piece,
+// its rings at their first trapezoids.
+double rough_radii(Rings& rings, const Dir& wo) {
+  auto ring_in_u = [&](double u) {
+    const Ring g = ring_at(rings, u);
+    return g.weight * g.value;
+  };
+  return about_mirror_elevation(wo, ring_in_u, [](auto& in_s, double) { return kronrod_panel(in_s, 0.0, 1.0).value; });
+}
+
+}  // namespace
+
+double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
+  Rings rings(brdf, wo, thorough, image);
+  const bool measured = brdf.piecewise_constant();
+  double albedo = 0;
+  if (measured || thorough) {
+    albedo = fixed_radii(rings, wo, measured, thorough ? kThoroughTolerance : kTolerance);
+  } else {
+    const double estimate = image != nullptr ? image->node_integral(0, 0, 0) : rough_radii(rings, wo);
+    albedo = adaptive_radii(rings, wo, estimate);
+  }
+  *evaluations += rings.spent();
+  return albedo;
 }
 
 }  // namespace brdfbake::compiler

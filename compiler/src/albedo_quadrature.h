@@ -9,15 +9,17 @@
 
 namespace brdfbake::compiler {
 
-// Polar quadrature in t = sqrt(cos θ) (dω = 2t dt dφ): Gauss–Legendre panels in t, the
-// trapezoid rule in φ (spectrally accurate for a periodic integrand), each ring's azimuths
-// doubled until the ring's error estimate fits its share of a 1e-5 relative tolerance. In t, f ~ 1/sqrt(cos θ)
-// at the rim (Ward) and f ~ 1/cos θ (Ward–Dür) leave a smooth integrand f cos θ 2t.
-// `thorough` starts every ring at 512 azimuths with a 100× tighter tolerance (for a lobe the
-// first pass may have stepped over). With the slice's evaluation `image`, a ring whose nodes all
-// stay far below the peak the image shows on it (a lobe between the nodes, away from the mirror
-// azimuth where they crowd: a narrow anisotropic lobe crossing a grazing ring) keeps doubling
-// until its nodes find that peak. `evaluations` receives the number of BRDF evaluations spent.
+// Polar quadrature: rings about the normal, each by the trapezoid rule in φ (spectrally
+// accurate for a periodic integrand) with its azimuths doubled until its error estimate fits
+// its share of the tolerance; the radii by adaptive Gauss–Kronrod in u = (2/π) asin sqrt(cos θ),
+// cut at the mirror elevation, to a 3e-6 relative error estimate (albedo_quadrature.cpp).
+// `thorough` (and measured data, piecewise constant) takes fixed Gauss–Legendre radii graded
+// towards the mirror elevation and the normal instead, every ring from 512 azimuths with a
+// 1e-7 tolerance (for a lobe the first pass may have stepped over). With the slice's
+// evaluation `image`, whose integral also scales the first pass's tolerances, a ring whose
+// nodes all stay far below the peak the image shows on it (a lobe between the nodes, away from
+// the mirror azimuth where they crowd: a narrow anisotropic lobe crossing a grazing ring) keeps
+// doubling until its nodes find that peak. `evaluations` receives the number of BRDF evaluations spent.
 double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                    const EvaluationImage* image = nullptr);
 
