@@ -10,11 +10,13 @@
 namespace brdfbake::compiler {
 namespace {
 
-// The outer integral starts with one panel between kinks, the inner ones with two a piece (a
-// lobe at one end of its piece). Cut at the kinks the outer integrand is smooth, and the K15/G7
-// estimate of the error is pessimistic: at 1e-4 the result was within 8.3e-7 of a 1e-10 run for
-// Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴), where without the cuts a 1e-5 estimate
-// (4 outer panels) left 6.2e-6 and took twice the evaluations (base shape: 24 645 → 11 200 a wo).
+// The outer integral starts with one panel between kinks, the inner ones with two a piece,
+// each piece in a variable that crowds the nodes quadratically towards λ = −λo, where the lobes
+// peak (see axial_albedo). Cut at the kinks the outer integrand is smooth, and the K15/G7
+// estimate of the error is pessimistic: at 1e-4 the result was within 1.1e-7 of a 1e-10 run for
+// Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴), where without the cuts and the crowding a
+// 1e-5 estimate (4 outer panels) left 6.2e-6 and took 2.5× the evaluations (base shape:
+// 24 645 → 9 715 a wo; n 10⁴: 100 942 → 45 820).
 constexpr int kFirstInnerPanels = 2;
 constexpr int kFirstOuterPanels = 1;
 constexpr double kTolerance = 1e-4, kThoroughTolerance = 1e-7;
@@ -52,8 +54,9 @@ void append_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, do
 // over the square ψ, λ ∈ (−π/2, π/2) (the upper hemisphere). The outer integral runs over ψ,
 // cut at 0, at ±ψo (the floor's mirror direction has ψ = −ψo) and at the model's kinks
 // (BrdfModel::cross_section_regime, where its shadows and masking switch); the inner over λ, cut at
-// −λo, where the lobes peak. A slice symmetric about y = 0 (axis x, wo.y = 0) has f even in ψ:
-// the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
+// −λo, where the lobes peak, and in q with λ = −λo ± L q² on either side (a lobe of width w
+// at −λo is one of width ~sqrt(w/L) in q). A slice symmetric about y = 0 (axis x, wo.y = 0)
+// has f even in ψ: the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
 double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
   double axis[2] = {1, 0};
   brdf.cross_section_axis(axis);
@@ -79,9 +82,14 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const bool across = std::fabs(lambda_o) < 1e-12;
   auto inner = [&](double psi, auto&& rule) {
     const double c = std::cos(psi), s = std::sin(psi);
-    auto g = [&](double lambda) { return value(c, s, lambda); };
-    if (across) return 2 * rule(g, 0.0, kPi / 2);
-    return rule(g, -kPi / 2, -lambda_o) + rule(g, -lambda_o, kPi / 2);
+    // Each piece in q with λ = −λo ± L q², crowding the nodes quadratically at the peak.
+    auto piece = [&](double side, double length) {
+      if (!(length > 0)) return 0.0;
+      auto g = [&](double q) { return value(c, s, -lambda_o + side * length * q * q) * 2 * length * q; };
+      return rule(g, 0.0, 1.0);
+    };
+    if (across) return 2 * piece(1.0, kPi / 2);
+    return piece(-1.0, kPi / 2 - lambda_o) + piece(1.0, kPi / 2 + lambda_o);
   };
   // Cut at 0, at ±ψo and wherever the model's expression changes along ψ (its kinks).
   const double first = mirrored ? 0.0 : -kPi / 2, inset = 1e-12;
