@@ -18,10 +18,12 @@ constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 // The adaptive rule in t's place (analytic models, first pass): its K15/G7 estimates are
-// pessimistic where f is smooth, not where it kinks (Cook–Torrance's masking, the coupled
-// model): at 1e-5 a few slices came out 1.9e-5 off, at 3e-6 the largest error over the stress
-// catalogue (0°…88°, every azimuth slice) was 6.1e-6 against the thorough half-vector rule, with
-// 0.35× the evaluations of the fixed radii (whose own largest error there was 2.5e-5).
+// pessimistic where f is smooth, less so where it kinks (Cook–Torrance's masking, the coupled
+// model's table): at 1e-5 a few slices came out 1.9e-5 off. At 3e-6, over the stress catalogue
+// (θo 0°…88° at 9 angles, every azimuth slice, production images) against the thorough
+// half-vector rule: largest error 1.7e-5 (coupled at 50°, where its albedo table's 32 kinks in
+// elevation cross the radii), 3 slices over 5e-6, with 0.34× the evaluations of the fixed radii
+// (largest 3.1e-5, Ward–Dür αx 0.01 at 45°; 12 slices over 5e-6).
 constexpr double kAdaptiveTolerance = 3e-6;
 constexpr int kFirstRadialPanels = 2;
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
@@ -213,20 +215,12 @@ double fixed_radii(Rings& rings, const Dir& wo, bool measured, double tolerance)
 // proportional to t, which keeps f cos θ dω smooth where f ~ 1/sqrt(cos θ) (Ward) or 1/cos θ
 // (Ward–Dür); near the normal it is proportional to θ, where in t a lobe about the normal is a
 // boundary layer of width ~θ²/4. The pieces [0, um] and [um, 1] about the mirror elevation are
-// each integrated in s with u = um ∓ L s², which crowds the nodes quadratically towards um
-// (a lobe there of width w becomes one of width ~sqrt(w/L) in s): `rule(g, L)` integrates
-// g(s) over [0, 1] for the piece of length L; `ring_in_u(u)` is a ring times its weight in u.
+// each crowded quadratically towards um (crowded_at): `rule(g, L)` integrates a piece of length
+// L; `ring_in_u(u)` is a ring times its weight in u.
 template <class RingInU, class Rule>
 double about_mirror_elevation(const Dir& wo, RingInU&& ring_in_u, Rule&& rule) {
   const double um = 2 / kPi * std::asin(std::sqrt(std::clamp(wo.z, 0.0, 1.0)));
-  double total = 0;
-  for (const double side : {-1.0, 1.0}) {
-    const double length = side < 0 ? um : 1 - um;
-    if (!(length > 1e-12)) continue;
-    auto in_s = [&](double s) { return ring_in_u(um + side * length * s * s) * 2 * length * s; };
-    total += rule(in_s, length);
-  }
-  return total;
+  return crowded_at(0.0, um, 1.0, ring_in_u, rule);
 }
 // The ring at u, weighted by cos θ dz/du.
 Ring ring_at(Rings& rings, double u) {

@@ -82,14 +82,10 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const bool across = std::fabs(lambda_o) < 1e-12;
   auto inner = [&](double psi, auto&& rule) {
     const double c = std::cos(psi), s = std::sin(psi);
-    // Each piece in q with λ = −λo ± L q², crowding the nodes quadratically at the peak.
-    auto piece = [&](double side, double length) {
-      if (!(length > 0)) return 0.0;
-      auto g = [&](double q) { return value(c, s, -lambda_o + side * length * q * q) * 2 * length * q; };
-      return rule(g, 0.0, 1.0);
-    };
-    if (across) return 2 * piece(1.0, kPi / 2);
-    return piece(-1.0, kPi / 2 - lambda_o) + piece(1.0, kPi / 2 + lambda_o);
+    auto g = [&](double lambda) { return value(c, s, lambda); };
+    auto in_q = [&](auto& h, double) { return rule(h, 0.0, 1.0); };  // each piece crowded at −λo
+    if (across) return 2 * crowded_at(0.0, 0.0, kPi / 2, g, in_q);
+    return crowded_at(-kPi / 2, -lambda_o, kPi / 2, g, in_q);
   };
   // Cut at 0, at ±ψo and wherever the model's expression changes along ψ (its kinks).
   const double first = mirrored ? 0.0 : -kPi / 2, inset = 1e-12;

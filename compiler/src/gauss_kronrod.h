@@ -2,8 +2,7 @@
 // the panel with the largest error estimate |K15 − G7| is halved until the estimates sum to
 // the tolerance. The estimate is the error of the 7-point rule while the 15-point value is
 // kept, so it is pessimistic where f is smooth and honest where it is not (a narrow ridge at
-// a panel end draws the bisection towards it). Offline only: the bake's albedo of models
-// whose ridge the ring quadrature cannot follow.
+// a panel end draws the bisection towards it). Offline only: the bake's albedo rules.
 #pragma once
 
 #include <algorithm>
@@ -67,6 +66,22 @@ double adaptive_kronrod(F&& f, double a, double b, double tolerance, int first =
   double value = 0;
   for (int i = 0; i < count; ++i) value += panels[i].value;
   return value;
+}
+
+// ∫_a^b f as two pieces split at `peak` (a ≤ peak ≤ b), each in s ∈ [0, 1] with x = peak ∓ L s²
+// (L the piece's length), which crowds the nodes quadratically towards the peak: a feature of
+// width w there becomes one of width ~sqrt(w / L) in s, which the rules resolve. `rule(g, L)`
+// integrates g over [0, 1] for the piece of length L (pieces of zero length are skipped).
+template <class F, class Rule>
+double crowded_at(double a, double peak, double b, F&& f, Rule&& rule) {
+  double total = 0;
+  for (const double side : {-1.0, 1.0}) {
+    const double length = side < 0 ? peak - a : b - peak;
+    if (!(length > 1e-12)) continue;
+    auto in_s = [&](double s) { return f(peak + side * length * s * s) * 2 * length * s; };
+    total += rule(in_s, length);
+  }
+  return total;
 }
 
 }  // namespace brdfbake::compiler
