@@ -22,8 +22,8 @@ constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform 
 // model's table): at 1e-5 a few slices came out 1.9e-5 off. At 3e-6, over the stress catalogue
 // (θo 0°…88° at 9 angles, every azimuth slice, production images) against the thorough
 // half-vector rule: largest error 1.7e-5 (coupled at 50°, where its albedo table's 32 kinks in
-// elevation cross the radii), 3 slices over 5e-6, with 0.34× the evaluations of the fixed radii
-// (largest 3.1e-5, Ward–Dür αx 0.01 at 45°; 12 slices over 5e-6).
+// elevation cross the radii), 3 slices over 5e-6, with 0.31× the evaluations of the fixed radii
+// (largest 3.1e-5, Ward–Dür αx 0.01 at 45°; 14 slices over 5e-6).
 constexpr double kAdaptiveTolerance = 3e-6;
 constexpr int kFirstRadialPanels = 2;
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
@@ -233,7 +233,10 @@ Ring ring_at(Rings& rings, double u) {
 // absolute tolerances.
 double adaptive_radii(Rings& rings, const Dir& wo, double estimate) {
   const double tolerance = std::max(kAdaptiveTolerance * std::fabs(estimate), 1e-14);
-  const double ring_budget = 0.25 * tolerance;  // on a ring's value times its weight in u
+  // On a ring's value times its weight in u, whose nodes' weights add up to ~1: the rings'
+  // errors stay within the tolerance. Rings a kink crosses (Cook–Torrance's masking) converge
+  // slowly; a quarter of it cost Cook–Torrance 1.4× the evaluations for the same errors.
+  const double ring_budget = tolerance;
   auto ring_in_u = [&](double u) {
     Ring g = ring_at(rings, u);
     rings.refine(g, ring_budget);
