@@ -51,7 +51,7 @@ struct AzimuthNodes {
   double cos_phi[kMaxAzimuths], sin_phi[kMaxAzimuths], jacobian[kMaxAzimuths];
 };
 thread_local AzimuthNodes nodes;
-// One Gauss–Legendre radius: its azimuth sum so far, value, last change and current stride.
+// One ring (a radius of either rule): its azimuth sum so far, value, last change and current stride.
 struct Ring {
   double r, z, weight, sum, value, change, seen;  // seen: the largest f at its nodes
   int stride;
@@ -75,8 +75,9 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
 
 namespace {
 
-// The rings of one slice: azimuth nodes crowded at the mirror azimuth, the two first nested
-// trapezoids of a ring, and its doubling until the error estimate fits a budget.
+// The rings of one slice: azimuth nodes crowded at the mirror azimuth (in the thread's `nodes`:
+// one Rings at a time a thread), the two first nested trapezoids of a ring, and its doubling
+// until the error estimate fits a budget.
 class Rings {
  public:
   Rings(const BrdfModel& brdf, const Dir& wo, bool thorough, const EvaluationImage* image)
@@ -173,8 +174,8 @@ class Rings {
 // (exponents of 10⁴) is resolved. Every ring is then doubled until its error estimate,
 // weighted by the ring's share of the integral, is within an equal slice of the tolerance.
 // Measured data (piecewise constant: 64 panels, every ring to a quarter of the finest
-// azimuths) and the thorough pass (512 azimuths to start, 100× tighter) take this rule: with
-// no error estimate in t it is blind to nothing wider than its radii.
+// azimuths) and the thorough pass (512 azimuths to start, 100× tighter) take this rule: it has
+// no error estimate in t, but misses nothing wider than the spacing of its radii.
 double fixed_radii(Rings& rings, const Dir& wo, bool measured, double tolerance) {
   std::vector<double>& cuts = scratch_cuts;
   cuts.clear();
