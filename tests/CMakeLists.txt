@@ -8,6 +8,7 @@ add_executable(brdfbake_tests
   bad_input_test.cpp
   bake_determinism_test.cpp
   chi_square_test.cpp
+  coupled_test.cpp
   command_line_test.cpp
   disk_geometry_test.cpp
   elementary_test.cpp

@@ -18,12 +18,12 @@ constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed
                                      // radii × 512 azimuths; adaptivity would chase every edge)
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 // The adaptive rule in t's place (analytic models, first pass): its K15/G7 estimates are
-// pessimistic where f is smooth, less so where it kinks (Cook–Torrance's masking, the coupled
-// model's table): at 1e-5 a few slices came out 1.9e-5 off. At 3e-6, over the stress catalogue
-// (θo 0°…88° at 9 angles, every azimuth slice, production images) against the thorough
-// half-vector rule: largest error 1.7e-5 (coupled at 50°, where its albedo table's 32 kinks in
-// elevation cross the radii), 3 slices over 5e-6, with 0.31× the evaluations of the fixed radii
-// (largest 3.1e-5, Ward–Dür αx 0.01 at 45°; 14 slices over 5e-6).
+// pessimistic where f is smooth, less so where it kinks (Cook–Torrance's masking; the coupled
+// model's albedo table when it was linear in cos θ): at 1e-5 a few slices came out 1.9e-5 off.
+// At 3e-6, over the stress catalogue (θo 0°…88° at 9 angles, every azimuth slice, production
+// images) against the thorough half-vector rule: largest error 1.0e-5 (Ward–Dür αx 0.01 at 7°),
+// no other slice over 5e-6, with 0.30× the evaluations of the fixed radii (largest 3.1e-5,
+// Ward–Dür αx 0.01 at 45°; 14 slices over 5e-6).
 constexpr double kAdaptiveTolerance = 3e-6;
 constexpr int kFirstRadialPanels = 2;
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
