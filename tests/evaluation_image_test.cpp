@@ -1,6 +1,6 @@
-// The evaluation image: a slice whose g the coarse grid resolves keeps it, and is then exactly
-// the image built at that resolution; one with a lobe about as narrow as the coarse spacing is
-// refined to exactly the fine image. Either way a node's bound covers g over its square, also
+// The evaluation image: a slice whose g the coarse grid resolves keeps it (its vertices
+// interpolated where a sparser grid resolves g); one with a lobe about as narrow as the coarse
+// spacing is refined to exactly the fine image. Either way a node's bound covers g over its square, also
 // across a ridge narrower than a cell of the fine grid.
 #include <gtest/gtest.h>
 
@@ -38,6 +38,10 @@ void expect_same_nodes(const compiler::EvaluationImage& a, const compiler::Evalu
     }
 }
 
+// Where the sparse grid (every fourth vertex) resolves g the coarse vertices are interpolated
+// rather than evaluated: the image keeps the coarse resolution with fewer evaluations than the
+// coarse image built directly, its node integrals stay within 0.2 % of that image's, its bounds
+// are no looser than 5 % over all, and every node's bound covers g at 64 points of its square.
 TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
   const int fine = compiler::EvaluationImage::resolution_for(kDepth), coarse = compiler::EvaluationImage::coarsest_resolution_for(kDepth);
   ASSERT_EQ(2 * coarse, fine);
@@ -45,12 +49,29 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
                                R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 20}})",
                                R"({"name": "m", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.2}})"}) {
     for (double theta : {0.0, 40.0, 60.0}) {
+      const std::string what = std::string(material) + " θ " + std::to_string(theta);
       const Slice s = make_slice(material, theta, 30);
       const compiler::EvaluationImage image = adaptive_image(s);
       const compiler::EvaluationImage direct(s.brdf(), s.wo, s.map(), coarse, "m");
-      EXPECT_EQ(image.resolution(), coarse) << material << " θ " << theta;
-      EXPECT_EQ(image.evaluations(), direct.evaluations()) << material << " θ " << theta;
-      expect_same_nodes(image, direct, std::string(material) + " θ " + std::to_string(theta));
+      EXPECT_EQ(image.resolution(), coarse) << what;
+      EXPECT_LT(double(image.evaluations()), 0.8 * double(direct.evaluations())) << what;
+      const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+      const int side = 1 << kDepth;
+      const double size = 2.0 / side, total = direct.node_integral(0, 0, 0);
+      double volume = 0, direct_volume = 0;
+      for (int iy = 0; iy < side; ++iy)
+        for (int ix = 0; ix < side; ++ix) {
+          EXPECT_NEAR(image.node_integral(kDepth, ix, iy), direct.node_integral(kDepth, ix, iy), 2e-3 * total) << what;
+          const double bound = image.node_bound(kDepth, ix, iy);
+          volume += bound, direct_volume += direct.node_bound(kDepth, ix, iy);
+          for (int b = 0; b < 8; ++b)
+            for (int a = 0; a < 8; ++a) {
+              const double px = -1 + (ix + (a + 0.5) / 8) * size, py = -1 + (iy + (b + 0.5) / 8) * size;
+              if (px * px + py * py >= 1) continue;
+              ASSERT_LE(compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m"), bound) << what << " node " << ix << ", " << iy;
+            }
+        }
+      EXPECT_LT(volume, 1.05 * direct_volume) << what;
     }
   }
 }

@@ -58,6 +58,7 @@ namespace {
 struct Scratch {
   std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge;
   std::vector<int> shared_edge_row;
+  std::vector<unsigned char> known, vertex_known, refine;
 };
 thread_local Scratch scratch;
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
@@ -99,24 +100,56 @@ double concavity(const At& at, int i, int j) {
 // function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
 // The cells there take subgrids anyway: those cut by the rim always, the others where their
 // own corners show them unresolved.
+template <class At>
+double peak_of(const At& at, int side) {
+  double peak = 0;
+  for (int j = 0; j <= side; ++j)
+    for (int i = 0; i <= side; ++i) peak = std::max(peak, at(i, j));
+  return peak;
+}
+// Whether interior vertex (i, j) of a grid with spacing h shows g unresolved there (the test
+// resolves() applies; false for vertices it does not look at).
+template <class At>
+bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
+  const double px = -1 + i * h, py = -1 + j * h, rim_band = 1 - 2 * h;
+  if (px * px + py * py >= rim_band * rim_band) return false;
+  double local = 0;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
+  if (!(local >= kNegligible * peak) || !(local > 0)) return false;
+  return kCurvatureFactor * concavity(at, i, j) > kUnresolvedGrid * local;
+}
 bool resolves(const std::vector<double>& v, int side) {
   const int n = side + 1;
-  const double h = 2.0 / side, rim_band = 1 - 2 * h;
   auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
-  double peak = 0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) peak = std::max(peak, at(i, j));
+  const double h = 2.0 / side, peak = peak_of(at, side);
   for (int j = 1; j < side; ++j)
-    for (int i = 1; i < side; ++i) {
-      const double px = -1 + i * h, py = -1 + j * h;
-      if (px * px + py * py >= rim_band * rim_band) continue;
-      double local = 0;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
-      if (!(local >= kNegligible * peak) || !(local > 0)) continue;
-      if (kCurvatureFactor * concavity(at, i, j) > kUnresolvedGrid * local) return false;
-    }
+    for (int i = 1; i < side; ++i)
+      if (vertex_unresolved(at, i, j, h, peak)) return false;
   return true;
+}
+// The cells of a `side`-cell grid whose midpoints must be evaluated rather than interpolated:
+// within one cell of a vertex where the grid does not resolve g, and every cell reaching into
+// the rim band resolves() does not look at (there g falls to 0 with cos θ, or is continued
+// from the rim).
+template <class At>
+void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine) {
+  const double h = 2.0 / side, peak = peak_of(at, side), rim_band = 1 - 2 * h;
+  refine->assign(std::size_t(side) * side, 0);
+  auto mark = [&](int ci, int cj) {
+    if (ci >= 0 && cj >= 0 && ci < side && cj < side) (*refine)[std::size_t(cj) * side + ci] = 1;
+  };
+  for (int j = 1; j < side; ++j)
+    for (int i = 1; i < side; ++i)
+      if (vertex_unresolved(at, i, j, h, peak))
+        for (int cj = j - 2; cj <= j + 1; ++cj)
+          for (int ci = i - 2; ci <= i + 1; ++ci) mark(ci, cj);
+  for (int cj = 0; cj < side; ++cj)
+    for (int ci = 0; ci < side; ++ci) {
+      const double fx = std::max(std::fabs(-1 + ci * h), std::fabs(-1 + (ci + 1) * h));
+      const double fy = std::max(std::fabs(-1 + cj * h), std::fabs(-1 + (cj + 1) * h));
+      if (fx * fx + fy * fy > rim_band * rim_band) mark(ci, cj);
+    }
 }
 
 constexpr int kSubgrid = 4;  // subgrid steps across a cell
@@ -132,44 +165,78 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // direction, so that cells cut by the circle see the function they cover.
 // A slice symmetric about y = 0 (vertex rows j and res − j are mirror images on this dyadic
 // grid) evaluates the lower half and copies it.
-// With `try_coarse`, every other vertex is evaluated first: where that grid resolves g (see
-// resolves()), the image stays at half the resolution, a quarter of the evaluations (90-slice
-// bakes of the paper's models other than Poulin–Fournier ~38 % faster, trials within 1 %).
-// Otherwise the rest are evaluated, nothing twice.
+// With `try_coarse` the image aims at half the resolution (the coarse grid), from every fourth
+// vertex (the sparse grid) up: the coarse vertices are evaluated in the sparse cells the sparse
+// grid does not resolve (mark_unresolved) and interpolated bilinearly in the others. Where the
+// coarse grid then resolves g (resolves()) the image stays at it; otherwise every vertex of the
+// full grid is evaluated (interpolated ones too), nothing twice, and the image is exactly the
+// full one. The sparse level: 0.6× the image evaluations of the paper's models (slices on the
+// coarse grid ~38 % of the bake before it).
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool mirrored, bool try_coarse) {
   const int fine = res_, n = fine + 1;
+  const double h = 2.0 / fine;
   std::vector<double>& v = scratch.vertices;
+  std::vector<unsigned char>& known = scratch.known;  // per vertex of the full grid: evaluated
   v.assign(std::size_t(n) * n, 0.0);
+  known.assign(std::size_t(n) * n, 0);
   evaluations_ = 0;
-  // Every `step`-th vertex (skipping those of the coarser grid when refining). Only vertices
-  // within one step of a cell that meets the disk are ever read (cell corners, their
-  // neighbours for the curvature, the neighbour max of measured data): the corners of the
-  // square beyond radius 1 + 3 steps are skipped.
-  auto evaluate = [&](int step, bool refining) {
-    const double h = 2.0 / fine, reach = 1 + 3 * step * h;
-    const int rows = mirrored ? fine / 2 + 1 : n;
+  const int rows = mirrored ? fine / 2 + 1 : n;
+  // Vertex (i, j) unless known. Only vertices within one step of a cell that meets the disk are
+  // ever read (cell corners, their neighbours for the curvature, the neighbour max of measured
+  // data): the corners of the square beyond radius 1 + 3 steps (of the grid being evaluated)
+  // are skipped.
+  auto evaluate_vertex = [&](int i, int j, int step) {
+    const std::size_t at = std::size_t(j) * n + i;
+    double px = -1 + i * h, py = -1 + j * h;
+    const double reach = 1 + 3 * step * h;
+    if (known[at] || px * px + py * py > reach * reach) return;
+    pull_inside_rim(&px, &py);
+    v[at] = disk_function(brdf, incident, map, px, py, label);
+    known[at] = 1;
+    ++evaluations_;
+  };
+  auto evaluate = [&](int step) {
     for (int j = 0; j < rows; j += step)
-      for (int i = 0; i < n; i += step) {
-        if (refining && i % 2 == 0 && j % 2 == 0) continue;
-        double px = -1 + i * h, py = -1 + j * h;
-        if (px * px + py * py > reach * reach) continue;
-        pull_inside_rim(&px, &py);
-        v[std::size_t(j) * n + i] = disk_function(brdf, incident, map, px, py, label);
-        ++evaluations_;
-      }
+      for (int i = 0; i < n; i += step) evaluate_vertex(i, j, step);
   };
   auto mirror_rows = [&](int side) {  // side + 1 vertices a row, stored compactly
     if (mirrored)
       for (int j = side / 2 + 1; j <= side; ++j) std::copy_n(&v[std::size_t(side - j) * (side + 1)], side + 1, &v[std::size_t(j) * (side + 1)]);
   };
+  std::vector<unsigned char>& vertex_known = scratch.vertex_known;  // per vertex of the kept grid
   if (try_coarse) {
-    evaluate(2, false);
+    const int coarse = fine / 2, sparse = fine / 4;
+    evaluate(4);
+    auto sparse_at = [&](int i, int j) {  // sparse vertex (i, j), mirrored rows read from below
+      const int row = mirrored && 4 * j > fine / 2 ? fine - 4 * j : 4 * j;
+      return v[std::size_t(row) * n + 4 * i];
+    };
+    std::vector<unsigned char>& refine = scratch.refine;
+    mark_unresolved(sparse_at, sparse, &refine);
+    for (int cj = 0; cj < sparse; ++cj)
+      for (int ci = 0; ci < sparse; ++ci)
+        if (refine[std::size_t(cj) * sparse + ci])
+          for (int j = 4 * cj; j <= 4 * cj + 4 && j < rows; j += 2)
+            for (int i = 4 * ci; i <= 4 * ci + 4; i += 2) evaluate_vertex(i, j, 2);
+    for (int j = 0; j < rows; j += 2)  // the other coarse vertices, from their sparse cell's corners
+      for (int i = 0; i < n; i += 2) {
+        if (known[std::size_t(j) * n + i] || (i % 4 == 0 && j % 4 == 0)) continue;
+        const int i0 = i / 4 * 4, j0 = j / 4 * 4, i1 = std::min(i0 + 4, fine), j1 = std::min(j0 + 4, fine);
+        const double tx = (i - i0) / 4.0, ty = (j - j0) / 4.0;
+        auto corner = [&](int ci, int cj) { return v[std::size_t(cj) * n + ci]; };
+        v[std::size_t(j) * n + i] = (1 - ty) * ((1 - tx) * corner(i0, j0) + tx * corner(i1, j0)) +
+                                    ty * ((1 - tx) * corner(i0, j1) + tx * corner(i1, j1));
+      }
     // Gather the even vertices into a (fine/2 + 1)² grid, front to back (never overwriting
     // one not yet moved); spread them back, back to front, if the coarse grid does not do.
-    const int coarse = fine / 2;
+    vertex_known.assign(std::size_t(coarse + 1) * (coarse + 1), 0);
     for (int j = 0; j <= coarse; ++j)
-      for (int i = 0; i <= coarse; ++i) v[std::size_t(j) * (coarse + 1) + i] = v[std::size_t(2 * j) * n + 2 * i];
+      for (int i = 0; i <= coarse; ++i) {
+        const int row = mirrored && 2 * j > fine / 2 ? fine - 2 * j : 2 * j;
+        v[std::size_t(j) * (coarse + 1) + i] = v[std::size_t(2 * j) * n + 2 * i];
+        vertex_known[std::size_t(j) * (coarse + 1) + i] = known[std::size_t(row) * n + 2 * i];
+      }
     mirror_rows(coarse);
     if (resolves(v, coarse)) {
       res_ = coarse;
@@ -181,11 +248,10 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
         v[std::size_t(j) * (coarse + 1) + i] = 0.0;
         v[std::size_t(2 * j) * n + 2 * i] = g;
       }
-    evaluate(1, true);
-  } else {
-    evaluate(1, false);
   }
+  evaluate(1);
   mirror_rows(fine);
+  vertex_known.assign(std::size_t(n) * n, 1);
 }
 
 EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
@@ -208,6 +274,8 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       if (band < radial_peak_.size()) radial_peak_[band] = std::max(radial_peak_[band], vertex_g(i, j));
     }
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
+  const std::vector<unsigned char>& vertex_known = scratch.vertex_known;
+  auto known_vertex = [&](int i, int j) { return vertex_known[std::size_t(j) * n + i] != 0; };
   // Subgrid points on a cell's edge are shared with the neighbour across it and its corners are
   // vertices: each is evaluated once. Cells go row by row, so a cell finds its lower edge among
   // the upper edges of the row below (shared_edge, on the subgrid's columns, valid where
@@ -235,7 +303,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
         const std::size_t column = std::size_t(kSubgrid) * i + a2;
         double g;
-        if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid)) {
+        if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid) && known_vertex(i + a2 / kSubgrid, j + b2 / kSubgrid)) {
           g = at(i + a2 / kSubgrid, j + b2 / kSubgrid);  // inside the rim: the vertex itself
         } else if (b2 == 0 && shared_edge_row[column] == j) {
           g = shared_edge[column];
@@ -286,6 +354,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const double area = cell_disk_area(x0, y0, h);
       if (!(area > 0)) continue;
       double corner_max = 0, neighbour_max = 0, curv = 0, concave = 0, sum = 0;
+      bool interpolated = false;
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
           const std::size_t corner = std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_);
@@ -293,12 +362,18 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           sum += at(i + di, j + dj);
           curv = std::max(curv, curvature[corner]);
           concave = std::max(concave, concave_at[corner]);
+          interpolated = interpolated || !vertex_known[corner];
         }
       if (piecewise_constant)
         for (int dj = -1; dj <= 2; ++dj)
           for (int di = -1; di <= 2; ++di) neighbour_max = std::max(neighbour_max, at(i + di, j + dj));
       const std::size_t c = std::size_t(j) * res_ + i;
-      double bound = std::max(neighbour_max, corner_max + kCurvatureFactor * curv);
+      // A cell with an interpolated corner lies in a sparse cell that resolves g; the bilinear
+      // interpolation is off by up to H²|g''|/8 at the sparse spacing H = 2h, which is the
+      // margin itself (the second differences at its evaluated corner are half the sparse
+      // ones): doubled, it keeps twice the theory.
+      const double margin = (interpolated ? 2 : 1) * kCurvatureFactor * curv;
+      double bound = std::max(neighbour_max, corner_max + margin);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
       if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
       bound_[c] = kRelativeMargin * bound;
