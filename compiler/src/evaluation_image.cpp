@@ -94,12 +94,6 @@ double concavity(const At& at, int i, int j) {
   const double c = at(i, j);
   return std::max(0.0, 2 * c - at(i + 1, j) - at(i - 1, j)) + std::max(0.0, 2 * c - at(i, j + 1) - at(i, j - 1));
 }
-// Whether the vertex grid of `side` cells resolves g well enough to keep. Only vertices inside
-// the disk and two steps from its rim: beyond it the values are continued from the rim (and
-// zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
-// function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
-// The cells there take subgrids anyway: those cut by the rim always, the others where their
-// own corners show them unresolved.
 template <class At>
 double peak_of(const At& at, int side) {
   double peak = 0;
@@ -119,6 +113,12 @@ bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
   if (!(local >= kNegligible * peak) || !(local > 0)) return false;
   return kCurvatureFactor * concavity(at, i, j) > kUnresolvedGrid * local;
 }
+// Whether the vertex grid of `side` cells resolves g well enough to keep. Only vertices inside
+// the disk and two steps from its rim: beyond it the values are continued from the rim (and
+// zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
+// function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
+// The cells there take subgrids anyway: those cut by the rim always, the others where their
+// own corners show them unresolved.
 bool resolves(const std::vector<double>& v, int side) {
   const int n = side + 1;
   auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
@@ -170,8 +170,8 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // grid does not resolve (mark_unresolved) and interpolated bilinearly in the others. Where the
 // coarse grid then resolves g (resolves()) the image stays at it; otherwise every vertex of the
 // full grid is evaluated (interpolated ones too), nothing twice, and the image is exactly the
-// full one. The sparse level: 0.6× the image evaluations of the paper's models (slices on the
-// coarse grid ~38 % of the bake before it).
+// full one. The coarse grid made the paper's models' bakes ~38 % faster; the sparse level then
+// took their image evaluations a slice from 9.4 k to 5.5 k.
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool mirrored, bool try_coarse) {
   const int fine = res_, n = fine + 1;

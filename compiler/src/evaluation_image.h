@@ -21,7 +21,8 @@ class EvaluationImage {
 
   // Evaluates the model for incident direction `wo`; throws InputError (with `label`) when f is
   // NaN, infinite or negative at some direction. With coarsest = resolution / 2, the image
-  // stays at that resolution when it resolves the slice's g (analytic models only).
+  // stays at that resolution when it resolves the slice's g, its vertices interpolated where a
+  // grid half as fine again resolves g (analytic models only).
   EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
                   int coarsest = 0);
 
