@@ -81,8 +81,9 @@ TEST(AlbedoQuadrature, AnAnisotropicLobeBetweenTheFirstNodesIsNotMissedByChance)
 
 // The first pass's adaptive radii against the thorough half-vector rule (independent of any
 // radii): slices where the fixed radii were 1.2e-5 (Cook–Torrance m 0.02 at 88°) and 2.5e-5
-// (Ward–Dür αx 0.01 at 80°, φ 67.5°) off, and a lobe about the normal (Lewis n 10⁴ at 0°:
-// without the change to u, the nodes in t stepped over it and the rule returned 0).
+// (Ward–Dür αx 0.01 at 80°, φ 67.5°) off, a lobe about the normal (Lewis n 10⁴ at 0°: without
+// the change to u, the nodes in t stepped over it and the rule returned 0), and the coupled
+// model's narrow lobe there (1.1e-5 off with the error estimate set at 1e-5 instead of 3e-6).
 TEST(AlbedoQuadrature, AdaptiveRadiiMatchTheThoroughHalfVectorRule) {
   const std::pair<const char*, std::pair<double, double>> cases[] = {
       {R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.02, "n": 1.5}})", {88.0, 0.0}},
