@@ -9,6 +9,7 @@
 
 #include "albedo_quadrature.h"
 #include "axial_albedo.h"
+#include "evaluation_image.h"
 #include "half_vector_albedo.h"
 #include "test_support.h"
 
@@ -68,7 +69,7 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
 
 // Cut at the kinks of its shadows (cross_section_regime) the rule's 1e-4 error estimate is far
 // from its error: against its own thorough run (1e-7) within 2e-7, across shapes and incidences.
-// Without the cuts it is 1e-5 off (checked).
+// Without the cuts it is 1e-5 off (checked). Likewise with the slice's image as first estimate.
 TEST(AxialAlbedo, CutAtTheShadowsKinksItIsFarWithinItsEstimate) {
   const char* materials[] = {
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 50, "spacing": 0.5, "height": 0}})",
@@ -77,10 +78,15 @@ TEST(AxialAlbedo, CutAtTheShadowsKinksItIsFarWithinItsEstimate) {
     const auto material = parse_material(entry);
     for (const auto& [theta, phi] : {std::pair{10.0, 0.0}, {40.0, 45.0}, {70.0, 100.0}, {85.0, 30.0}}) {
       const Dir wo = incident_dir(theta, phi);
-      std::uint64_t cost = 0;
+      std::uint64_t cost = 0, alone = 0, guided = 0;
       const double thorough = compiler::axial_albedo(material->brdf, wo, true, &cost);
-      EXPECT_NEAR(compiler::axial_albedo(material->brdf, wo, false, &cost), thorough, 2e-7 * thorough)
+      EXPECT_NEAR(compiler::axial_albedo(material->brdf, wo, false, &alone), thorough, 2e-7 * thorough)
           << entry << " θ " << theta << " φ " << phi;
+      // The slice's image supplies the first estimate instead of a pass of single panels.
+      const compiler::EvaluationImage image(material->brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+      EXPECT_NEAR(compiler::axial_albedo(material->brdf, wo, false, &guided, &image), thorough, 2e-7 * thorough)
+          << entry << " θ " << theta << " φ " << phi;
+      EXPECT_LT(guided, alone) << entry << " θ " << theta << " φ " << phi;
     }
   }
 }

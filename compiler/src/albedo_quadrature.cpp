@@ -64,7 +64,7 @@ thread_local std::vector<Ring> scratch_rings;
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
   // Parallel cylinders' kinks are lines about their axis (rings crossed them at every radius).
-  if (brdf.cross_section_axis(nullptr)) return axial_albedo(brdf, wo, thorough, evaluations);
+  if (brdf.cross_section_axis(nullptr)) return axial_albedo(brdf, wo, thorough, evaluations, image);
   // Over the half vector a ridge keeps its width, and so does a lobe squeezed against the
   // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
   // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.

@@ -57,7 +57,7 @@ void append_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, do
 // −λo, where the lobes peak, and in q with λ = −λo ± L q² on either side (a lobe of width w
 // at −λo is one of width ~sqrt(w/L) in q). A slice symmetric about y = 0 (axis x, wo.y = 0)
 // has f even in ψ: the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
-double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
+double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   double axis[2] = {1, 0};
   brdf.cross_section_axis(axis);
   const double tx = axis[0], ty = axis[1];
@@ -99,11 +99,13 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const int pieces = static_cast<int>(cuts.size()) - 1;
   const double span = cuts[pieces] - cuts[0];
 
-  // A first estimate with single K15 panels sets the absolute tolerance.
+  // A first estimate sets the absolute tolerance: the image's own integral (halved with the
+  // range when mirrored), or else single K15 panels (3 600 evaluations for the paper's shape).
   auto one_panel = [](auto&& g, double a, double b) { return kronrod_panel(g, a, b).value; };
   auto rough_outer = [&](double psi) { return inner(psi, one_panel); };
-  double rough = 0;
-  for (int p = 0; p < pieces; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
+  double rough = image != nullptr ? image->node_integral(0, 0, 0) * (mirrored ? 0.5 : 1.0) : 0.0;
+  if (!(rough > 0))
+    for (int p = 0; p < pieces; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
   const double tolerance = std::max((thorough ? kThoroughTolerance : kTolerance) * std::fabs(rough), 1e-14);
   // A quarter of the budget to the outer rule, a quarter spread over the inner integrals (two
   // pieces at every ψ); the rest is margin for the estimates.

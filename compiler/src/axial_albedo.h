@@ -11,12 +11,15 @@
 #include <cstdint>
 
 #include "brdfbake/models.h"
+#include "evaluation_image.h"
 
 namespace brdfbake::compiler {
 
 // ∫ f cos θi dωi to a relative error estimate of 1e-4 (1e-7 when `thorough`; with the cuts at
 // the model's kinks the estimate is pessimistic, see axial_albedo.cpp) for a model with a
-// cross-section axis; adds the evaluations spent to `evaluations`.
-double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations);
+// cross-section axis; adds the evaluations spent to `evaluations`. The slice's evaluation
+// `image`, if given, supplies the first estimate that scales the tolerance.
+double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
+                    const EvaluationImage* image = nullptr);
 
 }  // namespace brdfbake::compiler
