@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "albedo_quadrature.h"
+#include "evaluation_image.h"
 #include "half_vector_albedo.h"
 #include "test_support.h"
 
@@ -42,10 +43,14 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
   // and underestimated the second by 4.5e-4. The brute force is within 7e-6 at n = 600.
   for (const auto& [theta, phi] : {std::pair{60.0, 90.0}, std::pair{60.0, 45.0}, std::pair{30.0, 90.0}}) {
     const Dir wo = incident_dir(theta, phi);
-    std::uint64_t cost = 0;
+    std::uint64_t cost = 0, guided_cost = 0;
     const double albedo = compiler::directional_albedo(brdf, wo, false, &cost);
     const double reference = albedo_by_half_vector_midpoints(brdf, wo, 600);
     EXPECT_NEAR(albedo, reference, 3e-5 * reference) << "θ " << theta << " φ " << phi;
+    // With the slice's image as the first estimate (no pass of single panels): as close, cheaper.
+    const compiler::EvaluationImage image(brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
+    EXPECT_NEAR(compiler::directional_albedo(brdf, wo, false, &guided_cost, &image), reference, 3e-5 * reference) << "θ " << theta;
+    EXPECT_LT(guided_cost, cost) << "θ " << theta << " φ " << phi;
   }
 }
 

@@ -69,7 +69,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
   // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.
   if (brdf.has_ridge() || (2 * wo.z < kMinCrowd && !brdf.piecewise_constant()))
-    return half_vector_albedo(brdf, wo, thorough, evaluations);
+    return half_vector_albedo(brdf, wo, thorough, evaluations, image);
   return ring_albedo(brdf, wo, thorough, evaluations, image);
 }
 

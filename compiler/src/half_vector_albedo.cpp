@@ -36,7 +36,7 @@ struct HalfVectorDomain {
 
 }  // namespace
 
-double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations) {
+double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   const BrdfModel::Incident incident = brdf.incident(wo);
   HalfVectorDomain d{wo, std::hypot(wo.x, wo.y), std::atan2(wo.y, wo.x), std::acos(std::clamp(wo.z, -1.0, 1.0))};
   const bool mirrored = slice_mirrored(brdf, wo);  // f(φ) = f(−φ): the half φ ∈ [0, π], doubled
@@ -125,11 +125,13 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     for (int k = kGrading; k >= 1; --k) cuts[++panels] = whole + std::ldexp(end - whole, -k);
   cuts[++panels] = end;
 
-  // A first estimate with single K15 panels sets the absolute tolerance.
-  double rough = 0;
+  // A first estimate sets the absolute tolerance: the slice image's own integral, or else
+  // single K15 panels.
+  double rough = image != nullptr ? image->node_integral(0, 0, 0) : 0.0;
   auto one_panel = [](auto&& g, double x0, double x1, double) { return kronrod_panel(g, x0, x1).value; };
   auto rough_outer = [&](double theta) { return weighted_ring(theta, one_panel); };
-  for (int p = 0; p < panels; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
+  if (!(rough > 0))
+    for (int p = 0; p < panels; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
   const double tolerance = std::max((thorough ? 1e-7 : 1e-5) * std::fabs(rough), 1e-14);
   const double ring_tolerance = 0.25 * tolerance / end;  // ∫ sin θ ε dθ over [0, end] ≤ ε end
 

@@ -15,7 +15,9 @@
 namespace brdfbake::compiler {
 
 // ∫ f cos θi dωi to a relative error estimate of 1e-5 (1e-7 when `thorough`); adds the
-// evaluations spent to `evaluations`.
-double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations);
+// evaluations spent to `evaluations`. The slice's evaluation `image`, if given, supplies the
+// first estimate that scales the tolerance.
+double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
+                          const EvaluationImage* image = nullptr);
 
 }  // namespace brdfbake::compiler
