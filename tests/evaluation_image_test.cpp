@@ -1,11 +1,14 @@
 // The evaluation image: a slice whose g the coarse grid resolves keeps it (its vertices
 // interpolated where a sparser grid resolves g); one with a lobe about as narrow as the coarse
-// spacing is refined to exactly the fine image. Either way a node's bound covers g over its square, also
+// spacing is refined to exactly the fine image (compared through copies of the node tables: an
+// older image of the thread cannot be read). Either way a node's bound covers g over its square, also
 // across a ridge narrower than a cell of the fine grid.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "evaluation_image.h"
 #include "test_support.h"
@@ -30,18 +33,35 @@ compiler::EvaluationImage adaptive_image(const Slice& s) {
                                    compiler::EvaluationImage::coarsest_resolution_for(kDepth));
 }
 
-void expect_same_nodes(const compiler::EvaluationImage& a, const compiler::EvaluationImage& b, const std::string& what) {
+// Bounds and integrals of the finest nodes, copied out: an image's tables are thread-local
+// scratch that the next image built reuses, so two images are compared through these.
+struct Nodes {
+  std::vector<double> bound, integral;
+  std::uint64_t evaluations = 0;
+  int resolution = 0;
+};
+Nodes nodes_of(const compiler::EvaluationImage& image) {
+  Nodes n;
   for (int iy = 0; iy < (1 << kDepth); ++iy)
     for (int ix = 0; ix < (1 << kDepth); ++ix) {
-      ASSERT_EQ(a.node_bound(kDepth, ix, iy), b.node_bound(kDepth, ix, iy)) << what << " node " << ix << ", " << iy;
-      ASSERT_EQ(a.node_integral(kDepth, ix, iy), b.node_integral(kDepth, ix, iy)) << what << " node " << ix << ", " << iy;
+      n.bound.push_back(image.node_bound(kDepth, ix, iy));
+      n.integral.push_back(image.node_integral(kDepth, ix, iy));
     }
+  n.evaluations = image.evaluations(), n.resolution = image.resolution();
+  return n;
+}
+void expect_same_nodes(const Nodes& a, const Nodes& b, const std::string& what) {
+  for (std::size_t k = 0; k < a.bound.size(); ++k) {
+    ASSERT_EQ(a.bound[k], b.bound[k]) << what << " node " << k;
+    ASSERT_EQ(a.integral[k], b.integral[k]) << what << " node " << k;
+  }
 }
 
 // Where the sparse grid (every fourth vertex) resolves g the coarse vertices are interpolated
 // rather than evaluated: the image keeps the coarse resolution with fewer evaluations than the
-// coarse image built directly, its node integrals stay within 0.2 % of that image's, its bounds
-// are no looser than 5 % over all, and every node's bound covers g at 64 points of its square.
+// coarse image built directly; against that image its integral is within 1e-3 (measured:
+// ≤ 4.8e-4; interpolated values 3 % low fail it), each node's within 5 % (≤ 3.0 %), its bounds
+// no looser than 2 % over all (≤ 1.2 %), and every node's bound covers g at 64 points of it.
 TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
   const int fine = compiler::EvaluationImage::resolution_for(kDepth), coarse = compiler::EvaluationImage::coarsest_resolution_for(kDepth);
   ASSERT_EQ(2 * coarse, fine);
@@ -51,19 +71,21 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
     for (double theta : {0.0, 40.0, 60.0}) {
       const std::string what = std::string(material) + " θ " + std::to_string(theta);
       const Slice s = make_slice(material, theta, 30);
-      const compiler::EvaluationImage image = adaptive_image(s);
-      const compiler::EvaluationImage direct(s.brdf(), s.wo, s.map(), coarse, "m");
+      const Nodes direct = nodes_of(compiler::EvaluationImage(s.brdf(), s.wo, s.map(), coarse, "m"));
+      const compiler::EvaluationImage image = adaptive_image(s);  // built last: the one readable
       EXPECT_EQ(image.resolution(), coarse) << what;
-      EXPECT_LT(double(image.evaluations()), 0.8 * double(direct.evaluations())) << what;
+      EXPECT_LT(double(image.evaluations()), 0.8 * double(direct.evaluations)) << what;
       const BrdfModel::Incident incident = s.brdf().incident(s.wo);
       const int side = 1 << kDepth;
-      const double size = 2.0 / side, total = direct.node_integral(0, 0, 0);
-      double volume = 0, direct_volume = 0;
+      const double size = 2.0 / side;
+      double volume = 0, direct_volume = 0, worst = 0, total = 0, direct_total = 0;
       for (int iy = 0; iy < side; ++iy)
         for (int ix = 0; ix < side; ++ix) {
-          EXPECT_NEAR(image.node_integral(kDepth, ix, iy), direct.node_integral(kDepth, ix, iy), 2e-3 * total) << what;
+          const std::size_t k = std::size_t(iy) * side + ix;
+          total += image.node_integral(kDepth, ix, iy), direct_total += direct.integral[k];
+          if (direct.integral[k] > 0) worst = std::max(worst, std::fabs(image.node_integral(kDepth, ix, iy) / direct.integral[k] - 1));
           const double bound = image.node_bound(kDepth, ix, iy);
-          volume += bound, direct_volume += direct.node_bound(kDepth, ix, iy);
+          volume += bound, direct_volume += direct.bound[k];
           for (int b = 0; b < 8; ++b)
             for (int a = 0; a < 8; ++a) {
               const double px = -1 + (ix + (a + 0.5) / 8) * size, py = -1 + (iy + (b + 0.5) / 8) * size;
@@ -71,7 +93,10 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
               ASSERT_LE(compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m"), bound) << what << " node " << ix << ", " << iy;
             }
         }
-      EXPECT_LT(volume, 1.05 * direct_volume) << what;
+      EXPECT_LT(volume, 1.02 * direct_volume) << what;
+      EXPECT_NEAR(total, direct_total, 1e-3 * direct_total) << what;
+      EXPECT_LT(worst, 0.05) << what;
+      EXPECT_GT(worst, 0.0) << what << ": no vertex was interpolated";
     }
   }
 }
@@ -80,12 +105,12 @@ TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
   const int fine = compiler::EvaluationImage::resolution_for(kDepth);
   for (const char* material : {R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 10000}})", kThinRidge}) {
     const Slice s = make_slice(material, 40, 30);
-    const compiler::EvaluationImage image = adaptive_image(s);
-    const compiler::EvaluationImage direct(s.brdf(), s.wo, s.map(), fine, "m");
-    EXPECT_EQ(image.resolution(), fine) << material;
+    const Nodes direct = nodes_of(compiler::EvaluationImage(s.brdf(), s.wo, s.map(), fine, "m"));
+    const Nodes image = nodes_of(adaptive_image(s));
+    EXPECT_EQ(image.resolution, fine) << material;
     // The coarse pass reaches a little further out beyond the rim: a few vertices never read.
-    EXPECT_GE(image.evaluations(), direct.evaluations()) << material;
-    EXPECT_LT(double(image.evaluations()), 1.02 * double(direct.evaluations())) << material;
+    EXPECT_GE(image.evaluations, direct.evaluations) << material;
+    EXPECT_LT(double(image.evaluations), 1.02 * double(direct.evaluations)) << material;
     expect_same_nodes(image, direct, material);
   }
 }
@@ -112,6 +137,18 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
         EXPECT_GT(peak, 20.5) << "the scan no longer crosses the crest";
       }
     }
+}
+
+// Two images of one thread share its scratch: the older one refuses to be read rather than
+// answer with the newer one's tables (which once made two comparisons here compare an image
+// with itself).
+TEST(EvaluationImage, AnOlderImageOfTheThreadRefusesToBeRead) {
+  const Slice s = make_slice(R"({"name": "m", "model": "lambert", "params": {"albedo": 0.5}})", 30, 0);
+  const compiler::EvaluationImage older(s.brdf(), s.wo, s.map(), 64, "m");
+  const compiler::EvaluationImage newer(s.brdf(), s.wo, s.map(), 128, "m");
+  EXPECT_THROW(older.node_integral(0, 0, 0), std::logic_error);
+  EXPECT_THROW(older.node_bound(0, 0, 0), std::logic_error);
+  EXPECT_GT(newer.node_integral(0, 0, 0), 0.0);
 }
 
 }  // namespace

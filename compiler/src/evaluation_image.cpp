@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/disk_map.h"
@@ -61,6 +62,7 @@ struct Scratch {
   std::vector<unsigned char> known, vertex_known, refine;
 };
 thread_local Scratch scratch;
+thread_local std::uint64_t newest_image = 0;  // generation of the image that owns the scratch
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
 // at the rim z = 0 and every model returns 0, which would hide the value next to it).
 constexpr double kRimRadius = 1.0 - 1e-7;
@@ -256,7 +258,8 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
 
 EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
                                  int coarsest)
-    : res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound), integral_(scratch.integral) {
+    : generation_(++newest_image), res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound),
+      integral_(scratch.integral) {
   const bool piecewise_constant = brdf.piecewise_constant();
   const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
   const bool mirrored = slice_mirrored(brdf, wo);  // vertex rows, then cell rows, mirror
@@ -489,6 +492,7 @@ double EvaluationImage::vertex_g(int i, int j) const {
 }
 
 double EvaluationImage::ring_peak(double z, double below) const {
+  check_current();
   if (radial_peak_.empty()) return 0.0;
   const double h = 2.0 / res_, rho = radius_of(z);
   // Every vertex within 1.5 h of the circle (the corners of every cell it crosses): the
@@ -513,12 +517,18 @@ double EvaluationImage::ring_peak(double z, double below) const {
   return peak;
 }
 
+void EvaluationImage::check_current() const {
+  if (generation_ != newest_image) throw std::logic_error("EvaluationImage read after a newer image was built on its thread");
+}
+
 double EvaluationImage::node_bound(int depth, int ix, int iy) const {
+  check_current();
   const int l = levels_ - depth, side = res_ >> l;
   return bound_[level_offset_[l] + std::size_t(iy) * side + ix];
 }
 
 double EvaluationImage::node_integral(int depth, int ix, int iy) const {
+  check_current();
   const int l = levels_ - depth, side = res_ >> l;
   return integral_[level_offset_[l] + std::size_t(iy) * side + ix];
 }

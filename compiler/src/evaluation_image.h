@@ -12,6 +12,9 @@
 
 namespace brdfbake::compiler {
 
+// The image's tables live in thread-local scratch that the next image built on the same thread
+// reuses (a bake builds its slices one after another): only the newest image of a thread may be
+// read, and reading an older one throws std::logic_error rather than returning the newer's values.
 class EvaluationImage {
  public:
   // Cells per side for a depth limit: 8 cells per finest leaf up to depth 4, 256 at depth 5,
@@ -45,9 +48,11 @@ class EvaluationImage {
   void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
 
+  void check_current() const;            // throws if a newer image reuses the scratch
   double radius_of(double z) const;      // disk radius of the directions with cos θ = z
   double vertex_g(int i, int j) const;   // g at vertex (i, j) if it lies inside the disk, else 0
 
+  std::uint64_t generation_ = 0;  // which image of its thread this is
   int res_ = 0, levels_ = 0;
   DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
