@@ -267,7 +267,10 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
   if (measured || thorough) {
     albedo = fixed_radii(rings, wo, measured, thorough ? kThoroughTolerance : kTolerance);
   } else {
-    const double estimate = image != nullptr ? image->node_integral(0, 0, 0) : rough_radii(rings, wo);
+    // The image's integral, or where there is none (or it saw nothing) the rough pass, as the
+    // axial and half-vector rules do.
+    double estimate = image != nullptr ? image->integral() : 0.0;
+    if (!(estimate > 0)) estimate = rough_radii(rings, wo);
     albedo = adaptive_radii(rings, wo, estimate);
   }
   *evaluations += rings.spent();

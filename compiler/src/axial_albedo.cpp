@@ -103,7 +103,7 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   // range when mirrored), or else single K15 panels (3 600 evaluations for the paper's shape).
   auto one_panel = [](auto&& g, double a, double b) { return kronrod_panel(g, a, b).value; };
   auto rough_outer = [&](double psi) { return inner(psi, one_panel); };
-  double rough = image != nullptr ? image->node_integral(0, 0, 0) * (mirrored ? 0.5 : 1.0) : 0.0;
+  double rough = image != nullptr ? image->integral() * (mirrored ? 0.5 : 1.0) : 0.0;
   if (!(rough > 0))
     for (int p = 0; p < pieces; ++p) rough += kronrod_panel(rough_outer, cuts[p], cuts[p + 1]).value;
   const double tolerance = std::max((thorough ? kThoroughTolerance : kTolerance) * std::fabs(rough), 1e-14);

@@ -89,12 +89,13 @@ void pull_inside_rim(double* px, double* py) {
 constexpr double kUnresolvedCell = 0.05;
 constexpr double kUnresolvedGrid = 0.15;
 constexpr double kNegligible = 0.01;
-// How far g bends down at vertex (i, j): the negative parts of its second differences. Only
+// How far g bends down at a vertex: the negative parts of its second differences dx, dy. Only
 // where g is concave can its max over a cell exceed the corners' (a convex tail peaks at one).
+double bends_down(double dx, double dy) { return std::max(0.0, -dx) + std::max(0.0, -dy); }
 template <class At>
 double concavity(const At& at, int i, int j) {
   const double c = at(i, j);
-  return std::max(0.0, 2 * c - at(i + 1, j) - at(i - 1, j)) + std::max(0.0, 2 * c - at(i, j + 1) - at(i, j - 1));
+  return bends_down(at(i + 1, j) - 2 * c + at(i - 1, j), at(i, j + 1) - 2 * c + at(i, j - 1));
 }
 template <class At>
 double peak_of(const At& at, int side) {
@@ -335,7 +336,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     for (int i = 1; i < res_; ++i) {
       const double c = at(i, j), dx = at(i + 1, j) - 2 * c + at(i - 1, j), dy = at(i, j + 1) - 2 * c + at(i, j - 1);
       curvature[std::size_t(j) * n + i] = std::fabs(dx) + std::fabs(dy);
-      concave_at[std::size_t(j) * n + i] = std::max(0.0, -dx) + std::max(0.0, -dy);
+      concave_at[std::size_t(j) * n + i] = bends_down(dx, dy);
     }
 
   levels_ = 0;

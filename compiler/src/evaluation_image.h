@@ -35,6 +35,9 @@ class EvaluationImage {
   // Max bound and summed integral of the cells of node (ix, iy) at `depth`.
   double node_bound(int depth, int ix, int iy) const;
   double node_integral(int depth, int ix, int iy) const;
+  // The whole disk's integral (trapezoid rule): the slice's albedo to within a few per cent,
+  // which scales the albedo rules' tolerances and cross-checks their result.
+  double integral() const { return node_integral(0, 0, 0); }
   // The largest g the image shows on the ring of directions with cos θ = z (bilinear between
   // the vertices inside the disk, every half cell along the circle). When no vertex of the
   // cells it crosses exceeds `below`, returns that cheaper bound (≤ below) instead. Anisotropic

@@ -127,7 +127,7 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
 
   // A first estimate sets the absolute tolerance: the slice image's own integral, or else
   // single K15 panels.
-  double rough = image != nullptr ? image->node_integral(0, 0, 0) : 0.0;
+  double rough = image != nullptr ? image->integral() : 0.0;
   auto one_panel = [](auto&& g, double x0, double x1, double) { return kronrod_panel(g, x0, x1).value; };
   auto rough_outer = [&](double theta) { return weighted_ring(theta, one_panel); };
   if (!(rough > 0))

@@ -175,7 +175,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // can pass unseen by the adaptive pass, never by the image. When they disagree by more than
   // 1 %, the quadrature is redone thoroughly (512 azimuths a ring to start with, 100× tighter).
   if (out.envelope > 0) {
-    const double image_estimate = image.node_integral(0, 0, 0);
+    const double image_estimate = image.integral();
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations, &image);
     if (!brdf.piecewise_constant() &&  // measured data gets its fixed fine rule already
         std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
