@@ -99,9 +99,10 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   };
   // ∫_a^b of the ring θ's integrand in the variable of `crowd` (see ring), by `rule(g, from, to)`.
   auto in_piece = [&](const RingAngle& at, double a, double b, int crowd, auto&& rule) {
-    if (crowd == 0) return rule([&](double phi) { return value(at, phi); }, a, b);
-    const double length = b - a, end = crowd < 0 ? a : b, sign = crowd < 0 ? 1.0 : -1.0;
-    return rule([&](double t) { return value(at, end + sign * length * t * t) * 2 * length * t; }, 0.0, 1.0);
+    auto g = [&](double phi) { return value(at, phi); };
+    if (crowd == 0) return rule(g, a, b);
+    auto in_s = [&](auto& h, double) { return rule(h, 0.0, 1.0); };
+    return crowded_at(a, crowd < 0 ? a : b, b, g, in_s);  // one piece, crowded at its end
   };
   // sin θ times ring θ's integral (the outer integrand), each piece by
   // `rule(g, from, to, share)`, share = the piece's part of the whole circle.
