@@ -33,6 +33,8 @@ struct PoulinFournier {
   // A lobe this many widths inside the arc and its support is whole (e^-18 beyond), and one
   // with n κ ≥ kHermiteExponent is Gaussian enough for 10 Gauss–Hermite points.
   static constexpr double kWholeLobe = 6, kHermiteExponent = 20;
+  // A falling tail's steps stop when what is left of it is below this fraction of their sum.
+  static constexpr double kTailRest = 1e-9;
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
   LobePower power;  // r^n
@@ -104,7 +106,7 @@ struct PoulinFournier {
     if (!(wo.z > 0)) return in;
     in.u = -wo.x * ty + wo.y * tx;
     in.psi = std::atan2(in.u, wo.z);
-    in.r = std::hypot(in.u, wo.z);
+    in.r = std::sqrt(in.u * in.u + wo.z * wo.z);
     in.arc = arc_lit(in.psi, wo.z / in.r);
     in.floor = floor_lit(in.u / wo.z);
     in.mirror = reflect_about_normal(wo);
@@ -129,7 +131,7 @@ struct PoulinFournier {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
     const double iu = -wi.x * ty + wi.y * tx;
-    const double psi_i = std::atan2(iu, ci), ri = std::hypot(iu, ci);
+    const double psi_i = std::atan2(iu, ci), ri = std::sqrt(iu * iu + ci * ci);
     const double cosio = dot(wi, wo);
     double total = 0;
 
@@ -167,9 +169,6 @@ struct PoulinFournier {
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
     const double centre = 0.5 * (psi_i + psi_o);
-    const double half = 0.5 * std::acos(std::clamp(-big_b / big_a, -1.0, 1.0));  // support of r·wi > 0
-    const double lo = std::max(a, centre - half), hi = std::min(b, centre + half);
-    if (!(hi > lo)) return 0.0;
     // Near the peak the lobe is ≈ exp(−(ψ − ψ*)² / (2 w²)), w² = peak / (4 n A).
     const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
     // Pieces in δ = ψ − ψ*: [−4w, 0] and [0, 4w] by 8 points, the tails beyond by decaying().
@@ -208,6 +207,10 @@ struct PoulinFournier {
       for (int q = 0; q < count; ++q) at[q] = start + direction * decay * node[q];
       return nodes(at, after_core ? kLaguerre3ScaledWeights : kLaguerre6ScaledWeights, count, decay);
     };
+    auto integrand_at = [&](double d) {
+      const double r = big_a * cos_within_pi(2 * d) + big_b;
+      return r > 0 ? power(r) * 0.5 * (r + cosio) : 0.0;
+    };
     // r^n falls away from the peak with decay length r / (n |dr/dδ|), |dr/dδ| = 2A |sin 2δ|
     // (infinite where r^n is flat; unused where r ≤ 0, beyond the lobe's support).
     auto decay_at = [&](double d) {
@@ -219,10 +222,11 @@ struct PoulinFournier {
     // by less than e^8 over the piece, Gauss–Legendre on it; where by more than e^16,
     // Gauss–Laguerre from `near` (its nodes reach 16 decay lengths, inside the piece; what lies
     // beyond `far` is below e^-16 of the start, and falling); in between, Gauss–Legendre steps
-    // of 8 decay lengths (each at least halves what is left) until one of those holds. Not a
-    // Laguerre sum from `far` subtracted: beyond `far`, r^n need not keep falling (r is
-    // periodic in δ, lowest at δ = ±π/2). (A 4-point rule once took such pieces: f 8.95e-5
-    // where the definition gives 2.109e-4, for an arc that excludes the peak.)
+    // of 8 decay lengths (each at least halves what is left) until one of those holds, or what
+    // is left is below kTailRest of what they summed. Not a Laguerre sum from `far` subtracted:
+    // beyond `far`, r^n need not keep falling (r is periodic in δ, lowest at δ = ±π/2). (A
+    // 4-point rule once took such pieces: f 8.95e-5 where the definition gives 2.109e-4, for an
+    // arc that excludes the peak.)
     auto decaying = [&](double near, double far, bool after_core) {
       const double direction = far > near ? 1.0 : -1.0;
       double part = 0;
@@ -233,10 +237,20 @@ struct PoulinFournier {
         const double step = near + direction * 8 * decay;
         part += direction > 0 ? legendre(near, step) : legendre(step, near);
         near = step;
+        // Towards the support's end r^n falls like a power of the distance to it, not
+        // exponentially: the decay length shrinks with that distance, so for n between 8 and 16
+        // neither test above ever holds and the steps would go on to the last bits of a double
+        // (3.5 µs an evaluation at n 10). From `near` to `far` (one side of the peak, inside the
+        // support) the integrand falls, so what is left is below its value at `near` times
+        // the length.
+        if (integrand_at(near) * std::fabs(far - near) <= kTailRest * part) return part;
       }
     };
-    const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
-    if (dlo <= -kWholeLobe * width && dhi >= kWholeLobe * width && n * big_a >= kHermiteExponent * peak) {
+    // The lobe's support, r > 0, is |δ| < half with cos 2·half = −B/A; whether it reaches
+    // kWholeLobe widths is asked of that cosine (no arccosine for the common whole lobe).
+    const double whole = 2 * kWholeLobe * width;
+    if (a - centre <= -kWholeLobe * width && b - centre >= kWholeLobe * width && whole <= kPi &&
+        -big_b <= big_a * cos_within_pi(whole) && n * big_a >= kHermiteExponent * peak) {
       // The whole lobe lies inside the arc and the support: Gauss–Hermite over δ = √2 w t,
       // even in δ, so 5 cosines for 10 points (against 8 + 3 + 3 for the pieces). In t the lobe
       // is e^{−t²} times ≈ e^{−t⁴/(2 n κ)}, κ = A / (A + B) (n κ is the exponent seen near the
@@ -246,6 +260,11 @@ struct PoulinFournier {
       for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
       return 2 * nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
     }
+    const double support = std::clamp(-big_b / big_a, -1.0, 1.0);  // half = acos(support) / 2
+    const double half = 0.5 * std::acos(support);
+    const double lo = std::max(a, centre - half), hi = std::min(b, centre + half);
+    if (!(hi > lo)) return 0.0;
+    const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
     auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
     double sum = decaying(clip(-w4), dlo, dlo <= -w4) + decaying(clip(w4), dhi, dhi >= w4);
     if (dlo <= -w4 && dhi >= w4) sum += 2 * legendre(0, w4);
