@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "brdfbake/random.h"
 #include "evaluation_image.h"
 #include "test_support.h"
 
@@ -149,6 +150,56 @@ TEST(EvaluationImage, AnOlderImageOfTheThreadRefusesToBeRead) {
   EXPECT_THROW(older.node_integral(0, 0, 0), std::logic_error);
   EXPECT_THROW(older.node_bound(0, 0, 0), std::logic_error);
   EXPECT_GT(newer.node_integral(0, 0, 0), 0.0);
+}
+
+}  // namespace
+}  // namespace brdfbake::test
+
+namespace brdfbake::test {
+namespace {
+
+Dir random_upper_direction(detail::Pcg32& rng) {
+  const double z = 0.01 + 0.99 * rng.next_double(), phi = 2 * kPi * rng.next_double(), s = std::sqrt(1 - z * z);
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+// A slice at φ = 90° (wo.x = 0) of a model unchanged by the y mirror is symmetric about x = 0:
+// its image is built transposed from one half. Against the same slice with wo.x = 1e-300 (f the
+// same to the last bit, no symmetry used): the same node bounds and integrals within rounding
+// and fewer than 0.65× the evaluations. Every such model's f is first checked to be unchanged
+// by the x mirror of both directions (what BrdfModel::mirror_symmetric promises).
+TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
+  const char* entries[] = {
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 50, "spacing": 0.5, "height": 0}})",
+      R"({"name": "m", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.25, "variant": "duer"}})",
+      R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.3, "rs": 0.1, "nu": 10, "nv": 400}})",
+      R"({"name": "m", "model": "schlick_single", "params": {"c": 0.8, "r": 0.2, "p": 0.3}})",
+      R"({"name": "m", "model": "lafortune", "params": {"rho_d": 0.2, "lobes": [{"cx": -0.9, "cy": -0.4, "cz": 0.6, "n": 20, "rho_s": 1}]}})",
+      R"({"name": "m", "model": "blinn", "params": {"kd": 0.3, "ks": 0.7, "n": 100}})"};
+  detail::Pcg32 rng(90);
+  for (const char* entry : entries) {
+    const Slice s = make_slice(entry, 40, 0);
+    ASSERT_TRUE(s.brdf().mirror_symmetric()) << entry;
+    for (int k = 0; k < 200; ++k) {
+      const Dir wi = random_upper_direction(rng), wo = random_upper_direction(rng);
+      const Dir mi{-wi.x, wi.y, wi.z}, mo{-wo.x, wo.y, wo.z};
+      const double f = s.brdf().eval_luminance(wi, wo);
+      ASSERT_NEAR(s.brdf().eval_luminance(mi, mo), f, 1e-12 * f) << entry;
+    }
+    const Dir wo{0, std::sin(0.7), std::cos(0.7)}, nudged{1e-300, wo.y, wo.z};
+    ASSERT_TRUE(compiler::slice_mirrored_x(s.brdf(), wo) && !compiler::slice_mirrored_x(s.brdf(), nudged));
+    auto image_of = [&](const Dir& w) {
+      return nodes_of(compiler::EvaluationImage(s.brdf(), w, s.map(), compiler::EvaluationImage::resolution_for(kDepth), "m",
+                                                compiler::EvaluationImage::coarsest_resolution_for(kDepth)));
+    };
+    const Nodes half = image_of(wo), whole = image_of(nudged);
+    ASSERT_EQ(half.resolution, whole.resolution) << entry;
+    EXPECT_LT(half.evaluations, 0.65 * whole.evaluations) << entry;
+    for (std::size_t n = 0; n < half.bound.size(); ++n) {
+      ASSERT_NEAR(half.bound[n], whole.bound[n], 1e-9 * whole.bound[n] + 1e-300) << entry << " node " << n;
+      ASSERT_NEAR(half.integral[n], whole.integral[n], 1e-9 * whole.integral[n] + 1e-300) << entry << " node " << n;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
+#include "brdfbake/slice_incident.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -41,8 +42,7 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
   detail::Pcg32 rng(2024);
   std::uint64_t probes = 0;
   for (const fb::Slice* s : *data->slices()) {
-    const double st = std::sin(double(s->theta()));
-    const Dir wo{st * std::cos(double(s->phi())), st * std::sin(double(s->phi())), std::cos(double(s->theta()))};
+    const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
     // Walk the tree to know each leaf's depth; every leaf's rectangle lies in its square
     // (children x-major: (−,−), (+,−), (−,+), (+,+)), which keeps the rectangles disjoint.
     std::vector<int> leaf_depth(s->leaves()->size(), -1);

@@ -81,7 +81,7 @@ namespace {
 class Rings {
  public:
   Rings(const BrdfModel& brdf, const Dir& wo, bool thorough, const EvaluationImage* image)
-      : brdf_(brdf), incident_(brdf.incident(wo)), mirrored_(slice_mirrored(brdf, wo)),
+      : brdf_(brdf), incident_(brdf.incident(wo)), mirrored_(slice_mirrored(brdf, wo) || slice_mirrored_x(brdf, wo)),
         first_azimuths_(thorough ? kThoroughAzimuths : brdf.anisotropic() ? kMinAnisotropicAzimuths : kMinAzimuths),
         guide_(brdf.anisotropic() ? image : nullptr) {  // isotropic lobes peak where nodes crowd
     // Azimuths crowd around the mirror azimuth φ_wo + π: at grazing wo a reflection lobe is
@@ -137,9 +137,10 @@ class Rings {
     g.seen = std::max(g.seen, f);
     return nodes.jacobian[j] * f;
   }
-  // For wo in the plane y = 0 of a mirror-symmetric model, nodes j and kMaxAzimuths − j are
-  // mirror images (the centre is then π or 2π), and every stride's node set is closed under
-  // that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner nodes counted twice.
+  // For wo in the plane y = 0 (or x = 0) of a mirror-symmetric model, nodes j and
+  // kMaxAzimuths − j are mirror images across that plane (the centre lies in it), and every
+  // stride's node set is closed under that: the half j ≤ kMaxAzimuths/2 is evaluated, the inner
+  // nodes counted twice.
   double sum(Ring& g, int first, int stride) {
     double total = 0;
     if (!mirrored_) {

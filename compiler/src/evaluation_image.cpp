@@ -195,7 +195,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     const double reach = 1 + 3 * step * h;
     if (known[at] || px * px + py * py > reach * reach) return;
     pull_inside_rim(&px, &py);
-    v[at] = disk_function(brdf, incident, map, px, py, label);
+    v[at] = grid_value(brdf, incident, map, px, py, label);
     known[at] = 1;
     ++evaluations_;
   };
@@ -263,7 +263,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       integral_(scratch.integral) {
   const bool piecewise_constant = brdf.piecewise_constant();
   const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
-  const bool mirrored = slice_mirrored(brdf, wo);  // vertex rows, then cell rows, mirror
+  // A slice symmetric about x = 0 is built transposed, g(y, x) on the grid, which makes it
+  // symmetric about y = 0 like the others: vertex rows, then cell rows, mirror. Its tables are
+  // transposed back before anything else reads them.
+  transposed_ = !slice_mirrored(brdf, wo) && slice_mirrored_x(brdf, wo);
+  const bool mirrored = slice_mirrored(brdf, wo) || transposed_;
   evaluate_vertices(brdf, incident, map, label, mirrored, !piecewise_constant && 2 * coarsest == resolution);
   const int n = res_ + 1;
   const double h = 2.0 / res_;
@@ -314,7 +318,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
         } else if (a2 == 0 && left_known) {
           g = left_edge[b2];
         } else {
-          g = disk_function(brdf, incident, map, px, py, label);
+          g = grid_value(brdf, incident, map, px, py, label);
           ++evaluations_;
         }
         if (b2 == kSubgrid) shared_edge[column] = g, shared_edge_row[column] = j + 1;
@@ -384,6 +388,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
   }
+  if (transposed_) transpose_level_zero();
   raise_around_mirror(brdf, incident, map, label);
   if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label);
   for (int l = 1; l <= levels_; ++l) {
@@ -427,6 +432,22 @@ void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const BrdfModel
   const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
   for (int j = cj - 1; j <= cj + 1; ++j)
     for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
+}
+
+double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px,
+                                   double py, const std::string& label) const {
+  return transposed_ ? disk_function(brdf, incident, map, py, px, label) : disk_function(brdf, incident, map, px, py, label);
+}
+
+void EvaluationImage::transpose_level_zero() {
+  auto transpose = [](std::vector<double>& t, int side) {
+    for (int j = 0; j < side; ++j)
+      for (int i = j + 1; i < side; ++i) std::swap(t[std::size_t(j) * side + i], t[std::size_t(i) * side + j]);
+  };
+  transpose(vertices_, res_ + 1);
+  transpose(bound_, res_);  // level 0 comes first
+  transpose(integral_, res_);
+  transposed_ = false;
 }
 
 void EvaluationImage::raise_cell(int i, int j, double g) {

@@ -50,6 +50,10 @@ class EvaluationImage {
   void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
+  // g at grid point (px, py), or at (py, px) while the image is built transposed.
+  double grid_value(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py,
+                    const std::string& label) const;
+  void transpose_level_zero();  // vertices, level-0 bounds and integrals back to (x, y)
 
   void check_current() const;            // throws if a newer image reuses the scratch
   double radius_of(double z) const;      // disk radius of the directions with cos θ = z
@@ -57,6 +61,7 @@ class EvaluationImage {
 
   std::uint64_t generation_ = 0;  // which image of its thread this is
   int res_ = 0, levels_ = 0;
+  bool transposed_ = false;  // while building a slice symmetric about x = 0 (see the constructor)
   DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.
@@ -71,6 +76,10 @@ class EvaluationImage {
 // unchanged by that mirror, wo in the plane): its image, probes and albedo rings then evaluate
 // one half and mirror the other.
 inline bool slice_mirrored(const BrdfModel& brdf, const Dir& wo) { return brdf.mirror_symmetric() && wo.y == 0; }
+// Whether it is symmetric about x = 0 instead (wo.x = 0: the slices at φ = 90°, which
+// fb::slice_incident makes exact): a model unchanged by the y mirror is by a half turn too
+// (BrdfModel::mirror_symmetric), so by the x mirror. The image and the probes use it.
+inline bool slice_mirrored_x(const BrdfModel& brdf, const Dir& wo) { return brdf.mirror_symmetric() && wo.x == 0 && wo.y != 0; }
 
 // g at disk point p for the incident direction of `incident` (brdf.incident(wo)), with the checks
 // every bake applies to a value (used by the probes).

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_incident.h"
 #include "brdfbake/random.h"
 #include "albedo_quadrature.h"
 #include "disk_geometry.h"
@@ -101,20 +102,22 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   BuiltSlice out;
   out.theta = theta;
   out.phi = phi;
-  const double st = std::sin(double(theta));
-  const Dir wo{st * std::cos(double(phi)), st * std::sin(double(phi)), std::cos(double(theta))};
+  const Dir wo = fb::slice_incident(theta, phi).wo;
   const EvaluationImage image(brdf, wo, map, EvaluationImage::resolution_for(settings.max_depth), label,
                               EvaluationImage::coarsest_resolution_for(settings.max_depth));
   const BrdfModel::Incident incident = brdf.incident(wo);
   out.evaluations = image.evaluations();
   // A slice symmetric about y = 0 (its image is, row for row) has mirror-image leaves: square
   // (depth, ix, iy) and (depth, ix, 2^depth − 1 − iy) bound the same values, so the probes of
-  // whichever comes first bound both (half the probing of every isotropic slice).
-  const bool mirrored = slice_mirrored(brdf, wo);
+  // whichever comes first bound both (half the probing of every isotropic slice). One
+  // symmetric about x = 0 (anisotropic at φ = 90°) has them column for column.
+  const bool mirrored_y = slice_mirrored(brdf, wo), mirrored_x = !mirrored_y && slice_mirrored_x(brdf, wo);
+  const bool mirrored = mirrored_y || mirrored_x;
   std::unordered_map<std::uint64_t, double> probed_twin;
-  auto twin_key = [](const PendingNode& n) {
-    const int iy = std::min(n.iy, (1 << n.depth) - 1 - n.iy);
-    return std::uint64_t(n.depth) << 56 | std::uint64_t(n.ix) << 28 | std::uint64_t(iy);
+  auto twin_key = [&](const PendingNode& n) {
+    const int last = (1 << n.depth) - 1;
+    const int ix = mirrored_x ? std::min(n.ix, last - n.ix) : n.ix, iy = mirrored_y ? std::min(n.iy, last - n.iy) : n.iy;
+    return std::uint64_t(n.depth) << 56 | std::uint64_t(ix) << 28 | std::uint64_t(iy);
   };
 
   // Top-down subdivision in breadth-first order: the four children of a node are appended

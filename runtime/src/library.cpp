@@ -15,6 +15,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/runtime.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_incident.h"
 #include "mapped_file.h"
 #include "material_state.h"
 
@@ -133,10 +134,10 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     const std::string problem = verify_slice(*s);
     if (!problem.empty()) return "slice " + std::to_string(i) + " " + problem;
     detail::SliceState& ss = st->slices[i];
-    const double st_ = std::sin(double(s->theta())), ct = std::cos(double(s->theta()));
-    ss.cos_phi = std::cos(double(s->phi()));
-    ss.sin_phi = std::sin(double(s->phi()));
-    ss.wo = {st_ * ss.cos_phi, st_ * ss.sin_phi, ct};
+    const fb::SliceIncident incident = fb::slice_incident(s->theta(), s->phi());
+    ss.cos_phi = incident.cos_phi;
+    ss.sin_phi = incident.sin_phi;
+    ss.wo = incident.wo;
     ss.integral = s->integral();
     ss.envelope = s->envelope();
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;

@@ -298,6 +298,7 @@ class BrdfModel {
   }
   // True when f is unchanged by the mirror y → −y of both directions: every analytic isotropic
   // model, and the anisotropic ones whose tangent is the x axis. Measured tables are not assumed to be.
+  // Every such model here is unchanged by a half turn too, hence also by the mirror x → −x.
   bool mirror_symmetric() const {
     return visit(*this, [](const auto& m) { return m.mirror_y(); });
   }
