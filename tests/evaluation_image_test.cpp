@@ -204,3 +204,39 @@ TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
 
 }  // namespace
 }  // namespace brdfbake::test
+
+namespace brdfbake::test {
+namespace {
+
+// The cells the rim cuts see at their outer corners the values continued from the rim, where
+// cos θ (and so g) is 0 for a bounded f: a grazing peak inside them is bounded by their subgrid
+// alone (the mirror direction has its own raise; a retro-reflection lobe at wi = wo does not).
+// Random points over the rim band of grazing slices: g never exceeds the bound of the finest
+// node holding the point.
+TEST(EvaluationImage, BoundsAGrazingPeakInsideTheCellsTheRimCuts) {
+  const char* entries[] = {
+      R"({"name": "m", "model": "lafortune", "params": {"rho_d": 0.0, "lobes": [{"cx": 1, "cy": 1, "cz": 1, "n": 3000, "rho_s": 1}]}})",
+      R"({"name": "m", "model": "lafortune", "params": {"rho_d": 0.0, "lobes": [{"cx": 1, "cy": 1, "cz": 1, "n": 300, "rho_s": 1}]}})",
+      R"({"name": "m", "model": "ward", "params": {"rho_d": 0.0, "rho_s": 0.5, "alpha_x": 0.02}})",
+      R"({"name": "m", "model": "minnaert", "params": {"rho": 0.8, "k": 0.3}})"};
+  detail::Pcg32 rng(88);
+  const int cells = 1 << kDepth;
+  for (const char* entry : entries)
+    for (const double theta : {86.0, 88.0, 89.0, 89.6}) {
+      const Slice s = make_slice(entry, theta, 0);
+      const compiler::EvaluationImage image = adaptive_image(s);
+      const double band = 2.0 * std::sqrt(2.0) * 2.0 / image.resolution();  // two cells' diagonals
+      const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+      for (int k = 0; k < 20000; ++k) {
+        const double r = 1 - band * rng.next_double(), a = 2 * kPi * rng.next_double();
+        const double px = r * std::cos(a), py = r * std::sin(a);
+        const int ix = std::clamp(static_cast<int>((px + 1) / 2 * cells), 0, cells - 1);
+        const int iy = std::clamp(static_cast<int>((py + 1) / 2 * cells), 0, cells - 1);
+        const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
+        ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << entry << " at " << theta << "°, point (" << px << ", " << py << ")";
+      }
+    }
+}
+
+}  // namespace
+}  // namespace brdfbake::test

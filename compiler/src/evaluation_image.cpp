@@ -156,6 +156,7 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
 }
 
 constexpr int kSubgrid = 4;  // subgrid steps across a cell
+constexpr int kRimStride = 2;  // of them in a cell only cut by the rim
 constexpr int kMirrorRing = 32;
 }  // namespace
 
@@ -293,20 +294,25 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   shared_edge.assign(std::size_t(kSubgrid) * res_ + 1, 0.0);
   shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
   double left_edge[kSubgrid + 1] = {};
+  bool left_edge_known[kSubgrid + 1] = {};
   int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
-  auto subgrid_bound = [&](int i, int j, double curv) {
+  auto subgrid_bound = [&](int i, int j, double curv, int stride) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
     // of its crest: take the max over a 5×5 grid of its points inside the disk (edges too: a
     // crest rising across the cell peaks on one), with the curvature term of that 4× finer
-    // spacing.
+    // spacing; every `stride`-th of them (3×3 with stride 2) where the cell is only cut by the rim.
     // Positions from the subgrid's own integer coordinates: a shared point (a vertex too) is
     // the same double in every cell, inside the rim for all or none.
     const double step = h / kSubgrid;
     const bool left_known = left_edge_cell == i - 1 + res_ * j;
     double m = 0;
-    for (int b2 = 0; b2 <= kSubgrid; ++b2)
-      for (int a2 = 0; a2 <= kSubgrid; ++a2) {
+    for (int b2 = 0; b2 <= kSubgrid; ++b2) {
+      if (b2 % stride != 0) {
+        left_edge_known[b2] = false;  // this cell's right edge has no point here
+        continue;
+      }
+      for (int a2 = 0; a2 <= kSubgrid; a2 += stride) {
         const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
         const std::size_t column = std::size_t(kSubgrid) * i + a2;
@@ -315,18 +321,19 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           g = at(i + a2 / kSubgrid, j + b2 / kSubgrid);  // inside the rim: the vertex itself
         } else if (b2 == 0 && shared_edge_row[column] == j) {
           g = shared_edge[column];
-        } else if (a2 == 0 && left_known) {
+        } else if (a2 == 0 && left_known && left_edge_known[b2]) {
           g = left_edge[b2];
         } else {
           g = grid_value(brdf, incident, map, px, py, label);
           ++evaluations_;
         }
         if (b2 == kSubgrid) shared_edge[column] = g, shared_edge_row[column] = j + 1;
-        if (a2 == kSubgrid) left_edge[b2] = g;
+        if (a2 == kSubgrid) left_edge[b2] = g, left_edge_known[b2] = true;
         m = std::max(m, g);
       }
+    }
     left_edge_cell = i + res_ * j;
-    return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
+    return m + kCurvatureFactor * curv * stride * stride / (kSubgrid * kSubgrid);
   };
 
   // Per interior vertex, from its second differences: their sizes (the bound's margin) and how
@@ -383,7 +390,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const double margin = (interpolated ? 2 : 1) * kCurvatureFactor * curv;
       double bound = std::max(neighbour_max, corner_max + margin);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
-      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
+      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv, unresolved ? 1 : kRimStride));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
