@@ -120,8 +120,8 @@ bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
 // the disk and two steps from its rim: beyond it the values are continued from the rim (and
 // zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
 // function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
-// The cells there take subgrids anyway: those cut by the rim always, the others where their
-// own corners show them unresolved.
+// The cells there take subgrids anyway: those cut by the rim always (3×3 at least), the others
+// where their own corners show them unresolved.
 bool resolves(const std::vector<double>& v, int side) {
   const int n = side + 1;
   auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
