@@ -54,6 +54,26 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
   }
 }
 
+// A slice at φ = 90° (wo.x = 0) of a model unchanged by the x mirror integrates the half of
+// every ring from φo on, doubled: against the same wo with wo.x = 1e-300 (no symmetry used),
+// within 2e-6 and under 0.6× the evaluations (Schlick's crest; a brushed Ashikhmin–Shirley at
+// grazing incidence, where every model takes this rule).
+TEST(HalfVectorAlbedo, HalvesASliceSymmetricAboutX) {
+  const std::pair<const char*, double> cases[] = {
+      {R"({"name": "m", "model": "schlick_single", "params": {"c": 0.2, "r": 0.05, "p": 0.02}})", 60.0},
+      {R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}})", 89.5}};
+  for (const auto& [entry, theta] : cases) {
+    const auto material = parse_material(entry);
+    const double t = theta * kPi / 180;
+    const Dir wo{0, std::sin(t), std::cos(t)}, nudged{1e-300, wo.y, wo.z};
+    std::uint64_t half_cost = 0, whole_cost = 0;
+    const double half = compiler::half_vector_albedo(material->brdf, wo, false, &half_cost, nullptr);
+    const double whole = compiler::half_vector_albedo(material->brdf, nudged, false, &whole_cost, nullptr);
+    EXPECT_NEAR(half, whole, 2e-6 * whole) << entry;
+    EXPECT_LT(half_cost, 0.6 * whole_cost) << entry;
+  }
+}
+
 TEST(HalfVectorAlbedo, TakesOverFromRingsWhereALobeIsSqueezedAgainstTheHorizon) {
   // Beyond 88.6° the rings' azimuths cannot crowd to a mirror lobe's width: they overestimated
   // these by 3.3e-4 and 7.5e-2. The brute force is within 6e-6 at n = 1500.

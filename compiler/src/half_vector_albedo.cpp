@@ -40,6 +40,8 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   const BrdfModel::Incident incident = brdf.incident(wo);
   HalfVectorDomain d{wo, std::hypot(wo.x, wo.y), std::atan2(wo.y, wo.x), std::acos(std::clamp(wo.z, -1.0, 1.0))};
   const bool mirrored = slice_mirrored(brdf, wo);  // f(φ) = f(−φ): the half φ ∈ [0, π], doubled
+  // f(φ) = f(π − φ) (wo at φo = π/2): the half from φo on, doubled.
+  const bool mirrored_x = !mirrored && slice_mirrored_x(brdf, wo);
   std::uint64_t spent = 0;
 
   // The integrand at (θ, φ) without the sin θ of the outer integral.
@@ -75,6 +77,7 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
       if (lo < 0) lo = 0, horizon_lo = false;
       if (hi > kPi) hi = kPi, horizon_hi = false;
     }
+    if (mirrored_x) lo = d.phi_o, horizon_lo = false;  // the cut at φo is the mirror
     if (!(hi > lo)) return 0.0;
     double cuts[10];
     int n = 0;
@@ -95,7 +98,7 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     for (int i = 0; i < n; ++i)
       if (cuts[i + 1] > cuts[i])
         sum += piece(cuts[i], cuts[i + 1], i == 0 && horizon_lo ? -1 : i == n - 1 && horizon_hi ? 1 : 0);
-    return mirrored ? 2 * sum : sum;
+    return mirrored || mirrored_x ? 2 * sum : sum;
   };
   // ∫_a^b of the ring θ's integrand in the variable of `crowd` (see ring), by `rule(g, from, to)`.
   auto in_piece = [&](const RingAngle& at, double a, double b, int crowd, auto&& rule) {
