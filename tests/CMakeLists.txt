@@ -22,6 +22,7 @@ add_executable(brdfbake_tests
   energy_test.cpp
   htsg_series_test.cpp
   quadtree_bounds_test.cpp
+  quadtree_builder_test.cpp
   rgb_luminance_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp

@@ -16,8 +16,8 @@ namespace brdfbake::compiler {
 namespace {
 
 constexpr std::uint32_t kLeafBit = 0x80000000u;
-constexpr int kProbesPerLeaf = 16;
-constexpr int kClimbSteps = 48;           // every leaf: a short local search from the best probe
+constexpr int kProbesPerLeaf = 8;
+constexpr int kClimbSteps = 32;           // every leaf: a short local search from the best probe
 constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
 constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
@@ -46,11 +46,12 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
   leaf->mutate_height(h);
 }
 
-// The leaf's bound after probing its rectangle at random points. A value above the image's
-// bound means the image missed something in this leaf (a peak between vertices, a
-// discontinuity such as Schlick's anisotropy at h = n): the leaf is then probed densely, then
-// searched locally from the best probe with a shrinking step, and bounded by 1.1 × the largest
-// value seen.
+}  // namespace
+
+// A value above the image's bound means the image missed something in this leaf (a peak
+// between vertices, a discontinuity such as Schlick's anisotropy at h = n): the leaf is then
+// probed densely, then searched locally from the best probe with a shrinking step, and bounded
+// by 1.1 × the largest value seen.
 double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const fb::Leaf& leaf, double bound, std::uint64_t seed,
                     const std::string& label, std::uint64_t* evaluations) {
   if (!(bound > 0)) return bound;
@@ -69,20 +70,27 @@ double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, 
     const double py = y0 + rng.next_double() * height;
     try_point(px, py);
   };
-  // Local search from the best point so far with a shrinking step: it follows g uphill to a
-  // narrow peak or ridge (Schlick's anisotropy at small p) that random points step over.
+  // Local search from the best point so far: it follows g uphill to a narrow peak or ridge
+  // (Schlick's anisotropy at small p) that random points step over. A compass search: the
+  // eight axis and diagonal directions in turn, from the last that climbed, moving on the first
+  // that does and halving the step when none does; a point outside the leaf costs its step.
+  // Over the 291 366 leaves of the stress catalogue at 10 slices it comes closer to a leaf's
+  // max than the random-direction climb it replaced (8 probes + 32 steps: 0.876 of the bound on
+  // average, and a bound 3 % / 10 % too low caught in 36 % / 75 % of leaves, for 23 evaluations
+  // a leaf; 16 probes + 48 random steps: 0.868, 35 % / 71 %, 40 evaluations).
   auto climb = [&](int steps) {
+    static constexpr double kDx[8] = {1, 0, -1, 0, 0.70710678118654752, -0.70710678118654752, -0.70710678118654752, 0.70710678118654752};
+    static constexpr double kDy[8] = {0, 1, 0, -1, 0.70710678118654752, 0.70710678118654752, -0.70710678118654752, -0.70710678118654752};
     double step = 0.25 * std::max(width, height);
-    for (int k = 0, stale = 0; k < steps && step > 1e-9; ++k) {
-      const double before = seen;
-      const double dx = (2 * rng.next_double() - 1) * step;
-      const double dy = (2 * rng.next_double() - 1) * step;
-      try_point(best_x + dx, best_y + dy);
-      if (seen > before) {
-        stale = 0;
-      } else if (++stale == 8) {
-        step *= 0.5, stale = 0;
+    for (int used = 0, from = 0; used < steps && step > 1e-9;) {
+      bool climbed = false;
+      for (int q = 0; q < 8 && used < steps && !climbed; ++q, ++used) {
+        const int d = (from + q) % 8;
+        const double before = seen;
+        try_point(best_x + kDx[d] * step, best_y + kDy[d] * step);
+        if (seen > before) climbed = true, from = d;
       }
+      if (!climbed) step *= 0.5;
     }
   };
   for (int k = 0; k < kProbesPerLeaf; ++k) random_point();
@@ -92,8 +100,6 @@ double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, 
   climb(kDenseClimbSteps);
   return kProbeRaise * seen;
 }
-
-}  // namespace
 
 float slice_theta(int t, int theta_slices) { return static_cast<float>(t * (kPi / 2) / theta_slices); }
 

@@ -25,6 +25,12 @@ struct BuiltSlice {
 BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap map, const BakeSettings& settings,
                        std::uint64_t seed, const std::string& label);
 
+// The bound of a leaf (its rectangle) after probing: `bound` where random probes and a local
+// search from the best of them find nothing above it, else 1.1 × the largest value a denser
+// probing found. Every leaf build_slice stores went through it.
+double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const fb::Leaf& leaf, double bound,
+                    std::uint64_t seed, const std::string& label, std::uint64_t* evaluations);
+
 // Incident angles of slice (t, p) of a material.
 float slice_theta(int t, int theta_slices);
 
