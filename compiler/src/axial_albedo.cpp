@@ -16,10 +16,12 @@ namespace {
 // estimate of the error is pessimistic: at 1e-4 the result was within 1.1e-7 of a 1e-10 run for
 // Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴), where without the cuts and the crowding a
 // 1e-5 estimate (4 outer panels) left 6.2e-6 and took 2.5× the evaluations (base shape:
-// 24 645 → 9 715 a wo; n 10⁴: 100 942 → 45 820).
+// 24 645 → 9 715 a wo; n 10⁴: 100 942 → 45 820). Against the thorough rule over those 9 shapes ×
+// 55 wo: 1e-4 within 3.3e-7 at 16 929 evaluations a wo, 3e-4 within 1.6e-6 at 14 824 (taken:
+// below the ring rule's worst, 1e-5), 1e-3 within 3.2e-5 (n 10⁴) at 12 946.
 constexpr int kFirstInnerPanels = 2;
 constexpr int kFirstOuterPanels = 1;
-constexpr double kTolerance = 1e-4, kThoroughTolerance = 1e-7;
+constexpr double kTolerance = 3e-4, kThoroughTolerance = 1e-7;
 // Regime changes are looked for at this many steps over ψ, then bisected: a regime narrower
 // than a step (0.35°) may be missed, and is left to the adaptive rule.
 constexpr int kRegimeSteps = 512;
