@@ -120,8 +120,8 @@ bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
 // the disk and two steps from its rim: beyond it the values are continued from the rim (and
 // zero past the evaluated reach), and towards it g falls to 0 with cos θ, which makes a smooth
 // function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
-// The cells there take subgrids anyway: those cut by the rim always (3×3 at least), the others
-// where their own corners show them unresolved.
+// The cells there take subgrids anyway: those cut by the rim always, the others where their
+// own corners show them unresolved.
 bool resolves(const std::vector<double>& v, int side) {
   const int n = side + 1;
   auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
@@ -155,8 +155,12 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
     }
 }
 
-constexpr int kSubgrid = 4;  // subgrid steps across a cell
-constexpr int kRimStride = 2;  // of them in a cell only cut by the rim
+// Subgrid steps across a cell. With 4 (a 5×5 subgrid) the stress catalogue's 59 materials saw
+// no rim cell raised by it above its corners and margin, yet it was ~40 % of every image's
+// evaluations; with 2 their 90-slice bakes took 0.92× the evaluations (the paper models 0.84×,
+// Poulin–Fournier 0.80×), mean trials within −0.04 … +0.05 % (the coarser subgrid's margin is
+// 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
+constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
 }  // namespace
 
@@ -294,25 +298,20 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   shared_edge.assign(std::size_t(kSubgrid) * res_ + 1, 0.0);
   shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
   double left_edge[kSubgrid + 1] = {};
-  bool left_edge_known[kSubgrid + 1] = {};
   int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
-  auto subgrid_bound = [&](int i, int j, double curv, int stride) {
+  auto subgrid_bound = [&](int i, int j, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
-    // of its crest: take the max over a 5×5 grid of its points inside the disk (edges too: a
-    // crest rising across the cell peaks on one), with the curvature term of that 4× finer
-    // spacing; every `stride`-th of them (3×3 with stride 2) where the cell is only cut by the rim.
+    // of its crest: take the max over a 3×3 grid of its points inside the disk (edges too: a
+    // crest rising across the cell peaks on one), with the curvature term of that 2× finer
+    // spacing.
     // Positions from the subgrid's own integer coordinates: a shared point (a vertex too) is
     // the same double in every cell, inside the rim for all or none.
     const double step = h / kSubgrid;
     const bool left_known = left_edge_cell == i - 1 + res_ * j;
     double m = 0;
-    for (int b2 = 0; b2 <= kSubgrid; ++b2) {
-      if (b2 % stride != 0) {
-        left_edge_known[b2] = false;  // this cell's right edge has no point here
-        continue;
-      }
-      for (int a2 = 0; a2 <= kSubgrid; a2 += stride) {
+    for (int b2 = 0; b2 <= kSubgrid; ++b2)
+      for (int a2 = 0; a2 <= kSubgrid; ++a2) {
         const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
         if (px * px + py * py >= kRimRadius * kRimRadius) continue;
         const std::size_t column = std::size_t(kSubgrid) * i + a2;
@@ -321,19 +320,18 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
           g = at(i + a2 / kSubgrid, j + b2 / kSubgrid);  // inside the rim: the vertex itself
         } else if (b2 == 0 && shared_edge_row[column] == j) {
           g = shared_edge[column];
-        } else if (a2 == 0 && left_known && left_edge_known[b2]) {
+        } else if (a2 == 0 && left_known) {
           g = left_edge[b2];
         } else {
           g = grid_value(brdf, incident, map, px, py, label);
           ++evaluations_;
         }
         if (b2 == kSubgrid) shared_edge[column] = g, shared_edge_row[column] = j + 1;
-        if (a2 == kSubgrid) left_edge[b2] = g, left_edge_known[b2] = true;
+        if (a2 == kSubgrid) left_edge[b2] = g;
         m = std::max(m, g);
       }
-    }
     left_edge_cell = i + res_ * j;
-    return m + kCurvatureFactor * curv * stride * stride / (kSubgrid * kSubgrid);
+    return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
   };
 
   // Per interior vertex, from its second differences: their sizes (the bound's margin) and how
@@ -390,7 +388,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const double margin = (interpolated ? 2 : 1) * kCurvatureFactor * curv;
       double bound = std::max(neighbour_max, corner_max + margin);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
-      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv, unresolved ? 1 : kRimStride));
+      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
