@@ -277,9 +277,10 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   std::vector<double>& v = scratch.vertices;
-  // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the albedo of anisotropic
-  // models asks for it.
-  radial_peak_.assign(brdf.anisotropic() ? std::size_t(res_ + 4) : 0, 0.0);
+  // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the ring albedo of anisotropic
+  // models asks for it (not the axial one of parallel cylinders).
+  const bool rings_ask = brdf.anisotropic() && !brdf.cross_section_axis(nullptr);
+  radial_peak_.assign(rings_ask ? std::size_t(res_ + 4) : 0, 0.0);
   for (int j = 0; j < n && !radial_peak_.empty(); ++j)
     for (int i = 0; i < n; ++i) {
       const double px = -1 + i * h, py = -1 + j * h, r = std::sqrt(px * px + py * py);

@@ -41,7 +41,7 @@ class EvaluationImage {
   // The largest g the image shows on the ring of directions with cos θ = z (bilinear between
   // the vertices inside the disk, every half cell along the circle). When no vertex of the
   // cells it crosses exceeds `below`, returns that cheaper bound (≤ below) instead. Anisotropic
-  // models only (0 for the others).
+  // models without a cross-section axis only (0 for the others).
   double ring_peak(double z, double below) const;
 
  private:

@@ -142,7 +142,8 @@ struct PoulinFournier {
       // the sines' difference as cos(a + b − ψi − ψo) sin(b − a): two short series (absolute
       // error < 3e-14) where libm's two sines were 9 % of a bake.
       double m = a + b - psi_i - o.psi;  // within ±3π: reduced to ±π for the series
-      m -= 2 * kPi * std::nearbyint(m * (0.5 * kInvPi));
+      constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer (|m / 2π| < 2): nearbyint without the call
+      m -= 2 * kPi * ((m * (0.5 * kInvPi) + kRound) - kRound);
       const double cos_io = (ci * co + iu * o.u) / (ri * o.r);  // cos(ψi − ψo) from the projections
       const double cosine = 0.5 * ri * o.r * ((b - a) * cos_io + cos_within_pi(m) * cos_within_pi(b - a - kPi / 2));
       total += kd * kInvPi * cosine;
