@@ -10,6 +10,7 @@
 
 #include "brdfbake/models/poulin_fournier.h"
 #include "brdfbake/random.h"
+#include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
@@ -180,6 +181,42 @@ TEST(PoulinFournier, ItsSectionRegimeChangesWhereTheNeighboursShadowReachesTheFl
   for (const auto& [a, b] : {std::pair{1e-6, kink - 1e-6}, {kink + 1e-6, kPi / 2 - 1e-6}}) {
     const unsigned code = regime(a);
     for (int i = 1; i <= 400; ++i) EXPECT_EQ(regime(a + (b - a) * i / 400), code) << "ψ " << a + (b - a) * i / 400;
+  }
+}
+
+}  // namespace
+}  // namespace brdfbake::test
+
+namespace brdfbake::test {
+namespace {
+
+// The incident restricted to one cross-section angle ψ (the axial albedo evaluates along such
+// lines) gives f as the plain incident does, to rounding: wi at random (ψ, λ) for grey, RGB
+// (three channels) and luminance-only RGB materials, including arcs the neighbours shadow.
+TEST(PoulinFournier, ASectionedIncidentGivesTheSameValues) {
+  const char* entries[] = {
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 50, "spacing": 0.5, "height": 0}})",
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.2, "ks": 0.8, "n": [20, 50, 200], "spacing": 2, "height": -0.5, "tangent_deg": 30}})",
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": [0.1, 0.2, 0.3], "ks": 0.6, "n": 1000, "spacing": 0.1, "height": 0.6}})"};
+  detail::Pcg32 rng(404);
+  for (const char* entry : entries) {
+    const auto material = parse_material(entry);
+    const BrdfModel& brdf = material->brdf;
+    double axis[2];
+    ASSERT_TRUE(brdf.cross_section_axis(axis));
+    for (int k = 0; k < 200; ++k) {
+      const Dir wo = random_direction(rng);
+      const BrdfModel::Incident incident = brdf.incident(wo);
+      const double psi = kPi * (rng.next_double() - 0.5);
+      const BrdfModel::Incident at_psi = brdf.cross_section_incident(incident, psi);
+      for (int j = 0; j < 20; ++j) {
+        const double lambda = 0.999 * kPi * (rng.next_double() - 0.5), cl = std::cos(lambda), sl = std::sin(lambda);
+        const double across = cl * std::sin(psi);
+        const Dir wi{sl * axis[0] - across * axis[1], sl * axis[1] + across * axis[0], cl * std::cos(psi)};
+        const double f = brdf.eval_luminance(wi, incident);
+        ASSERT_NEAR(brdf.eval_luminance(wi, at_psi), f, 1e-11 * f + 1e-300) << entry << " ψ " << psi << " λ " << lambda;
+      }
+    }
   }
 }
 

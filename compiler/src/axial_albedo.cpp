@@ -69,14 +69,15 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const bool mirrored = slice_mirrored(brdf, wo);
   std::uint64_t spent = 0;
 
-  // f cos θi times dω's cos λ at (ψ, λ), ψ by its cosine and sine.
-  auto value = [&](double cos_psi, double sin_psi, double lambda) {
+  // f cos θi times dω's cos λ at (ψ, λ), ψ by its cosine and sine and by `at_psi`, the
+  // incident restricted to that ψ (what f takes from ψ alone, computed once along the line).
+  auto value = [&](double cos_psi, double sin_psi, const BrdfModel::Incident& at_psi, double lambda) {
     ++spent;
     const double cl = std::cos(lambda), sl = std::sin(lambda);
     const double across = cl * sin_psi, z = cl * cos_psi;
     if (!(z > 0)) return 0.0;
     const Dir wi{sl * tx - across * ty, sl * ty + across * tx, z};
-    return brdf.eval_luminance(wi, incident) * z * cl;
+    return brdf.eval_luminance(wi, at_psi) * z * cl;
   };
   // The inner integral at ψ, each of its two pieces by `rule(g, from, to)`. A surface of
   // parallel cylinders is its own mirror image across the cross-section plane, so with wo in
@@ -84,7 +85,8 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const bool across = std::fabs(lambda_o) < 1e-12;
   auto inner = [&](double psi, auto&& rule) {
     const double c = std::cos(psi), s = std::sin(psi);
-    auto g = [&](double lambda) { return value(c, s, lambda); };
+    const BrdfModel::Incident at_psi = brdf.cross_section_incident(incident, psi);
+    auto g = [&](double lambda) { return value(c, s, at_psi, lambda); };
     auto in_q = [&](auto& h, double) { return rule(h, 0.0, 1.0); };  // each piece crowded at −λo
     if (across) return 2 * crowded_at(0.0, 0.0, kPi / 2, g, in_q);
     return crowded_at(-kPi / 2, -lambda_o, kPi / 2, g, in_q);

@@ -228,6 +228,15 @@ struct Channels {
       return false;
     }
   }
+  // `in` restricted to wi of cross-section angle psi (M::sectioned), for every channel.
+  Incident sectioned(const Incident& in, double psi) const {
+    Incident out = in;
+    if constexpr (HasCrossSectionAxis<M>::value) {
+      for (int k = 0; k < count; ++k) out.channel[k] = channel[k].sectioned(in.channel[k], psi);
+      if (single_luminance) out.grey = grey.sectioned(in.grey, psi);
+    }
+    return out;
+  }
   // The channels' regimes (M::section_regime) mixed into one code that changes where any does.
   unsigned cross_section_regime(double psi, const Incident& in) const {
     unsigned code = 0;
@@ -357,6 +366,9 @@ class BrdfModel {
   // For the bake, with a cross-section axis: a code for the expression f(·, in.wo()) follows
   // along the line of wi at angle psi about the axis; where it changes, f kinks along that line.
   unsigned cross_section_regime(double psi, const Incident& in) const;
+  // `in` for wi at angle psi about the axis only (what f takes from psi, computed once): the
+  // same values as `in` for those wi, to rounding. Without an axis, `in` itself.
+  Incident cross_section_incident(const Incident& in, double psi) const;
 
  private:
   ModelId id_ = ModelId::lambert;
@@ -390,6 +402,17 @@ inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) 
     }
     return 0;
   });
+}
+
+inline BrdfModel::Incident BrdfModel::cross_section_incident(const Incident& in, double psi) const {
+  Incident out = in;
+  visit(*this, [&](const auto& m) {
+    using C = std::decay_t<decltype(m)>;
+    if constexpr (C::kHasIncident) {
+      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) out.data_ = m.sectioned(*data, psi);
+    }
+  });
+  return out;
 }
 
 inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,

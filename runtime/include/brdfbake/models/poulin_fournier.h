@@ -94,17 +94,28 @@ struct PoulinFournier {
     return r;
   }
 
-  // What wo contributes by itself: its cross-section angle and length, the cylinder arc and
+  // What a wi of cross-section angle psi contributes with a given wo, whatever its angle along
+  // the axis: the lit-and-seen arc [a, b] (empty when b ≤ a), cos(ψi − ψo), the Lambert part
+  // of the arc integral per unit ri (the length of wi's cross-section component) and the lit
+  // and seen floor span.
+  struct Section {
+    double psi = 0, a = 0, b = 0, cos_io = 0, lambert = 0, floor_seen = 0;
+  };
+  // What wo contributes by itself: its cross-section components, angle and length, the cylinder arc and
   // the floor span it sees, and its mirror direction (the geometry of one of the two sides).
+  // With `sectioned`, also the Section of one psi, which every wi evaluated with it must have
+  // (a bake's albedo integrates along such lines; eval then skips that geometry).
   struct Incident {
-    double u = 0, psi = 0, r = 0;
+    double u = 0, z = 0, psi = 0, r = 0;
     Interval arc{0, 0}, floor{0, 0};
     Dir mirror;
+    bool sectioned = false;
+    Section section;
   };
   Incident incident(const Dir& wo) const {
     Incident in;
     if (!(wo.z > 0)) return in;
-    in.u = -wo.x * ty + wo.y * tx;
+    in.u = -wo.x * ty + wo.y * tx, in.z = wo.z;
     in.psi = std::atan2(in.u, wo.z);
     in.r = std::sqrt(in.u * in.u + wo.z * wo.z);
     in.arc = arc_lit(in.psi, wo.z / in.r);
@@ -126,32 +137,48 @@ struct PoulinFournier {
     };
     return code(li, o.arc, arc) + 32 * code(fi, o.floor, floor);
   }
+  // The Section of cross-section angle psi for wo's Incident o, from psi's cosine and sine (or
+  // any positive multiple of them: wi's components).
+  Section section(double psi, double cos_psi, double sin_psi, const Incident& o) const {
+    Section sc;
+    sc.psi = psi;
+    const double length = std::sqrt(cos_psi * cos_psi + sin_psi * sin_psi);
+    const Interval li = arc_lit(psi, cos_psi / length);
+    sc.a = std::max(li.lo, o.arc.lo), sc.b = std::min(li.hi, o.arc.hi);
+    sc.cos_io = (cos_psi * o.z + sin_psi * o.u) / (length * o.r);  // from the projections
+    if (sc.b > sc.a) {
+      // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2],
+      // the sines' difference as cos(a + b − ψi − ψo) sin(b − a): two short series (absolute
+      // error < 3e-14) where libm's two sines were 9 % of a bake.
+      double m = sc.a + sc.b - psi - o.psi;  // within ±3π: reduced to ±π for the series
+      constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer (|m / 2π| < 2): nearbyint without the call
+      m -= 2 * kPi * ((m * (0.5 * kInvPi) + kRound) - kRound);
+      sc.lambert = kd * kInvPi * 0.5 * o.r * ((sc.b - sc.a) * sc.cos_io + cos_within_pi(m) * cos_within_pi(sc.b - sc.a - kPi / 2));
+    }
+    const Interval fi = floor_lit(sin_psi / cos_psi);
+    sc.floor_seen = std::min(fi.hi, o.floor.hi) - std::max(fi.lo, o.floor.lo);
+    return sc;
+  }
+  // o with the Section of psi, for evaluating wi of that cross-section angle only.
+  Incident sectioned(const Incident& o, double psi) const {
+    Incident in = o;
+    in.sectioned = true;
+    in.section = section(psi, std::cos(psi), std::sin(psi), o);
+    return in;
+  }
   double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
   double eval(const Dir& wi, const Dir& wo, const Incident& o) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
     const double iu = -wi.x * ty + wi.y * tx;
-    const double psi_i = std::atan2(iu, ci), ri = std::sqrt(iu * iu + ci * ci);
-    const double cosio = dot(wi, wo);
+    const Section sc = o.sectioned ? o.section : section(std::atan2(iu, ci), ci, iu, o);
+    const double ri = std::sqrt(iu * iu + ci * ci), cosio = dot(wi, wo);
     double total = 0;
-
-    const Interval li = arc_lit(psi_i, ci / ri);
-    const double a = std::max(li.lo, o.arc.lo), b = std::min(li.hi, o.arc.hi);
-    if (b > a) {
-      // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2],
-      // the sines' difference as cos(a + b − ψi − ψo) sin(b − a): two short series (absolute
-      // error < 3e-14) where libm's two sines were 9 % of a bake.
-      double m = a + b - psi_i - o.psi;  // within ±3π: reduced to ±π for the series
-      constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer (|m / 2π| < 2): nearbyint without the call
-      m -= 2 * kPi * ((m * (0.5 * kInvPi) + kRound) - kRound);
-      const double cos_io = (ci * co + iu * o.u) / (ri * o.r);  // cos(ψi − ψo) from the projections
-      const double cosine = 0.5 * ri * o.r * ((b - a) * cos_io + cos_within_pi(m) * cos_within_pi(b - a - kPi / 2));
-      total += kd * kInvPi * cosine;
-      if (lobe_norm > 0) total += lobe_norm * lobe_integral(a, b, psi_i, o.psi, ri * o.r, ri * o.r * cos_io, cosio);
+    if (sc.b > sc.a) {
+      total += ri * sc.lambert;
+      if (lobe_norm > 0) total += lobe_norm * lobe_integral(sc.a, sc.b, sc.psi, o.psi, ri * o.r, ri * o.r * sc.cos_io, cosio);
     }
-
-    const Interval fi = floor_lit(iu / ci);
-    const double seen = std::min(fi.hi, o.floor.hi) - std::max(fi.lo, o.floor.lo);
+    const double seen = sc.floor_seen;
     if (seen > 0) {
       const double r = dot(o.mirror, wi);
       const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * power(r) : 0.0);
