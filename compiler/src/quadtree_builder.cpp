@@ -79,8 +79,8 @@ double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, 
   // average, and a bound 3 % / 10 % too low caught in 36 % / 75 % of leaves, for 23 evaluations
   // a leaf; 16 probes + 48 random steps: 0.868, 35 % / 71 %, 40 evaluations).
   auto climb = [&](int steps) {
-    static constexpr double kDx[8] = {1, 0, -1, 0, 0.70710678118654752, -0.70710678118654752, -0.70710678118654752, 0.70710678118654752};
-    static constexpr double kDy[8] = {0, 1, 0, -1, 0.70710678118654752, 0.70710678118654752, -0.70710678118654752, -0.70710678118654752};
+    constexpr double h = 0.70710678118654752;  // the diagonals' components
+    static constexpr double kDx[8] = {1, 0, -1, 0, h, -h, -h, h}, kDy[8] = {0, 1, 0, -1, h, h, -h, -h};
     double step = 0.25 * std::max(width, height);
     for (int used = 0, from = 0; used < steps && step > 1e-9;) {
       bool climbed = false;

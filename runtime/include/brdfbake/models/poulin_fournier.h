@@ -153,7 +153,8 @@ struct PoulinFournier {
       double m = sc.a + sc.b - psi - o.psi;  // within ±3π: reduced to ±π for the series
       constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer (|m / 2π| < 2): nearbyint without the call
       m -= 2 * kPi * ((m * (0.5 * kInvPi) + kRound) - kRound);
-      sc.lambert = kd * kInvPi * 0.5 * o.r * ((sc.b - sc.a) * sc.cos_io + cos_within_pi(m) * cos_within_pi(sc.b - sc.a - kPi / 2));
+      const double width = sc.b - sc.a;
+      sc.lambert = kd * kInvPi * 0.5 * o.r * (width * sc.cos_io + cos_within_pi(m) * cos_within_pi(width - kPi / 2));
     }
     const Interval fi = floor_lit(sin_psi / cos_psi);
     sc.floor_seen = std::min(fi.hi, o.floor.hi) - std::max(fi.lo, o.floor.lo);
