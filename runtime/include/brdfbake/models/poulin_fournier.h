@@ -101,8 +101,9 @@ struct PoulinFournier {
   struct Section {
     double psi = 0, a = 0, b = 0, cos_io = 0, lambert = 0, floor_seen = 0;
   };
-  // What wo contributes by itself: its cross-section components, angle and length, the cylinder arc and
-  // the floor span it sees, and its mirror direction (the geometry of one of the two sides).
+  // What wo contributes by itself: its cross-section components, angle and length, the
+  // cylinder arc and the floor span it sees, and its mirror direction (the geometry of one of
+  // the two sides).
   // With `sectioned`, also the Section of one psi, which every wi evaluated with it must have
   // (a bake's albedo integrates along such lines; eval then skips that geometry).
   struct Incident {
