@@ -271,7 +271,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   // A slice symmetric about x = 0 is built transposed, g(y, x) on the grid, which makes it
   // symmetric about y = 0 like the others: vertex rows, then cell rows, mirror. Its tables are
   // transposed back before anything else reads them.
-  transposed_ = !slice_mirrored(brdf, wo) && slice_mirrored_x(brdf, wo);
+  transposed_ = slice_mirrored_x(brdf, wo);
   const bool mirrored = slice_mirrored(brdf, wo) || transposed_;
   evaluate_vertices(brdf, incident, map, label, mirrored, !piecewise_constant && 2 * coarsest == resolution);
   const int n = res_ + 1;

@@ -76,9 +76,10 @@ class EvaluationImage {
 // unchanged by that mirror, wo in the plane): its image, probes and albedo rings then evaluate
 // one half and mirror the other.
 inline bool slice_mirrored(const BrdfModel& brdf, const Dir& wo) { return brdf.mirror_symmetric() && wo.y == 0; }
-// Whether it is symmetric about x = 0 instead (wo.x = 0: the slices at φ = 90°, which
-// fb::slice_incident makes exact): a model unchanged by the y mirror is by a half turn too
-// (BrdfModel::mirror_symmetric), so by the x mirror. The image and the probes use it.
+// Whether it is symmetric about x = 0 instead (wo.x = 0, wo.y ≠ 0, so never both: the slices at
+// φ = 90°, which fb::slice_incident makes exact): a model unchanged by the y mirror is by a half
+// turn too (BrdfModel::mirror_symmetric), so by the x mirror. The image, the probes and the
+// ring and half-vector albedo rules use it.
 inline bool slice_mirrored_x(const BrdfModel& brdf, const Dir& wo) { return brdf.mirror_symmetric() && wo.x == 0 && wo.y != 0; }
 
 // g at disk point p for the incident direction of `incident` (brdf.incident(wo)), with the checks

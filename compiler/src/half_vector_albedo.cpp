@@ -41,7 +41,7 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   HalfVectorDomain d{wo, std::hypot(wo.x, wo.y), std::atan2(wo.y, wo.x), std::acos(std::clamp(wo.z, -1.0, 1.0))};
   const bool mirrored = slice_mirrored(brdf, wo);  // f(φ) = f(−φ): the half φ ∈ [0, π], doubled
   // f(φ) = f(π − φ) (wo at φo = π/2): the half from φo on, doubled.
-  const bool mirrored_x = !mirrored && slice_mirrored_x(brdf, wo);
+  const bool mirrored_x = slice_mirrored_x(brdf, wo);
   std::uint64_t spent = 0;
 
   // The integrand at (θ, φ) without the sin θ of the outer integral.

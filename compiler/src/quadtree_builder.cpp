@@ -117,7 +117,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // (depth, ix, iy) and (depth, ix, 2^depth − 1 − iy) bound the same values, so the probes of
   // whichever comes first bound both (half the probing of every isotropic slice). One
   // symmetric about x = 0 (anisotropic at φ = 90°) has them column for column.
-  const bool mirrored_y = slice_mirrored(brdf, wo), mirrored_x = !mirrored_y && slice_mirrored_x(brdf, wo);
+  const bool mirrored_y = slice_mirrored(brdf, wo), mirrored_x = slice_mirrored_x(brdf, wo);
   const bool mirrored = mirrored_y || mirrored_x;
   std::unordered_map<std::uint64_t, double> probed_twin;
   auto twin_key = [&](const PendingNode& n) {

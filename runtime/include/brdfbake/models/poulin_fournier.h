@@ -138,12 +138,11 @@ struct PoulinFournier {
     };
     return code(li, o.arc, arc) + 32 * code(fi, o.floor, floor);
   }
-  // The Section of cross-section angle psi for wo's Incident o, from psi's cosine and sine (or
-  // any positive multiple of them: wi's components).
-  Section section(double psi, double cos_psi, double sin_psi, const Incident& o) const {
+  // The Section of cross-section angle psi for wo's Incident o, from psi's cosine and sine
+  // times `length` (wi's cross-section components and their length ri, or 1).
+  Section section(double psi, double cos_psi, double sin_psi, double length, const Incident& o) const {
     Section sc;
     sc.psi = psi;
-    const double length = std::sqrt(cos_psi * cos_psi + sin_psi * sin_psi);
     const Interval li = arc_lit(psi, cos_psi / length);
     sc.a = std::max(li.lo, o.arc.lo), sc.b = std::min(li.hi, o.arc.hi);
     sc.cos_io = (cos_psi * o.z + sin_psi * o.u) / (length * o.r);  // from the projections
@@ -165,7 +164,7 @@ struct PoulinFournier {
   Incident sectioned(const Incident& o, double psi) const {
     Incident in = o;
     in.sectioned = true;
-    in.section = section(psi, std::cos(psi), std::sin(psi), o);
+    in.section = section(psi, std::cos(psi), std::sin(psi), 1.0, o);
     return in;
   }
   double eval(const Dir& wi, const Dir& wo) const { return eval(wi, wo, incident(wo)); }
@@ -173,8 +172,8 @@ struct PoulinFournier {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
     const double iu = -wi.x * ty + wi.y * tx;
-    const Section sc = o.sectioned ? o.section : section(std::atan2(iu, ci), ci, iu, o);
     const double ri = std::sqrt(iu * iu + ci * ci), cosio = dot(wi, wo);
+    const Section sc = o.sectioned ? o.section : section(std::atan2(iu, ci), ci, iu, ri, o);
     double total = 0;
     if (sc.b > sc.a) {
       total += ri * sc.lambert;
