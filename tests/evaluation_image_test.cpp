@@ -152,16 +152,6 @@ TEST(EvaluationImage, AnOlderImageOfTheThreadRefusesToBeRead) {
   EXPECT_GT(newer.node_integral(0, 0, 0), 0.0);
 }
 
-}  // namespace
-}  // namespace brdfbake::test
-
-namespace brdfbake::test {
-namespace {
-
-Dir random_upper_direction(detail::Pcg32& rng) {
-  const double z = 0.01 + 0.99 * rng.next_double(), phi = 2 * kPi * rng.next_double(), s = std::sqrt(1 - z * z);
-  return {s * std::cos(phi), s * std::sin(phi), z};
-}
 
 // A slice at φ = 90° (wo.x = 0) of a model unchanged by the y mirror is symmetric about x = 0:
 // its image is built transposed from one half. Against the same slice with wo.x = 1e-300 (f the
@@ -181,7 +171,7 @@ TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
     const Slice s = make_slice(entry, 40, 0);
     ASSERT_TRUE(s.brdf().mirror_symmetric()) << entry;
     for (int k = 0; k < 200; ++k) {
-      const Dir wi = random_upper_direction(rng), wo = random_upper_direction(rng);
+      const Dir wi = random_upper_direction(rng, 0.01), wo = random_upper_direction(rng, 0.01);
       const Dir mi{-wi.x, wi.y, wi.z}, mo{-wo.x, wo.y, wo.z};
       const double f = s.brdf().eval_luminance(wi, wo);
       ASSERT_NEAR(s.brdf().eval_luminance(mi, mo), f, 1e-12 * f) << entry;
@@ -202,11 +192,6 @@ TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
   }
 }
 
-}  // namespace
-}  // namespace brdfbake::test
-
-namespace brdfbake::test {
-namespace {
 
 // The cells the rim cuts see at their outer corners the values continued from the rim, where
 // cos θ (and so g) is 0 for a bounded f: a grazing peak inside them is bounded by their subgrid

@@ -69,11 +69,6 @@ double brute_force(const Cylinders& p, const Dir& wi, const Dir& wo, int points)
   return sum / (period * wi.z * wo.z);
 }
 
-Dir random_direction(detail::Pcg32& rng) {
-  const double z = 0.02 + 0.98 * rng.next_double(), phi = 2 * kPi * rng.next_double(), s = std::sqrt(1 - z * z);
-  return {s * std::cos(phi), s * std::sin(phi), z};
-}
-
 TEST(PoulinFournier, MatchesABruteForceIntegralOfItsDefinition) {
   // Midpoint sums cut off at the visibility edges are off by ~one step's share (1/20000) of a
   // term: the tolerance allows that, not an arc, a shadow or a lobe wrongly computed.
@@ -91,7 +86,7 @@ TEST(PoulinFournier, MatchesABruteForceIntegralOfItsDefinition) {
     ASSERT_TRUE(model.load(c));
     double worst = 0;
     for (int k = 0; k < 60; ++k) {
-      const Dir wi = random_direction(rng), wo = random_direction(rng);
+      const Dir wi = random_upper_direction(rng, 0.02), wo = random_upper_direction(rng, 0.02);
       const double expected = brute_force(p, wi, wo, 20000), got = model.eval(wi, wo);
       const double error = std::fabs(got - expected) / std::max(expected, 1e-3);
       worst = std::max(worst, error);
@@ -149,7 +144,7 @@ TEST(PoulinFournier, ArcsThatExcludeTheLobesPeakMatchTheDefinition) {
     const double cn[6] = {p.kd, p.ks, p.n, p.spacing, p.height, p.tangent};
     ASSERT_TRUE(model.load(cn));
     for (int k = 0; k < 40; ++k) {
-      const Dir wo = random_direction(rng), spread = random_direction(rng);
+      const Dir wo = random_upper_direction(rng, 0.02), spread = random_upper_direction(rng, 0.02);
       const double t = 0.4 * rng.next_double();  // wi between wo's mirror and a random direction
       const Dir wi = normalize(Dir{-wo.x + t * (spread.x + wo.x), -wo.y + t * (spread.y + wo.y),
                                    std::max(0.02, wo.z + t * (spread.z - wo.z))});
@@ -184,11 +179,6 @@ TEST(PoulinFournier, ItsSectionRegimeChangesWhereTheNeighboursShadowReachesTheFl
   }
 }
 
-}  // namespace
-}  // namespace brdfbake::test
-
-namespace brdfbake::test {
-namespace {
 
 // The incident restricted to one cross-section angle ψ (the axial albedo evaluates along such
 // lines) gives f as the plain incident does, to rounding: wi at random (ψ, λ) for grey, RGB
@@ -205,7 +195,7 @@ TEST(PoulinFournier, ASectionedIncidentGivesTheSameValues) {
     double axis[2];
     ASSERT_TRUE(brdf.cross_section_axis(axis));
     for (int k = 0; k < 200; ++k) {
-      const Dir wo = random_direction(rng);
+      const Dir wo = random_upper_direction(rng, 0.02);
       const BrdfModel::Incident incident = brdf.incident(wo);
       const double psi = kPi * (rng.next_double() - 0.5);
       const BrdfModel::Incident at_psi = brdf.cross_section_incident(incident, psi);

@@ -59,6 +59,11 @@ Dir incident_dir(double theta_deg, double phi_deg) {
   return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
 }
 
+Dir random_upper_direction(detail::Pcg32& rng, double min_cos) {
+  const double z = min_cos + (1 - min_cos) * rng.next_double(), phi = 2 * kPi * rng.next_double(), s = std::sqrt(1 - z * z);
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
 std::unique_ptr<const ParsedMaterial> parse_material(const std::string& entry) {
   TempDir dir;
   write_text(dir.path("lib.json"), library_json({entry}));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "brdfbake/compiler/material_library.h"
+#include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
 
 namespace brdfbake::test {
@@ -35,6 +36,8 @@ std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choic
 // Unit incident direction for angles in degrees; in double precision, for the compiler's parts.
 Vec3 incident(double theta_deg, double phi_deg = 0);
 Dir incident_dir(double theta_deg, double phi_deg = 0);
+// A random direction above the surface, cos θ uniform in [min_cos, 1), azimuth uniform.
+Dir random_upper_direction(detail::Pcg32& rng, double min_cos);
 
 // One library entry (JSON) parsed as the compiler parses it, with its evaluator. The evaluator
 // borrows the spec's measured table, so the two are kept together, behind a pointer.
