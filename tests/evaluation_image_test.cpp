@@ -223,5 +223,35 @@ TEST(EvaluationImage, BoundsAGrazingPeakInsideTheCellsTheRimCuts) {
     }
 }
 
+// Near the mirror direction MERL's φd is about the angle around it, so its 1° bins are wedges
+// far narrower than a cell: a table with one bin slab ten times brighter than the rest, a
+// wedge 1°–2° off the incidence plane at θh 0.71°–0.81°, falls between two vertex rows (the
+// vertices never read it). The cells it crosses are bounded by their corners' bins.
+TEST(EvaluationImage, BoundsAMeasuredBinNarrowerThanACell) {
+  std::vector<float> rgb(3 * models::kMerlChannelSize, 0.1f);
+  for (int id = 0; id < models::kMerlThetaD; ++id)
+    for (int c = 0; c < 3; ++c) rgb[c * models::kMerlChannelSize + models::merl_offset(8, id, 1)] = 1.0f;
+  BrdfModel brdf;
+  ASSERT_TRUE(BrdfModel::from_coefficients(ModelId::merl, nullptr, 0, rgb.data(), &brdf));
+  const Dir wo = incident_dir(56, 0);
+  const DiskMap map = DiskMap::equal_area;
+  const compiler::EvaluationImage image(brdf, wo, map, compiler::EvaluationImage::resolution_for(kDepth), "m");
+  double mx, my;
+  direction_to_disk(map, reflect_about_normal(wo), &mx, &my);
+  const BrdfModel::Incident incident = brdf.incident(wo);
+  const int cells = 1 << kDepth;
+  detail::Pcg32 rng(23);
+  int in_bright_bin = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double px = mx + 0.06 * (rng.next_double() - 0.5), py = my + 0.004 * (rng.next_double() - 0.5);
+    const int ix = std::clamp(static_cast<int>((px + 1) / 2 * cells), 0, cells - 1);
+    const int iy = std::clamp(static_cast<int>((py + 1) / 2 * cells), 0, cells - 1);
+    const double g = compiler::disk_function(brdf, incident, map, px, py, "m");
+    in_bright_bin += g > 0.5;
+    ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "point (" << px << ", " << py << ")";
+  }
+  EXPECT_GT(in_bright_bin, 20);  // the points do reach the bright wedge
+}
+
 }  // namespace
 }  // namespace brdfbake::test

@@ -15,8 +15,9 @@ namespace {
 // How far a cell's bound reaches past what its corners show. The max of a C² function over a
 // cell exceeds its corner max by at most h²|f''|/8 per axis; the second differences measure
 // h²|f''|, and we take twice the theory. For measured (piecewise-constant) data the max over
-// the cell's neighbours is taken too, which covers a bin step within one cell of a sample. A
-// relative margin absorbs the rest; the random probes of the quadtree builder check the result.
+// the cell's neighbours is taken too, which covers a bin step within one cell of a sample, and
+// the bins its corners span (bin_bound). A relative margin absorbs the rest; the random probes
+// of the quadtree builder check the result.
 constexpr double kCurvatureFactor = 0.25;
 constexpr double kRelativeMargin = 1.01;
 
@@ -54,12 +55,23 @@ double disk_function(const BrdfModel& brdf, const BrdfModel::Incident& incident,
 }
 
 namespace {
+// g at disk point p for measured data, the same value as disk_function, with the bin it reads.
+double measured_disk_value(const models::Merl& table, const BrdfModel::Incident& incident, DiskMap map, double px, double py,
+                           const std::string& label, models::MerlBin* bin) {
+  const Dir wi = disk_to_direction(map, px, py);
+  *bin = models::merl_bin(wi, incident.wo());
+  const double f = table.luminance_at(models::merl_offset(bin->theta_h, bin->theta_d, bin->phi_d));
+  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, incident.wo(), f);
+  return disk_function_value(map, wi, f);
+}
+
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
   std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge;
   std::vector<int> shared_edge_row;
   std::vector<unsigned char> known, vertex_known, refine;
+  std::vector<models::MerlBin> bins;  // per vertex, measured data only
 };
 thread_local Scratch scratch;
 thread_local std::uint64_t newest_image = 0;  // generation of the image that owns the scratch
@@ -190,6 +202,8 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   known.assign(std::size_t(n) * n, 0);
   evaluations_ = 0;
   const int rows = mirrored ? fine / 2 + 1 : n;
+  const models::Merl* table = brdf.measured_table();
+  if (table) scratch.bins.assign(std::size_t(n) * n, models::MerlBin{});
   // Vertex (i, j) unless known. Only vertices within one step of a cell that meets the disk are
   // ever read (cell corners, their neighbours for the curvature, the neighbour max of measured
   // data): the corners of the square beyond radius 1 + 3 steps (of the grid being evaluated)
@@ -200,7 +214,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     const double reach = 1 + 3 * step * h;
     if (known[at] || px * px + py * py > reach * reach) return;
     pull_inside_rim(&px, &py);
-    v[at] = grid_value(brdf, incident, map, px, py, label);
+    v[at] = table ? measured_disk_value(*table, incident, map, px, py, label, &scratch.bins[at]) : grid_value(brdf, incident, map, px, py, label);
     known[at] = 1;
     ++evaluations_;
   };
@@ -267,6 +281,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     : generation_(++newest_image), res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound),
       integral_(scratch.integral) {
   const bool piecewise_constant = brdf.piecewise_constant();
+  const models::Merl* table = brdf.measured_table();
   const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
   // A slice symmetric about x = 0 is built transposed, g(y, x) on the grid, which makes it
   // symmetric about y = 0 like the others: vertex rows, then cell rows, mirror. Its tables are
@@ -390,6 +405,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       double bound = std::max(neighbour_max, corner_max + margin);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
       if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
+      if (table) bound = std::max(bound, bin_bound(*table, i, j));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
@@ -454,6 +470,44 @@ void EvaluationImage::transpose_level_zero() {
   transpose(bound_, res_);  // level 0 comes first
   transpose(integral_, res_);
   transposed_ = false;
+}
+
+// Measured data is constant over each bin, and a bin can be narrower than a cell: around the
+// mirror direction φd is about the angle around it, so 1° bins are d·π/180 wide at disk distance
+// d from it (under a 256-grid cell within d ≈ 0.45), and near the incidence plane the
+// vertices read only some of them. A cell's bound is then the largest value among the bins its
+// corners span — seen from outside a convex cell, angles peak at its corners — times the largest
+// cos factor in the cell, at its point nearest the disk's centre. θh and θd may dip into the
+// next bin inside an edge (by h²/8ρ at distance ρ from the mirror or retro direction), a bin the
+// vertices beyond that edge read for the neighbour max: widening their ranges by one bin cost
+// 1.7 % more trials on a table with a 2.6° lobe and 20 % noise, where 1024 probes a leaf found
+// none over without it, at 45 and 90 slices.
+double EvaluationImage::bin_bound(const models::Merl& table, int i, int j) const {
+  const int n = res_ + 1;
+  const models::MerlBin* corner[4] = {&scratch.bins[std::size_t(j) * n + i], &scratch.bins[std::size_t(j) * n + i + 1],
+                                      &scratch.bins[std::size_t(j + 1) * n + i], &scratch.bins[std::size_t(j + 1) * n + i + 1]};
+  int h0 = models::kMerlThetaH, h1 = 0, d0 = models::kMerlThetaD, d1 = 0, p0 = 2 * models::kMerlPhiD, p1 = -1;
+  for (const models::MerlBin* b : corner) {
+    h0 = std::min(h0, b->theta_h), h1 = std::max(h1, b->theta_h);
+    d0 = std::min(d0, b->theta_d), d1 = std::max(d1, b->theta_d);
+    p0 = std::min(p0, b->phi_d), p1 = std::max(p1, b->phi_d);
+  }
+  if (2 * (p1 - p0) > models::kMerlPhiD) {  // folded φd is periodic: the span may cross 180° → 0°
+    p0 = 2 * models::kMerlPhiD, p1 = -1;
+    for (const models::MerlBin* b : corner) {
+      const int p = 2 * b->phi_d < models::kMerlPhiD ? b->phi_d + models::kMerlPhiD : b->phi_d;
+      p0 = std::min(p0, p), p1 = std::max(p1, p);
+    }
+    if (2 * (p1 - p0) > models::kMerlPhiD) p0 = 0, p1 = models::kMerlPhiD - 1;  // around the mirror: every φd
+  }
+  double f = 0;
+  for (int ih = h0; ih <= h1; ++ih)
+    for (int id = d0; id <= d1; ++id)
+      for (int p = p0; p <= p1; ++p) f = std::max(f, table.luminance_at(models::merl_offset(ih, id, p % models::kMerlPhiD)));
+  const double h = 2.0 / res_, x0 = -1 + i * h, y0 = -1 + j * h;
+  double nx = std::clamp(0.0, x0, x0 + h), ny = std::clamp(0.0, y0, y0 + h);
+  pull_inside_rim(&nx, &ny);
+  return f * disk_function_value(map_, disk_to_direction(map_, nx, ny), 1.0);
 }
 
 void EvaluationImage::raise_cell(int i, int j, double g) {

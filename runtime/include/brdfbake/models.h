@@ -301,6 +301,8 @@ class BrdfModel {
   ModelId id() const { return id_; }
   // Measured data: f is piecewise constant over its bins (bounds and quadrature treat it so).
   bool piecewise_constant() const { return id_ == ModelId::merl; }
+  // The table of a measured material (whose bins bound the bake's cells), else nullptr.
+  const models::Merl* measured_table() const { return id_ == ModelId::merl ? &merl_.table : nullptr; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
   bool anisotropic() const {
     return visit(*this, [](const auto& m) { return m.anisotropic(); });

@@ -16,8 +16,11 @@ inline constexpr int kMerlThetaH = 90, kMerlThetaD = 90, kMerlPhiD = 180;
 inline constexpr std::size_t kMerlChannelSize = std::size_t(kMerlThetaH) * kMerlThetaD * kMerlPhiD;
 inline constexpr double kMerlScale[3] = {1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0};
 
-// Index into one channel of the table for the direction pair (wi, wo), both above the surface.
-inline std::size_t merl_index(const Dir& wi, const Dir& wo) {
+// The bin of the direction pair (wi, wo), both above the surface: θh, θd and φd indices.
+struct MerlBin {
+  int theta_h, theta_d, phi_d;
+};
+inline MerlBin merl_bin(const Dir& wi, const Dir& wo) {
   const Dir h = normalize(wi + wo);
   const double theta_h = std::acos(std::clamp(h.z, -1.0, 1.0));
   const double phi_h = std::atan2(h.y, h.x);
@@ -35,7 +38,15 @@ inline std::size_t merl_index(const Dir& wi, const Dir& wo) {
   if (theta_h > 0) ih = std::clamp(int(std::sqrt(theta_h / (kPi / 2)) * kMerlThetaH), 0, kMerlThetaH - 1);
   const int id = std::clamp(int(theta_d / (kPi / 2) * kMerlThetaD), 0, kMerlThetaD - 1);
   const int ip = std::clamp(int(phi_d / kPi * kMerlPhiD), 0, kMerlPhiD - 1);
-  return std::size_t(ip) + std::size_t(id) * kMerlPhiD + std::size_t(ih) * kMerlPhiD * kMerlThetaD;
+  return {ih, id, ip};
+}
+// Offset of a bin in one channel of the table.
+inline std::size_t merl_offset(int theta_h, int theta_d, int phi_d) {
+  return std::size_t(phi_d) + std::size_t(theta_d) * kMerlPhiD + std::size_t(theta_h) * kMerlPhiD * kMerlThetaD;
+}
+inline std::size_t merl_index(const Dir& wi, const Dir& wo) {
+  const MerlBin b = merl_bin(wi, wo);
+  return merl_offset(b.theta_h, b.theta_d, b.phi_d);
 }
 
 struct Merl {
@@ -47,6 +58,10 @@ struct Merl {
     return {rgb[i], rgb[i + kMerlChannelSize], rgb[i + 2 * kMerlChannelSize]};
   }
   double eval(const Dir& wi, const Dir& wo) const { return luminance(eval_rgb(wi, wo)); }
+  // The luminance of the bin at `offset` (merl_offset), the value eval returns for its pairs.
+  double luminance_at(std::size_t offset) const {
+    return luminance(Rgb{rgb[offset], rgb[offset + kMerlChannelSize], rgb[offset + 2 * kMerlChannelSize]});
+  }
 };
 
 }  // namespace brdfbake::models
