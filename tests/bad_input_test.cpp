@@ -7,6 +7,8 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/compiler/bake.h"
+#include "brdfbake/compiler/merl_file.h"
+#include "brdfbake/models/merl.h"
 #include "quadtree_builder.h"
 #include "test_support.h"
 
@@ -62,6 +64,28 @@ TEST(BadLibrary, WrongMerlSizeIsAnError) {
     FAIL() << "no error";
   } catch (const compiler::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("has 1000 bytes, a MERL file has 34992012"), std::string::npos) << e.what();
+  }
+}
+
+// A NaN, an infinity or a value beyond float range in the table is an error naming the entry
+// and its bin, not a bin silently baked as something else.
+TEST(BadLibrary, NonFiniteOrHugeMerlValueIsAnErrorNamingTheBin) {
+  TempDir dir;
+  const std::size_t entry = models::kMerlChannelSize + models::merl_offset(3, 20, 45);  // green
+  for (const double bad : {std::nan(""), HUGE_VAL, 1e300}) {
+    std::vector<double> table(3 * models::kMerlChannelSize, 100.0);
+    table[entry] = bad;
+    compiler::write_merl_file(dir.path("bad.binary"), table);
+    write_text(dir.path("library.json"), R"({"materials": [{"name": "t", "model": "merl", "file": "bad.binary"}]})");
+    try {
+      compiler::load_material_library(dir.path("library.json"), {});
+      FAIL() << "no error for " << bad;
+    } catch (const compiler::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bad.binary"), std::string::npos) << what;
+      EXPECT_NE(what.find("at entry " + std::to_string(entry) + " (green, theta_h bin 3, theta_d bin 20, phi_d bin 45)"), std::string::npos) << what;
+      EXPECT_NE(what.find(bad == 1e300 ? "too large" : "non-finite"), std::string::npos) << what;
+    }
   }
 }
 

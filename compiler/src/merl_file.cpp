@@ -3,11 +3,23 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <string>
 
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/models/merl.h"
 
 namespace brdfbake::compiler {
+
+namespace {
+// Where entry i of the file's table lies: channel and bin indices, for error messages.
+std::string bin_name(std::size_t i) {
+  static const char* const kChannel[3] = {"red", "green", "blue"};
+  const std::size_t c = i / models::kMerlChannelSize, k = i % models::kMerlChannelSize;
+  const std::size_t plane = std::size_t(models::kMerlThetaD) * models::kMerlPhiD;
+  return std::string(kChannel[c]) + ", theta_h bin " + std::to_string(k / plane) + ", theta_d bin " +
+         std::to_string(k % plane / models::kMerlPhiD) + ", phi_d bin " + std::to_string(k % models::kMerlPhiD);
+}
+}  // namespace
 
 std::vector<float> read_merl_file(const std::string& path, const std::string& label) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -28,10 +40,11 @@ std::vector<float> read_merl_file(const std::string& path, const std::string& la
   if (!in) throw InputError(label + ": cannot read measured file '" + path + "'");
   std::vector<float> rgb(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(raw[i]))
-      throw InputError(label + ": measured file '" + path + "' has a non-finite value at entry " + std::to_string(i));
     const double scaled = raw[i] * models::kMerlScale[i / models::kMerlChannelSize];
     rgb[i] = raw[i] < 0 ? 0.0f : static_cast<float>(scaled);
+    if (!std::isfinite(raw[i]) || !std::isfinite(rgb[i]))
+      throw InputError(label + ": measured file '" + path + "' has " + (std::isfinite(raw[i]) ? "a value too large" : "a non-finite value") +
+                       " (" + std::to_string(raw[i]) + ") at entry " + std::to_string(i) + " (" + bin_name(i) + ")");
   }
   return rgb;
 }
