@@ -25,6 +25,12 @@ constexpr double kTolerance = 3e-4, kThoroughTolerance = 1e-7;
 // Regime changes are looked for at this many steps over ψ, then bisected: a regime narrower
 // than a step (0.35°) may be missed, and is left to the adaptive rule.
 constexpr int kRegimeSteps = 512;
+// Cuts closer than this are one: rounding puts a kink of Poulin–Fournier 2e-8 from ψ = 0, and
+// the sliver between took a whole outer panel (15 inner integrals). A kink that far inside a
+// piece is invisible to its error, and a piece that narrow holds nothing: the paper's shape's
+// albedo took 0.93× the evaluations (its bake 0.967×), every result over 8 shapes × 55 wo within
+// 1.2e-13 of before.
+constexpr double kMinPiece = 1e-6;
 
 // Where the model's regime changes along ψ in (from, to), appended to `cuts`: every change seen
 // between two scan points, bisected to 1e-13.
@@ -98,7 +104,7 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   std::sort(candidates.begin(), candidates.end());
   std::vector<double> cuts = {first};
   for (double c : candidates)
-    if (c > cuts.back() + 1e-9 && c < kPi / 2 - 1e-9) cuts.push_back(c);
+    if (c > cuts.back() + kMinPiece && c < kPi / 2 - kMinPiece) cuts.push_back(c);
   cuts.push_back(kPi / 2);
   const int pieces = static_cast<int>(cuts.size()) - 1;
   const double span = cuts[pieces] - cuts[0];
