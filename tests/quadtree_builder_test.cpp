@@ -8,6 +8,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
+#include "albedo_quadrature.h"
 #include "evaluation_image.h"
 #include "quadtree_builder.h"
 #include "test_support.h"
@@ -42,6 +43,33 @@ TEST(QuadtreeBuilder, ProbesRaiseABoundThatMissedANarrowPeak) {
     EXPECT_GE(compiler::probed_bound(brdf, incident, map, leaf, low, 1000 + k, "m", &evaluations), peak) << "leaf " << k;
     EXPECT_EQ(compiler::probed_bound(brdf, incident, map, leaf, 1.01 * peak, 1000 + k, "m", &evaluations), 1.01 * peak);
   }
+}
+
+// A Cook–Torrance lobe (m 0.05) a few cells of the coarse grid wide: its image keeps that grid
+// with vertices interpolated from the sparser one, and bilinear interpolation over the convex
+// tails leaves the image's integral ~2 % high, past the 1 % cross-check. With those vertices
+// evaluated the image agrees with the quadrature, so the slice keeps the adaptive albedo
+// (within 1e-6 of the thorough one) instead of paying ~20× its evaluations for the thorough
+// rule.
+TEST(QuadtreeBuilder, AnInterpolationBiasAloneSendsNoSliceToTheThoroughAlbedo) {
+  const auto material = parse_material(R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.05}})");
+  const BrdfModel& brdf = material->brdf;
+  const DiskMap map = material->spec.disk_map;
+  const compiler::BakeSettings settings;  // depth 5: a 256 grid, 128 where that resolves g
+  const float theta = compiler::slice_theta(30, 90);
+  const Dir wo = incident_dir(30, 0);
+  std::uint64_t thorough_evaluations = 0, image_evaluations = 0;
+  const double thorough = compiler::directional_albedo(brdf, wo, true, &thorough_evaluations);
+  {
+    const compiler::EvaluationImage image(brdf, wo, map, compiler::EvaluationImage::resolution_for(settings.max_depth), "m",
+                                          compiler::EvaluationImage::coarsest_resolution_for(settings.max_depth));
+    ASSERT_TRUE(image.interpolated());
+    EXPECT_GT(image.integral(), 1.01 * thorough);
+    EXPECT_NEAR(image.evaluated_integral(brdf, wo, "m", &image_evaluations), thorough, 1e-5 * thorough);
+  }
+  const compiler::BuiltSlice slice = compiler::build_slice(brdf, theta, 0.0f, map, settings, 1, "m");
+  EXPECT_NEAR(slice.integral, thorough, 1e-6 * thorough);
+  EXPECT_LT(slice.evaluations, thorough_evaluations / 4);
 }
 
 }  // namespace

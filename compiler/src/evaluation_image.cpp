@@ -262,6 +262,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     mirror_rows(coarse);
     if (resolves(v, coarse)) {
       res_ = coarse;
+      interpolated_ = std::find(vertex_known.begin(), vertex_known.end(), 0) != vertex_known.end();
       return;
     }
     for (int j = coarse; j >= 0; --j)
@@ -607,6 +608,32 @@ double EvaluationImage::node_bound(int depth, int ix, int iy) const {
   check_current();
   const int l = levels_ - depth, side = res_ >> l;
   return bound_[level_offset_[l] + std::size_t(iy) * side + ix];
+}
+
+double EvaluationImage::evaluated_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label,
+                                          std::uint64_t* evaluations) const {
+  check_current();
+  const BrdfModel::Incident incident = brdf.incident(wo);
+  const int n = res_ + 1;
+  const double h = 2.0 / res_;
+  std::vector<double> g(std::size_t(n) * n, -1.0);  // -1: not evaluated yet
+  auto vertex = [&](int i, int j) {
+    double& v = g[std::size_t(j) * n + i];
+    if (v < 0) {
+      double px = -1 + i * h, py = -1 + j * h;
+      pull_inside_rim(&px, &py);
+      v = disk_function(brdf, incident, map_, px, py, label);
+      ++*evaluations;
+    }
+    return v;
+  };
+  double total = 0;
+  for (int j = 0; j < res_; ++j)
+    for (int i = 0; i < res_; ++i) {
+      const double area = cell_disk_area(-1 + i * h, -1 + j * h, h);
+      if (area > 0) total += area * 0.25 * (vertex(i, j) + vertex(i + 1, j) + vertex(i, j + 1) + vertex(i + 1, j + 1));
+    }
+  return total;
 }
 
 double EvaluationImage::node_integral(int depth, int ix, int iy) const {

@@ -182,12 +182,17 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // (those only steer the subdivision; sampling is exact whatever their error).
   // The image's own estimate is a check on it: a lobe narrower than the first azimuth spacing
   // can pass unseen by the adaptive pass, never by the image. When they disagree by more than
-  // 1 %, the quadrature is redone thoroughly (512 azimuths a ring to start with, 100× tighter).
+  // 1 %, the quadrature is redone thoroughly (512 azimuths a ring to start with, 100× tighter),
+  // unless the image interpolated vertices and its estimate with them evaluated agrees: that
+  // bias alone sent 66 of Cook–Torrance m 0.05's 90 slices to the thorough rule (~290 000
+  // evaluations each, against 13 400 for the vertices), none of which it moved by 1.2e-7.
   if (out.envelope > 0) {
-    const double image_estimate = image.integral();
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations, &image);
-    if (!brdf.piecewise_constant() &&  // measured data gets its fixed fine rule already
-        std::fabs(out.integral - image_estimate) > kAlbedoCrossCheck * std::max(out.integral, image_estimate))
+    auto disagrees = [&](double estimate) {
+      return std::fabs(out.integral - estimate) > kAlbedoCrossCheck * std::max(out.integral, estimate);
+    };
+    if (!brdf.piecewise_constant() && disagrees(image.integral()) &&  // measured data gets its fixed fine rule already
+        (!image.interpolated() || disagrees(image.evaluated_integral(brdf, wo, label, &out.evaluations))))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations, &image);
   }
   return out;
