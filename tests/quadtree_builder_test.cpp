@@ -49,8 +49,8 @@ TEST(QuadtreeBuilder, ProbesRaiseABoundThatMissedANarrowPeak) {
 // with vertices interpolated from the sparser one, and bilinear interpolation over the convex
 // tails leaves the image's integral ~2 % high, past the 1 % cross-check. With those vertices
 // evaluated the image agrees with the quadrature, so the slice keeps the adaptive albedo
-// (within 1e-6 of the thorough one) instead of paying ~20× its evaluations for the thorough
-// rule.
+// (within 1e-6 of the thorough one) instead of also paying for the thorough rule, which alone
+// takes over 4× the slice's evaluations.
 TEST(QuadtreeBuilder, AnInterpolationBiasAloneSendsNoSliceToTheThoroughAlbedo) {
   const auto material = parse_material(R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.05}})");
   const BrdfModel& brdf = material->brdf;

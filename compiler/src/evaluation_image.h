@@ -69,8 +69,8 @@ class EvaluationImage {
 
   std::uint64_t generation_ = 0;  // which image of its thread this is
   int res_ = 0, levels_ = 0;
-  bool transposed_ = false;
-  bool interpolated_ = false;  // see interpolated()  // while building a slice symmetric about x = 0 (see the constructor)
+  bool transposed_ = false;    // while building a slice symmetric about x = 0 (see the constructor)
+  bool interpolated_ = false;  // see interpolated()
   DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "brdfbake/compiler/material_library.h"
@@ -41,10 +42,11 @@ std::vector<float> read_merl_file(const std::string& path, const std::string& la
   std::vector<float> rgb(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double scaled = raw[i] * models::kMerlScale[i / models::kMerlChannelSize];
+    const bool finite = std::isfinite(raw[i]), fits = scaled <= std::numeric_limits<float>::max();  // a cast beyond is undefined
+    if (!finite || !fits)
+      throw InputError(label + ": measured file '" + path + "' has " + (finite ? "a value too large" : "a non-finite value") + " (" +
+                       std::to_string(raw[i]) + ") at entry " + std::to_string(i) + " (" + bin_name(i) + ")");
     rgb[i] = raw[i] < 0 ? 0.0f : static_cast<float>(scaled);
-    if (!std::isfinite(raw[i]) || !std::isfinite(rgb[i]))
-      throw InputError(label + ": measured file '" + path + "' has " + (std::isfinite(raw[i]) ? "a value too large" : "a non-finite value") +
-                       " (" + std::to_string(raw[i]) + ") at entry " + std::to_string(i) + " (" + bin_name(i) + ")");
   }
   return rgb;
 }
