@@ -8,6 +8,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
+#include "brdfbake/slice_incident.h"
 #include "albedo_quadrature.h"
 #include "evaluation_image.h"
 #include "quadtree_builder.h"
@@ -45,31 +46,38 @@ TEST(QuadtreeBuilder, ProbesRaiseABoundThatMissedANarrowPeak) {
   }
 }
 
-// A Cook–Torrance lobe (m 0.05) a few cells of the coarse grid wide: its image keeps that grid
-// with vertices interpolated from the sparser one, and bilinear interpolation over the convex
-// tails leaves the image's integral ~2 % high, past the 1 % cross-check. With those vertices
-// evaluated the image agrees with the quadrature, so the slice keeps the adaptive albedo
-// (within 1e-6 of the thorough one) instead of also paying for the thorough rule, which alone
-// takes over 4× the slice's evaluations.
-TEST(QuadtreeBuilder, AnInterpolationBiasAloneSendsNoSliceToTheThoroughAlbedo) {
-  const auto material = parse_material(R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.05}})");
-  const BrdfModel& brdf = material->brdf;
-  const DiskMap map = material->spec.disk_map;
-  const compiler::BakeSettings settings;  // depth 5: a 256 grid, 128 where that resolves g
-  const float theta = compiler::slice_theta(30, 90);
-  const Dir wo = incident_dir(30, 0);
-  std::uint64_t thorough_evaluations = 0, image_evaluations = 0;
-  const double thorough = compiler::directional_albedo(brdf, wo, true, &thorough_evaluations);
-  {
-    const compiler::EvaluationImage image(brdf, wo, map, compiler::EvaluationImage::resolution_for(settings.max_depth), "m",
-                                          compiler::EvaluationImage::coarsest_resolution_for(settings.max_depth));
-    ASSERT_TRUE(image.interpolated());
-    EXPECT_GT(image.integral(), 1.01 * thorough);
-    EXPECT_NEAR(image.evaluated_integral(brdf, wo, "m", &image_evaluations), thorough, 1e-5 * thorough);
+// Two slices whose image integral is over 1 % off while the adaptive albedo is right: a
+// Cook–Torrance lobe (m 0.05) a few coarse cells wide, whose image interpolates vertices over
+// its convex tails (~2 % high), and a Ward lobe (α 0.01) squeezed against the rim at 79°,
+// narrower than a cell (~28 % high). The checked integral agrees with the albedo, so each slice
+// keeps its adaptive albedo (within 1e-6 of the thorough one) instead of also paying for the
+// thorough rule, which alone takes more evaluations than the whole slice.
+TEST(QuadtreeBuilder, TheImagesOwnErrorSendsNoSliceToTheThoroughAlbedo) {
+  struct Case {
+    const char* entry;
+    double theta_deg;
+  };
+  const Case cases[] = {{R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.05}})", 30},
+                        {R"({"name": "m", "model": "ward", "params": {"rho_d": 0, "rho_s": 1, "alpha_x": 0.01}})", 79}};
+  for (const Case& c : cases) {
+    const auto material = parse_material(c.entry);
+    const BrdfModel& brdf = material->brdf;
+    const DiskMap map = material->spec.disk_map;
+    const compiler::BakeSettings settings;  // depth 5: a 256 grid, 128 where that resolves g
+    const float theta = compiler::slice_theta(int(c.theta_deg), 90);
+    const Dir wo = fb::slice_incident(theta, 0.0f).wo;
+    std::uint64_t thorough_evaluations = 0, check_evaluations = 0;
+    const double thorough = compiler::directional_albedo(brdf, wo, true, &thorough_evaluations);
+    {
+      const compiler::EvaluationImage image(brdf, wo, map, compiler::EvaluationImage::resolution_for(settings.max_depth), "m",
+                                            compiler::EvaluationImage::coarsest_resolution_for(settings.max_depth));
+      EXPECT_GT(image.integral(), 1.01 * thorough) << c.entry;
+      EXPECT_NEAR(image.checked_integral(brdf, wo, "m", &check_evaluations), thorough, 2e-3 * thorough) << c.entry;
+    }
+    const compiler::BuiltSlice slice = compiler::build_slice(brdf, theta, 0.0f, map, settings, 1, "m");
+    EXPECT_NEAR(slice.integral, thorough, 1e-6 * thorough) << c.entry;
+    EXPECT_LT(slice.evaluations, thorough_evaluations) << c.entry;
   }
-  const compiler::BuiltSlice slice = compiler::build_slice(brdf, theta, 0.0f, map, settings, 1, "m");
-  EXPECT_NEAR(slice.integral, thorough, 1e-6 * thorough);
-  EXPECT_LT(slice.evaluations, thorough_evaluations / 4);
 }
 
 }  // namespace

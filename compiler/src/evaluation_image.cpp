@@ -262,7 +262,6 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     mirror_rows(coarse);
     if (resolves(v, coarse)) {
       res_ = coarse;
-      interpolated_ = std::find(vertex_known.begin(), vertex_known.end(), 0) != vertex_known.end();
       return;
     }
     for (int j = coarse; j >= 0; --j)
@@ -463,11 +462,12 @@ double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incid
 }
 
 void EvaluationImage::transpose_level_zero() {
-  auto transpose = [](std::vector<double>& t, int side) {
+  auto transpose = [](auto& t, int side) {
     for (int j = 0; j < side; ++j)
       for (int i = j + 1; i < side; ++i) std::swap(t[std::size_t(j) * side + i], t[std::size_t(i) * side + j]);
   };
   transpose(vertices_, res_ + 1);
+  transpose(scratch.vertex_known, res_ + 1);  // for checked_integral
   transpose(bound_, res_);  // level 0 comes first
   transpose(integral_, res_);
   transposed_ = false;
@@ -610,29 +610,70 @@ double EvaluationImage::node_bound(int depth, int ix, int iy) const {
   return bound_[level_offset_[l] + std::size_t(iy) * side + ix];
 }
 
-double EvaluationImage::evaluated_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label,
-                                          std::uint64_t* evaluations) const {
+// The trapezoid rule's error hides where g changes within a cell: a lobe squeezed against the
+// rim at grazing incidence is narrower than a cell, and integral() is then 10–200 % off (Ward
+// α 0.01 at 79°: +28 %) while the quadrature is right. Each cell's integral is uncertain by at
+// most (bound − least corner) × area; the most uncertain cells, in that order, are integrated
+// on kCheckSubgrid² midpoints until what is left of the uncertainty is kCheckShare of the total
+// (at most kCheckCells cells). Over Cook–Torrance m 0.03 / 0.05, Ward α 0.01 and Blinn n 10⁴ at
+// 70°–85° that came within 1.5e-3 of the thorough albedo (Ward and Blinn within 8e-5), for
+// 2 000–19 000 evaluations (and those of the interpolated vertices) where the thorough rule
+// takes 290 000–440 000.
+constexpr int kCheckSubgrid = 8, kCheckCells = 300;
+constexpr double kCheckShare = 0.003;
+
+double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label,
+                                         std::uint64_t* evaluations) const {
   check_current();
   const BrdfModel::Incident incident = brdf.incident(wo);
   const int n = res_ + 1;
   const double h = 2.0 / res_;
-  std::vector<double> g(std::size_t(n) * n, -1.0);  // -1: not evaluated yet
-  auto vertex = [&](int i, int j) {
-    double& v = g[std::size_t(j) * n + i];
-    if (v < 0) {
-      double px = -1 + i * h, py = -1 + j * h;
-      pull_inside_rim(&px, &py);
-      v = disk_function(brdf, incident, map_, px, py, label);
-      ++*evaluations;
-    }
-    return v;
+  auto g_at = [&](double px, double py) {
+    pull_inside_rim(&px, &py);
+    ++*evaluations;
+    return disk_function(brdf, incident, map_, px, py, label);
   };
-  double total = 0;
+  // Interpolated vertices evaluated (bilinear over a convex tail overestimates it: ~2 % for a
+  // lobe a few coarse cells wide), the others as the image has them.
+  std::vector<double> g(vertices_.begin(), vertices_.begin() + std::ptrdiff_t(n) * n);
+  std::vector<unsigned char> done(scratch.vertex_known.begin(), scratch.vertex_known.begin() + std::ptrdiff_t(n) * n);
+  auto vertex = [&](int i, int j) {
+    const std::size_t at = std::size_t(j) * n + i;
+    if (!done[at]) g[at] = g_at(-1 + i * h, -1 + j * h), done[at] = 1;
+    return g[at];
+  };
+  struct Cell {
+    double uncertainty, area, trapezoid;
+    int i, j;
+  };
+  std::vector<Cell> cells;
+  double total = 0, uncertain = 0;
   for (int j = 0; j < res_; ++j)
     for (int i = 0; i < res_; ++i) {
       const double area = cell_disk_area(-1 + i * h, -1 + j * h, h);
-      if (area > 0) total += area * 0.25 * (vertex(i, j) + vertex(i + 1, j) + vertex(i, j + 1) + vertex(i + 1, j + 1));
+      if (!(area > 0)) continue;
+      const double c[4] = {vertex(i, j), vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)};
+      const double trapezoid = area * 0.25 * (c[0] + c[1] + c[2] + c[3]);
+      const double u = std::max(0.0, bound_[std::size_t(j) * res_ + i] - std::min({c[0], c[1], c[2], c[3]})) * area;
+      cells.push_back({u, area, trapezoid, i, j});
+      total += trapezoid, uncertain += u;
     }
+  auto more_uncertain = [](const Cell& a, const Cell& b) { return a.uncertainty != b.uncertainty ? a.uncertainty > b.uncertainty : a.j != b.j ? a.j < b.j : a.i < b.i; };
+  const std::size_t refined = std::min<std::size_t>(kCheckCells, cells.size());
+  std::partial_sort(cells.begin(), cells.begin() + std::ptrdiff_t(refined), cells.end(), more_uncertain);
+  const double step = h / kCheckSubgrid;
+  for (std::size_t k = 0; k < refined && uncertain > kCheckShare * total; ++k) {
+    const Cell& c = cells[k];
+    double sum = 0;
+    int inside = 0;
+    for (int b = 0; b < kCheckSubgrid; ++b)
+      for (int a = 0; a < kCheckSubgrid; ++a) {
+        const double px = -1 + c.i * h + (a + 0.5) * step, py = -1 + c.j * h + (b + 0.5) * step;
+        if (px * px + py * py < 1.0) sum += g_at(px, py), ++inside;
+      }
+    if (inside > 0) total += c.area * sum / inside - c.trapezoid;  // rim cells: the mean inside, times the exact area
+    uncertain -= c.uncertainty;
+  }
   return total;
 }
 

@@ -38,13 +38,10 @@ class EvaluationImage {
   // The whole disk's integral (trapezoid rule): the slice's albedo to within a few per cent,
   // which scales the albedo rules' tolerances and cross-checks their result.
   double integral() const { return node_integral(0, 0, 0); }
-  // Whether the grid kept has vertices interpolated from the sparser one (where it resolves g).
-  bool interpolated() const { return interpolated_; }
-  // integral() with every vertex of the grid evaluated: bilinear interpolation overestimates a
-  // convex tail, which leaves integral() up to 2.4 % high for a lobe a few cells wide
-  // (Cook–Torrance m 0.03 and 0.05 below 80°) where the evaluated trapezoid is within 1.4e-6 of
-  // the albedo. Adds its evaluations to *evaluations.
-  double evaluated_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label, std::uint64_t* evaluations) const;
+  // integral() made a check on the albedo quadrature: interpolated vertices evaluated and the
+  // cells whose integral is least certain integrated on a fine grid (see the .cpp). Adds its
+  // evaluations to *evaluations.
+  double checked_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label, std::uint64_t* evaluations) const;
   // The largest g the image shows on the ring of directions with cos θ = z (bilinear between
   // the vertices inside the disk, every half cell along the circle). When no vertex of the
   // cells it crosses exceeds `below`, returns that cheaper bound (≤ below) instead. Anisotropic
@@ -70,7 +67,6 @@ class EvaluationImage {
   std::uint64_t generation_ = 0;  // which image of its thread this is
   int res_ = 0, levels_ = 0;
   bool transposed_ = false;    // while building a slice symmetric about x = 0 (see the constructor)
-  bool interpolated_ = false;  // see interpolated()
   DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.

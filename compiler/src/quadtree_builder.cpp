@@ -183,16 +183,18 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
   // The image's own estimate is a check on it: a lobe narrower than the first azimuth spacing
   // can pass unseen by the adaptive pass, never by the image. When they disagree by more than
   // 1 %, the quadrature is redone thoroughly (512 azimuths a ring to start with, 100× tighter),
-  // unless the image interpolated vertices and its estimate with them evaluated agrees: that
-  // bias alone sent 66 of Cook–Torrance m 0.05's 90 slices to the thorough rule (~290 000
-  // evaluations each, against 13 400 for the vertices), none of which it moved by 1.2e-7.
+  // unless the image's checked integral (interpolated vertices evaluated, its least certain
+  // cells refined) agrees: the image's own errors had sent 69 of Cook–Torrance m 0.05's 90
+  // slices and 19 of Ward α 0.01's to the thorough rule (290 000–440 000 evaluations each).
+  // Over the stress catalogue and those sharp lobes, 300 reruns became 18, and the adaptive
+  // albedos kept instead are within 2.6e-5 of the thorough ones (grazing Cook–Torrance).
   if (out.envelope > 0) {
     out.integral = directional_albedo(brdf, wo, false, &out.evaluations, &image);
     auto disagrees = [&](double estimate) {
       return std::fabs(out.integral - estimate) > kAlbedoCrossCheck * std::max(out.integral, estimate);
     };
     if (!brdf.piecewise_constant() && disagrees(image.integral()) &&  // measured data gets its fixed fine rule already
-        (!image.interpolated() || disagrees(image.evaluated_integral(brdf, wo, label, &out.evaluations))))
+        disagrees(image.checked_integral(brdf, wo, label, &out.evaluations)))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations, &image);
   }
   return out;
