@@ -654,7 +654,8 @@ double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, c
       if (!(area > 0)) continue;
       const double c[4] = {vertex(i, j), vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)};
       const double trapezoid = area * 0.25 * (c[0] + c[1] + c[2] + c[3]);
-      const double u = std::max(0.0, bound_[std::size_t(j) * res_ + i] - std::min({c[0], c[1], c[2], c[3]})) * area;
+      const double bound = bound_[std::size_t(j) * res_ + i] / kRelativeMargin;  // the margin is no doubt about g
+      const double u = std::max(0.0, bound - std::min({c[0], c[1], c[2], c[3]})) * area;
       cells.push_back({u, area, trapezoid, i, j});
       total += trapezoid, uncertain += u;
     }
