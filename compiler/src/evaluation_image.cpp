@@ -611,8 +611,8 @@ double EvaluationImage::node_bound(int depth, int ix, int iy) const {
 }
 
 // The trapezoid rule's error hides where g changes within a cell: a lobe squeezed against the
-// rim at grazing incidence is narrower than a cell, and integral() is then 10–200 % off (Ward
-// α 0.01 at 79°: +28 %) while the quadrature is right. Each cell's integral is uncertain by at
+// rim at grazing incidence is narrower than a cell, and integral() is then up to 200 % off
+// (Ward α 0.01 at 79°: +28 %) while the quadrature is right. Each cell's integral is uncertain by at
 // most (bound − least corner) × area; the most uncertain cells, in that order, are integrated
 // on kCheckSubgrid² midpoints until what is left of the uncertainty is kCheckShare of the total
 // (at most kCheckCells cells). Over Cook–Torrance m 0.03 / 0.05, Ward α 0.01 and Blinn n 10⁴ at
