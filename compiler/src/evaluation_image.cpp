@@ -42,11 +42,13 @@ double cell_disk_area(double x0, double y0, double h) {
 }  // namespace
 
 namespace {
-// g at direction wi, after the model's value has passed the checks every bake applies.
-double checked_disk_value(const BrdfModel& brdf, const Dir& wi, const BrdfModel::Incident& incident, DiskMap map, const std::string& label) {
-  const double f = brdf.eval_luminance(wi, incident);
-  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, incident.wo(), f);
+// g at direction wi for the model's value f there, after f has passed the checks every bake applies.
+double checked_g(double f, const Dir& wi, const Dir& wo, DiskMap map, const std::string& label) {
+  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, wo, f);
   return disk_function_value(map, wi, f);
+}
+double checked_disk_value(const BrdfModel& brdf, const Dir& wi, const BrdfModel::Incident& incident, DiskMap map, const std::string& label) {
+  return checked_g(brdf.eval_luminance(wi, incident), wi, incident.wo(), map, label);
 }
 }  // namespace
 
@@ -60,9 +62,7 @@ double measured_disk_value(const models::Merl& table, const BrdfModel::Incident&
                            const std::string& label, models::MerlBin* bin) {
   const Dir wi = disk_to_direction(map, px, py);
   *bin = models::merl_bin(wi, incident.wo());
-  const double f = table.luminance_at(models::merl_offset(bin->theta_h, bin->theta_d, bin->phi_d));
-  if (!(f >= 0) || !std::isfinite(f)) bad_value(label, wi, incident.wo(), f);
-  return disk_function_value(map, wi, f);
+  return checked_g(table.luminance_at(models::merl_offset(bin->theta_h, bin->theta_d, bin->phi_d)), wi, incident.wo(), map, label);
 }
 
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh

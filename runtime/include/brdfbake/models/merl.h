@@ -54,14 +54,12 @@ struct Merl {
 
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0 || rgb == nullptr) return {};
-    const std::size_t i = merl_index(wi, wo);
-    return {rgb[i], rgb[i + kMerlChannelSize], rgb[i + 2 * kMerlChannelSize]};
+    return rgb_at(merl_index(wi, wo));
   }
   double eval(const Dir& wi, const Dir& wo) const { return luminance(eval_rgb(wi, wo)); }
-  // The luminance of the bin at `offset` (merl_offset), the value eval returns for its pairs.
-  double luminance_at(std::size_t offset) const {
-    return luminance(Rgb{rgb[offset], rgb[offset + kMerlChannelSize], rgb[offset + 2 * kMerlChannelSize]});
-  }
+  // The bin at `offset` (merl_offset) and its luminance: what eval_rgb and eval return for its pairs.
+  Rgb rgb_at(std::size_t offset) const { return {rgb[offset], rgb[offset + kMerlChannelSize], rgb[offset + 2 * kMerlChannelSize]}; }
+  double luminance_at(std::size_t offset) const { return luminance(rgb_at(offset)); }
 };
 
 }  // namespace brdfbake::models
