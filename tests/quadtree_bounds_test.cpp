@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
@@ -80,6 +81,11 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       }
       if (volume > 0 && n_max * integral < volume * 1.05 && leaf_depth[i] == max_depth) depth_limited = true;
       if (volume == 0) continue;  // an empty leaf is never picked
+      // Stored at bfloat16 precision (rounded up), so that zstd drops the low half of every bound.
+      std::uint32_t bits;
+      const float bound = leaf->bound();
+      std::memcpy(&bits, &bound, sizeof bits);
+      EXPECT_EQ(bits & 0xffffu, 0u) << c.name << " θ=" << s->theta() << " leaf " << i << " bound " << bound;
       // 64 probes a leaf, and at least 4096 a slice however few leaves it has.
       const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
       for (int k = 0; k < count; ++k) {

@@ -30,8 +30,9 @@ class Fnv1a64 {
   std::uint64_t h_ = 0xcbf29ce484222325ull;
 };
 
-// Measured (a 90-slice Ward section, 617 KB raw): level 6 gives 38.5 KB in ~0.01 s, level 19
-// 36.8 KB in ~0.3 s. A measured table (megabytes) gets level 3.
+// Measured on the example library (11 materials, 8.4 MB raw, bounds at bfloat16 precision):
+// level 3 gives 410 KB, 6 and 9 383 KB, 19 361 KB for +1.4 s of a 1.0 s bake (`--threads 2`).
+// A measured table (megabytes of noisy floats) gets level 3.
 int compression_level(std::size_t bytes) { return bytes > (4u << 20) ? 3 : 6; }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <unordered_map>
 
@@ -28,10 +29,22 @@ struct PendingNode {
   int depth, ix, iy;
 };
 
-float round_up(double v) {
+// The float a leaf stores for bound v: never below v, and with 8 significant bits (bfloat16's
+// precision, steps of 0.8 % at most), so that the low 16 bits of every stored bound are zero and
+// zstd squeezes them out: the example library's file 753 → 383 KB (each material 3–73 % smaller,
+// brushed Ward–Dür 321 → 163 KB) for −0.4 … +0.35 % mean trials. A bound that would round up
+// past the largest float keeps full precision instead.
+float stored_bound(double v) {
   float f = static_cast<float>(v);
   if (double(f) < v) f = std::nextafter(f, INFINITY);
-  return f;
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  constexpr std::uint32_t kDropped = 0xffffu;
+  if (!(f > 0) || !(bits & kDropped)) return f;
+  const std::uint32_t up = (bits | kDropped) + 1;
+  float g;
+  std::memcpy(&g, &up, sizeof g);
+  return std::isfinite(g) ? g : f;
 }
 // The leaf's fitted rectangle on the file's grid, rounded outwards but never leaving the
 // leaf's square (the squares are an exact dyadic partition on that grid; keeping inside them
@@ -160,7 +173,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     }
     // The test again on what would be stored (grid rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.
-    const double stored = fb::leaf_area(leaf) * double(round_up(safe));
+    const double stored = fb::leaf_area(leaf) * double(stored_bound(safe));
     if (split_by_image || too_loose(stored)) {
       const auto first = static_cast<std::uint32_t>(out.nodes.size());
       out.nodes[n.index] = fb::Node(first);
@@ -171,7 +184,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
       continue;
     }
     out.nodes[n.index] = fb::Node(kLeafBit | leaf_index);
-    leaf.mutate_bound(round_up(safe));
+    leaf.mutate_bound(stored_bound(safe));
     const double stored_volume = fb::leaf_volume(leaf);
     if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
     out.envelope += stored_volume;

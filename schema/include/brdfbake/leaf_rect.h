@@ -1,5 +1,5 @@
 // Decoding and encoding of a leaf's rejection rectangle (fb::Leaf stores it on a 2^-15 grid
-// over [−1, 1]²; 16-bit integers instead of four floats keep a leaf at 20 bytes).
+// over [−1, 1]²; 16-bit integers instead of four floats keep a leaf at 12 bytes).
 #pragma once
 
 #include <algorithm>
