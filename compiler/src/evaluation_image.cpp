@@ -29,14 +29,16 @@ constexpr double kRelativeMargin = 1.01;
   throw InputError(s.str());
 }
 
-// Area of the cell [x0, x0+h]² inside the disk; the exact formula only where the circle cuts it.
-double cell_disk_area(double x0, double y0, double h) {
+// Area of the cell [x0, x0+h]² inside the disk; the exact formula only where the circle cuts it
+// (out of line: the image asks for every cell, and few are cut).
+[[gnu::noinline]] double cut_cell_area(double x0, double y0, double h) { return rect_disk_area(x0, y0, x0 + h, y0 + h); }
+inline double cell_disk_area(double x0, double y0, double h) {
   const double nx = std::min(std::fabs(x0), std::fabs(x0 + h)), ny = std::min(std::fabs(y0), std::fabs(y0 + h));
   const double fx = std::max(std::fabs(x0), std::fabs(x0 + h)), fy = std::max(std::fabs(y0), std::fabs(y0 + h));
   const double near2 = (x0 < 0 && x0 + h > 0 ? 0 : nx * nx) + (y0 < 0 && y0 + h > 0 ? 0 : ny * ny);
   if (near2 >= 1.0) return 0.0;
   if (fx * fx + fy * fy <= 1.0) return h * h;
-  return rect_disk_area(x0, y0, x0 + h, y0 + h);
+  return cut_cell_area(x0, y0, h);
 }
 
 }  // namespace
@@ -122,11 +124,15 @@ template <class At>
 bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
   const double px = -1 + i * h, py = -1 + j * h, rim_band = 1 - 2 * h;
   if (px * px + py * py >= rim_band * rim_band) return false;
+  // The neighbourhood's max is at least the vertex's own value: a vertex that bends too little
+  // against that is resolved without the max (most of them; the test runs on every vertex).
+  const double bend = kCurvatureFactor * concavity(at, i, j);
+  if (!(bend > kUnresolvedGrid * at(i, j))) return false;
   double local = 0;
   for (int dj = -1; dj <= 1; ++dj)
     for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
   if (!(local >= kNegligible * peak) || !(local > 0)) return false;
-  return kCurvatureFactor * concavity(at, i, j) > kUnresolvedGrid * local;
+  return bend > kUnresolvedGrid * local;
 }
 // Whether the vertex grid of `side` cells resolves g well enough to keep. Only vertices inside
 // the disk and two steps from its rim: beyond it the values are continued from the rim (and
@@ -174,6 +180,27 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
 // 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
+
+// Per vertex of a res-cell grid, row by row: its band of radius h/2 (ring_peak's), or
+// kBeyondRim where vertex_g is 0 (the rim's continued values are not g). The same for every
+// image of that resolution: computed once a thread, not a square root per vertex per slice.
+constexpr std::uint16_t kBeyondRim = 0xffff;  // bands reach res + 1 ≤ 1025 (max_depth ≤ 8)
+const std::vector<std::uint16_t>& radial_bands(int res) {
+  thread_local int cached = 0;
+  thread_local std::vector<std::uint16_t> band;
+  if (cached != res) {
+    const int n = res + 1;
+    const double h = 2.0 / res;
+    band.assign(std::size_t(n) * n, kBeyondRim);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double px = -1 + i * h, py = -1 + j * h, r = std::sqrt(px * px + py * py);
+        if (px * px + py * py < 1.0) band[std::size_t(j) * n + i] = static_cast<std::uint16_t>(r / (0.5 * h));
+      }
+    cached = res;
+  }
+  return band;
+}
 }  // namespace
 
 // At least 8 cells across a finest leaf for shallow trees, 256 cells from depth 5 (the paper's
@@ -296,12 +323,11 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   // models asks for it (not the axial one of parallel cylinders).
   const bool rings_ask = brdf.anisotropic() && !brdf.cross_section_axis(nullptr);
   radial_peak_.assign(rings_ask ? std::size_t(res_ + 4) : 0, 0.0);
-  for (int j = 0; j < n && !radial_peak_.empty(); ++j)
-    for (int i = 0; i < n; ++i) {
-      const double px = -1 + i * h, py = -1 + j * h, r = std::sqrt(px * px + py * py);
-      const auto band = static_cast<std::size_t>(r / (0.5 * h));
-      if (band < radial_peak_.size()) radial_peak_[band] = std::max(radial_peak_[band], vertex_g(i, j));
-    }
+  if (!radial_peak_.empty()) {
+    const std::vector<std::uint16_t>& band = radial_bands(res_);
+    for (std::size_t k = 0; k < band.size(); ++k)
+      if (band[k] != kBeyondRim) radial_peak_[band[k]] = std::max(radial_peak_[band[k]], v[k]);
+  }
   auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
   const std::vector<unsigned char>& vertex_known = scratch.vertex_known;
   auto known_vertex = [&](int i, int j) { return vertex_known[std::size_t(j) * n + i] != 0; };
@@ -359,9 +385,10 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   concave_at.assign(std::size_t(n) * n, 0.0);
   for (int j = 1; j < res_; ++j)
     for (int i = 1; i < res_; ++i) {
-      const double c = at(i, j), dx = at(i + 1, j) - 2 * c + at(i - 1, j), dy = at(i, j + 1) - 2 * c + at(i, j - 1);
-      curvature[std::size_t(j) * n + i] = std::fabs(dx) + std::fabs(dy);
-      concave_at[std::size_t(j) * n + i] = bends_down(dx, dy);
+      const std::size_t k = std::size_t(j) * n + i;  // interior: every neighbour is on the grid
+      const double c = v[k], dx = v[k + 1] - 2 * c + v[k - 1], dy = v[k + n] - 2 * c + v[k - n];
+      curvature[k] = std::fabs(dx) + std::fabs(dy);
+      concave_at[k] = bends_down(dx, dy);
     }
 
   levels_ = 0;
@@ -386,9 +413,9 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       bool interpolated = false;
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
-          const std::size_t corner = std::size_t(std::min(j + dj, res_)) * n + std::min(i + di, res_);
-          corner_max = std::max(corner_max, at(i + di, j + dj));
-          sum += at(i + di, j + dj);
+          const std::size_t corner = std::size_t(j + dj) * n + (i + di);  // i, j < res: on the grid
+          corner_max = std::max(corner_max, v[corner]);
+          sum += v[corner];
           curv = std::max(curv, curvature[corner]);
           concave = std::max(concave, concave_at[corner]);
           interpolated = interpolated || !vertex_known[corner];
