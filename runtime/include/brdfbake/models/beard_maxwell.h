@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/models/fresnel.h"
 #include "brdfbake/vec.h"
 
@@ -37,7 +38,7 @@ struct BeardMaxwell {
       const double beta = std::acos(cd) * kDeg;
       so = (1 + theta_n / omega * std::exp(-2 * beta / tau)) / (1 + theta_n / omega);
     }
-    const double facet = fresnel_complex(cd, n, k) * inv_r0 * rho_fs * std::exp(-ratio * ratio) * h.z * h.z / (ci * co) * so;
+    const double facet = fresnel_complex(cd, n, k) * inv_r0 * rho_fs * exp_or_zero(-ratio * ratio) * h.z * h.z / (ci * co) * so;
     return facet + rho_d + 2 * rho_v / (ci + co);
   }
 };

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <algorithm>
 #include <cmath>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/models/fresnel.h"
 #include "brdfbake/vec.h"
 
@@ -28,7 +29,7 @@ struct CookTorrance {
     const Dir h = normalize(wi + wo);
     const double ch = h.z, cd = std::max(dot(h, wi), 1e-12);
     const double ch2 = ch * ch, m2 = m * m;
-    const double d = std::exp((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
+    const double d = exp_or_zero((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
     // G / (ci co) taken term by term so that it stays finite as ci or co go to 0:
     // min(1, a co, a ci) / (ci co) = min(1/(ci co), a/ci, a/co) with a = 2 ch / cd.
     const double a = 2 * ch / cd;

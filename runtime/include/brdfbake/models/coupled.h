@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/models/fresnel.h"
 #include "brdfbake/models/gauss_legendre.h"
 #include "brdfbake/vec.h"
@@ -34,7 +35,7 @@ struct Coupled {
   double specular(const Dir& wi, const Dir& wo) const {
     const Dir h = normalize(wi + wo);
     const double ch2 = h.z * h.z, m2 = m * m, cd = std::max(dot(h, wi), 1e-12);
-    const double d = std::exp((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
+    const double d = exp_or_zero((ch2 - 1) / (m2 * ch2)) / (kPi * m2 * ch2 * ch2);
     return fresnel_schlick(f0, cd) * d / (4 * cd * cd);
   }
   double table(double c) const { return interpolate(albedo, std::sqrt(std::clamp(c, 0.0, 1.0))); }

@@ -69,6 +69,12 @@ inline double cos_within_pi(double x) {
   return c;
 }
 
+// std::exp(x) bit for bit, but 0 without a call below −746, where e^x rounds to 0 anyway and
+// libm takes its underflow path (errno, a second call): a glossy lobe's far tail, which is
+// many of a slice's directions. Brushed Ward–Dür's bake −7 % (0.59–0.60 → 0.53–0.57 s, one
+// thread, interleaved runs); samples unchanged within the benchmark's noise.
+inline double exp_or_zero(double x) { return x < -746.0 ? 0.0 : std::exp(x); }
+
 // e^x for x ≤ 0, inline and without errno, overflow or NaN-to-0 handling (0 below −708,
 // where e^x leaves the normal range; NaN stays NaN): HTSG's series takes ~20 exponentials an
 // evaluation, and libm's exp, called, was ~40 % of its time. e^x = 2^k · 2^(j/64) · e^r with

@@ -7,6 +7,7 @@
 #pragma once
 #include <cstddef>
 #include <cmath>
+#include "brdfbake/models/elementary.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -33,7 +34,7 @@ struct Ward {
     if (ci <= 0 || co <= 0) return 0.0;
     const Dir h = wi + wo;  // hz >= ci + co > 0: no division by zero below
     const double ex = h.x / alpha_x, ey = h.y / alpha_y;
-    const double lobe = std::exp(-(ex * ex + ey * ey) / (h.z * h.z));
+    const double lobe = exp_or_zero(-(ex * ex + ey * ey) / (h.z * h.z));
     double s = 0;
     switch (variant) {
       case WardVariant::ward: s = 1.0 / (4 * kPi * alpha_x * alpha_y * std::sqrt(ci * co)); break;
