@@ -95,5 +95,20 @@ TEST(Elementary, ExpOfNonPositiveArgumentsMatchesExp) {
   EXPECT_TRUE(std::isnan(exp_nonpositive(std::nan(""))));
 }
 
+// Bit for bit std::exp wherever that is not 0: through the subnormal range down to where e^x
+// rounds to 0 (−745.13), and across the cut at −746 (a cut at −708 would lose the subnormals).
+TEST(Elementary, ExpOrZeroIsExpBitForBit) {
+  detail::Pcg32 rng(12);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = i % 2 ? -760 * rng.next_double() : -700 - 50 * rng.next_double();
+    ASSERT_EQ(exp_or_zero(x), std::exp(x)) << x;
+  }
+  EXPECT_GT(exp_or_zero(-745.0), 0.0);  // the smallest subnormal
+  EXPECT_EQ(exp_or_zero(-745.0), std::exp(-745.0));
+  EXPECT_EQ(exp_or_zero(-746.5), 0.0);
+  EXPECT_EQ(exp_or_zero(-INFINITY), 0.0);
+  EXPECT_EQ(exp_or_zero(0.0), 1.0);
+}
+
 }  // namespace
 }  // namespace brdfbake::models
