@@ -1,7 +1,8 @@
 // The evaluation image: a slice whose g the coarse grid resolves keeps it (its vertices
 // interpolated where a sparser grid resolves g); one with a lobe about as narrow as the coarse
-// spacing is refined to exactly the fine image (compared through copies of the node tables: an
-// older image of the thread cannot be read). Either way a node's bound covers g over its square, also
+// spacing is refined to the fine grid, evaluated where the coarse one does not resolve g
+// (compared with the fine image through copies of the node tables: an older image of the
+// thread cannot be read). Either way a node's bound covers g over its square, also
 // across a ridge narrower than a cell of the fine grid.
 #include <gtest/gtest.h>
 
@@ -51,12 +52,6 @@ Nodes nodes_of(const compiler::EvaluationImage& image) {
   n.evaluations = image.evaluations(), n.resolution = image.resolution();
   return n;
 }
-void expect_same_nodes(const Nodes& a, const Nodes& b, const std::string& what) {
-  for (std::size_t k = 0; k < a.bound.size(); ++k) {
-    ASSERT_EQ(a.bound[k], b.bound[k]) << what << " node " << k;
-    ASSERT_EQ(a.integral[k], b.integral[k]) << what << " node " << k;
-  }
-}
 
 // Where the sparse grid (every fourth vertex) resolves g the coarse vertices are interpolated
 // rather than evaluated: the image keeps the coarse resolution with fewer evaluations than the
@@ -102,17 +97,52 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
   }
 }
 
+// Largest g over node (ix, iy) at the finest depth, on a (scan + 1)² grid of its points.
+double node_peak(const Slice& s, int ix, int iy, int scan) {
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+  const double size = 2.0 / (1 << kDepth);
+  double peak = 0;
+  for (int j = 0; j <= scan; ++j)
+    for (int i = 0; i <= scan; ++i) {
+      const double px = -1 + (ix + double(i) / scan) * size, py = -1 + (iy + double(j) / scan) * size;
+      if (px * px + py * py < 1) peak = std::max(peak, compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m"));
+    }
+  return peak;
+}
+
+// A lobe as narrow as the coarse spacing, or a ridge, refines the image to the fine grid, whose
+// vertices are evaluated where the coarse grid does not resolve g or the sparse grid's
+// interpolation missed it, and interpolated elsewhere: fewer evaluations than the fine image
+// built directly (measured: 0.39× and 0.45×), its integral within 1e-3 of that image's (3.3e-5,
+// 1.0e-5), its bounds no looser than 1 % over all (+0.001 %), and every node's bound covering g
+// on a 33² grid of the node. Among them, the thin ridge's node (13, 24): at 38°, φ 67.5° it runs
+// between two columns of the coarse grid, where no coarse vertex bends and only the
+// interpolation miss shows it; without that, the node's bound was 6.7 % under g there.
 TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
-  const int fine = compiler::EvaluationImage::resolution_for(kDepth);
-  for (const char* material : {R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 10000}})", kThinRidge}) {
-    const Slice s = make_slice(material, 40, 30);
+  const int fine = compiler::EvaluationImage::resolution_for(kDepth), side = 1 << kDepth;
+  struct Case {
+    const char* material;
+    double theta, phi;
+  };
+  for (const Case& c : {Case{R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 10000}})", 40, 30},
+                        Case{kThinRidge, 38, 67.5}}) {
+    const Slice s = make_slice(c.material, c.theta, c.phi);
     const Nodes direct = nodes_of(compiler::EvaluationImage(s.brdf(), s.wo, s.map(), fine, "m"));
     const Nodes image = nodes_of(adaptive_image(s));
-    EXPECT_EQ(image.resolution, fine) << material;
-    // The coarse pass reaches a little further out beyond the rim: a few vertices never read.
-    EXPECT_GE(image.evaluations, direct.evaluations) << material;
-    EXPECT_LT(double(image.evaluations), 1.02 * double(direct.evaluations)) << material;
-    expect_same_nodes(image, direct, material);
+    EXPECT_EQ(image.resolution, fine) << c.material;
+    EXPECT_LT(double(image.evaluations), 0.7 * double(direct.evaluations)) << c.material;
+    double volume = 0, direct_volume = 0, total = 0, direct_total = 0;
+    for (int iy = 0; iy < side; ++iy)
+      for (int ix = 0; ix < side; ++ix) {
+        const std::size_t k = std::size_t(iy) * side + ix;
+        volume += image.bound[k], direct_volume += direct.bound[k];
+        total += image.integral[k], direct_total += direct.integral[k];
+        if (image.bound[k] > 0) {
+          ASSERT_GE(image.bound[k], node_peak(s, ix, iy, 32)) << c.material << " node " << ix << ", " << iy;
+        }
+      }
+    EXPECT_LT(volume, 1.01 * direct_volume) << c.material;
+    EXPECT_NEAR(total, direct_total, 1e-3 * direct_total) << c.material;
   }
 }
 

@@ -70,7 +70,7 @@ double measured_disk_value(const models::Merl& table, const BrdfModel::Incident&
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
-  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge;
+  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge, predicted;
   std::vector<int> shared_edge_row;
   std::vector<unsigned char> known, vertex_known, refine;
   std::vector<models::MerlBin> bins;  // per vertex, measured data only
@@ -173,6 +173,43 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
     }
 }
 
+// The curvature test above is blind to a ridge that runs between a grid's vertices (both
+// sides show its flanks, neither bends): Ward–Dür αx 0.01, αy 0.3 at 38°, φ 67.5° has one
+// nearly along a column of the 128 grid, at 0.02 % of the slice's peak, which fine vertices
+// interpolated from that grid left up to 16 % above its cells' bounds. What the fine grid's
+// interpolation would miss shows in what the sparse grid's did, measured at every coarse
+// vertex: where that miss exceeds kInterpolationMiss of the largest value around it, the
+// cells within one cell of it get their fine vertices, whatever the slice's peak (a bound must
+// hold where g is small too). 1 %, the bounds' relative margin: the fine grid is interpolated
+// only where even the sparse one was within it. Over the stress catalogue at 90 slices that
+// left the mean trials of every material within +0.04 % of the full grid's and no probe over a
+// bound (32 a leaf), for 14 % fewer evaluations; 10 % left a ridge's cells 2.8 % under it.
+constexpr double kInterpolationMiss = 0.01;
+template <class At>
+void mark_interpolation_misses(const At& at, const std::vector<double>& predicted, int side, int last_row,
+                               std::vector<unsigned char>* refine) {
+  for (int j = 1; j <= last_row && j < side; ++j)
+    for (int i = 1; i < side; ++i) {
+      const double miss = std::fabs(at(i, j) - predicted[std::size_t(j) * (side + 1) + i]);
+      if (!(miss > 0)) continue;  // a sparse vertex, or g bilinear there
+      double local = 0;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) local = std::max(local, at(i + di, j + dj));
+      if (!(miss > kInterpolationMiss * local)) continue;
+      for (int cj = std::max(0, j - 2); cj <= std::min(side - 1, j + 1); ++cj)
+        for (int ci = std::max(0, i - 2); ci <= std::min(side - 1, i + 1); ++ci) (*refine)[std::size_t(cj) * side + ci] = 1;
+    }
+}
+
+// Vertex (i, j) interpolated bilinearly from the vertices at multiples of `step` around it
+// (read through at; the last row and column are at `last`).
+template <class At>
+double bilinear_from(const At& at, int i, int j, int step, int last) {
+  const int i0 = i / step * step, j0 = j / step * step, i1 = std::min(i0 + step, last), j1 = std::min(j0 + step, last);
+  const double tx = double(i - i0) / step, ty = double(j - j0) / step;
+  return (1 - ty) * ((1 - tx) * at(i0, j0) + tx * at(i1, j0)) + ty * ((1 - tx) * at(i0, j1) + tx * at(i1, j1));
+}
+
 // Subgrid steps across a cell. With 4 (a 5×5 subgrid) the stress catalogue's 59 materials saw
 // no rim cell raised by it above its corners and margin, yet it was ~40 % of every image's
 // evaluations; with 2 their 90-slice bakes took 0.92× the evaluations (the paper models 0.84×,
@@ -215,10 +252,14 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // With `try_coarse` the image aims at half the resolution (the coarse grid), from every fourth
 // vertex (the sparse grid) up: the coarse vertices are evaluated in the sparse cells the sparse
 // grid does not resolve (mark_unresolved) and interpolated bilinearly in the others. Where the
-// coarse grid then resolves g (resolves()) the image stays at it; otherwise every vertex of the
-// full grid is evaluated (interpolated ones too), nothing twice, and the image is exactly the
-// full one. The coarse grid made the paper's models' bakes ~38 % faster; the sparse level then
-// took their image evaluations a slice from 9.4 k to 5.5 k.
+// coarse grid then resolves g (resolves()) the image stays at it; otherwise the image is the full
+// grid, built the same way one level up: every coarse vertex evaluated, the fine ones where the
+// coarse grid does not resolve g or the sparse grid's interpolation missed it
+// (mark_interpolation_misses), interpolated in the others; nothing is evaluated twice. The coarse
+// grid made the paper's models' bakes ~38 % faster; the sparse level then took their image
+// evaluations a slice from 9.4 k to 5.5 k; the partial full grid took the stress catalogue's
+// evaluations at 90 slices 14 % lower (brushed Ward–Dür's 43 full-grid slices: 2.04 M → 0.89 M
+// image evaluations).
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool mirrored, bool try_coarse) {
   const int fine = res_, n = fine + 1;
@@ -245,6 +286,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     known[at] = 1;
     ++evaluations_;
   };
+  auto fine_at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
   auto evaluate = [&](int step) {
     for (int j = 0; j < rows; j += step)
       for (int i = 0; i < n; i += step) evaluate_vertex(i, j, step);
@@ -271,11 +313,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     for (int j = 0; j < rows; j += 2)  // the other coarse vertices, from their sparse cell's corners
       for (int i = 0; i < n; i += 2) {
         if (known[std::size_t(j) * n + i] || (i % 4 == 0 && j % 4 == 0)) continue;
-        const int i0 = i / 4 * 4, j0 = j / 4 * 4, i1 = std::min(i0 + 4, fine), j1 = std::min(j0 + 4, fine);
-        const double tx = (i - i0) / 4.0, ty = (j - j0) / 4.0;
-        auto corner = [&](int ci, int cj) { return v[std::size_t(cj) * n + ci]; };
-        v[std::size_t(j) * n + i] = (1 - ty) * ((1 - tx) * corner(i0, j0) + tx * corner(i1, j0)) +
-                                    ty * ((1 - tx) * corner(i0, j1) + tx * corner(i1, j1));
+        v[std::size_t(j) * n + i] = bilinear_from(fine_at, i, j, 4, fine);
       }
     // Gather the even vertices into a (fine/2 + 1)² grid, front to back (never overwriting
     // one not yet moved); spread them back, back to front, if the coarse grid does not do.
@@ -289,6 +327,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     mirror_rows(coarse);
     if (resolves(v, coarse)) {
       res_ = coarse;
+      sparse_interpolation_ = true;
       return;
     }
     for (int j = coarse; j >= 0; --j)
@@ -297,6 +336,38 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
         v[std::size_t(j) * (coarse + 1) + i] = 0.0;
         v[std::size_t(2 * j) * n + 2 * i] = g;
       }
+    // The same step one level up (where a coarse grid fails it is mostly over a ridge or a lobe
+    // squeezed against the rim, a few of its cells), with what the sparse grid's interpolation
+    // would have given each coarse vertex kept to measure its miss.
+    std::vector<double>& predicted = scratch.predicted;
+    predicted.resize(std::size_t(coarse + 1) * (coarse + 1));
+    auto spread_at = [&](int i, int j) { return v[std::size_t(2 * j) * n + 2 * i]; };  // coarse (i, j), spread out
+    for (int j = 0; j <= coarse; ++j)
+      for (int i = 0; i <= coarse; ++i) predicted[std::size_t(j) * (coarse + 1) + i] = bilinear_from(spread_at, i, j, 2, coarse);
+    evaluate(2);
+    auto coarse_at = [&](int i, int j) {  // coarse vertex (i, j), mirrored rows read from below
+      const int row = mirrored && 2 * j > fine / 2 ? fine - 2 * j : 2 * j;
+      return v[std::size_t(row) * n + 2 * i];
+    };
+    mark_unresolved(coarse_at, coarse, &refine);
+    mark_interpolation_misses(coarse_at, predicted, coarse, mirrored ? coarse / 2 : coarse - 1, &refine);
+    for (int cj = 0; cj < coarse; ++cj)
+      for (int ci = 0; ci < coarse; ++ci)
+        if (refine[std::size_t(cj) * coarse + ci])
+          for (int j = 2 * cj; j <= 2 * cj + 2 && j < rows; ++j)
+            for (int i = 2 * ci; i <= 2 * ci + 2; ++i) evaluate_vertex(i, j, 1);
+    for (int j = 0; j < rows; ++j)
+      for (int i = 0; i < n; ++i) {
+        if (known[std::size_t(j) * n + i] || (i % 2 == 0 && j % 2 == 0)) continue;
+        v[std::size_t(j) * n + i] = bilinear_from(fine_at, i, j, 2, fine);
+      }
+    mirror_rows(fine);
+    vertex_known.assign(std::size_t(n) * n, 0);
+    for (int j = 0; j <= fine; ++j) {
+      const int row = mirrored && j > fine / 2 ? fine - j : j;
+      std::copy_n(&known[std::size_t(row) * n], n, &vertex_known[std::size_t(j) * n]);
+    }
+    return;
   }
   evaluate(1);
   mirror_rows(fine);
@@ -660,13 +731,16 @@ double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, c
     ++*evaluations;
     return disk_function(brdf, incident, map_, px, py, label);
   };
-  // Interpolated vertices evaluated (bilinear over a convex tail overestimates it: ~2 % for a
-  // lobe a few coarse cells wide), the others as the image has them.
+  // Vertices interpolated from the sparse grid evaluated (bilinear over a convex tail
+  // overestimates it: ~2 % for a lobe a few coarse cells wide), the others as the image has
+  // them. A fine image's come from the coarse grid, with a quarter of that error: evaluating
+  // them too (up to ~40 000 a slice) changed no decision over the stress catalogue at 90 slices
+  // (the same 11 thorough reruns) and made its bakes 5 % dearer (Cook–Torrance m 0.03 +37 %).
   std::vector<double> g(vertices_.begin(), vertices_.begin() + std::ptrdiff_t(n) * n);
   std::vector<unsigned char> done(scratch.vertex_known.begin(), scratch.vertex_known.begin() + std::ptrdiff_t(n) * n);
   auto vertex = [&](int i, int j) {
     const std::size_t at = std::size_t(j) * n + i;
-    if (!done[at]) g[at] = g_at(-1 + i * h, -1 + j * h), done[at] = 1;
+    if (!done[at] && sparse_interpolation_) g[at] = g_at(-1 + i * h, -1 + j * h), done[at] = 1;
     return g[at];
   };
   struct Cell {

@@ -67,6 +67,9 @@ class EvaluationImage {
   std::uint64_t generation_ = 0;  // which image of its thread this is
   int res_ = 0, levels_ = 0;
   bool transposed_ = false;    // while building a slice symmetric about x = 0 (see the constructor)
+  // Whether interpolated vertices come from the sparse grid (a coarse image kept) rather than
+  // from the evaluated coarse grid (a fine one): checked_integral evaluates the former.
+  bool sparse_interpolation_ = false;
   DiskMap map_ = DiskMap::equal_area;
   std::uint64_t evaluations_ = 0;
   // level 0: res² cells; level L: (res >> L)² cells; stored back to back.
