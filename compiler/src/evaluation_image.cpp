@@ -218,25 +218,34 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
 
-// Per vertex of a res-cell grid, row by row: its band of radius h/2 (ring_peak's), or
-// kBeyondRim where vertex_g is 0 (the rim's continued values are not g). The same for every
-// image of that resolution: computed once a thread, not a square root per vertex per slice.
+// What depends on the grid alone, the same for every image of a resolution: computed once a
+// thread and resolution (a bake alternates between two), not again per slice.
+// Per vertex, row by row: its band of radius h/2 (ring_peak's), or kBeyondRim where vertex_g
+// is 0 (the rim's continued values are not g). Per cell: its area inside the disk.
 constexpr std::uint16_t kBeyondRim = 0xffff;  // bands reach res + 1 ≤ 1025 (max_depth ≤ 8)
-const std::vector<std::uint16_t>& radial_bands(int res) {
-  thread_local int cached = 0;
-  thread_local std::vector<std::uint16_t> band;
-  if (cached != res) {
+struct GridGeometry {
+  std::vector<std::uint16_t> band;
+  std::vector<double> cell_area;
+};
+const GridGeometry& grid_geometry(int res) {
+  thread_local GridGeometry cached[16];  // by log2(res): res ≤ 1024 (max_depth ≤ 8)
+  int slot = 0;
+  while ((1 << slot) < res) ++slot;
+  GridGeometry& g = cached[slot];
+  if (g.cell_area.empty()) {
     const int n = res + 1;
     const double h = 2.0 / res;
-    band.assign(std::size_t(n) * n, kBeyondRim);
+    g.band.assign(std::size_t(n) * n, kBeyondRim);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double px = -1 + i * h, py = -1 + j * h, r = std::sqrt(px * px + py * py);
-        if (px * px + py * py < 1.0) band[std::size_t(j) * n + i] = static_cast<std::uint16_t>(r / (0.5 * h));
+        if (px * px + py * py < 1.0) g.band[std::size_t(j) * n + i] = static_cast<std::uint16_t>(r / (0.5 * h));
       }
-    cached = res;
+    g.cell_area.resize(std::size_t(res) * res);
+    for (int j = 0; j < res; ++j)
+      for (int i = 0; i < res; ++i) g.cell_area[std::size_t(j) * res + i] = cell_disk_area(-1 + i * h, -1 + j * h, h);
   }
-  return band;
+  return g;
 }
 }  // namespace
 
@@ -395,7 +404,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   const bool rings_ask = brdf.anisotropic() && !brdf.cross_section_axis(nullptr);
   radial_peak_.assign(rings_ask ? std::size_t(res_ + 4) : 0, 0.0);
   if (!radial_peak_.empty()) {
-    const std::vector<std::uint16_t>& band = radial_bands(res_);
+    const std::vector<std::uint16_t>& band = grid_geometry(res_).band;
     for (std::size_t k = 0; k < band.size(); ++k)
       if (band[k] != kBeyondRim) radial_peak_[band[k]] = std::max(radial_peak_[band[k]], v[k]);
   }
@@ -470,6 +479,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   bound_.assign(total, 0.0);
   integral_.assign(total, 0.0);
 
+  const std::vector<double>& cell_area = grid_geometry(res_).cell_area;
   for (int j = 0; j < res_; ++j) {
     if (mirrored && j >= res_ / 2) {  // cell row j mirrors row res − 1 − j
       std::copy_n(&bound_[std::size_t(res_ - 1 - j) * res_], res_, &bound_[std::size_t(j) * res_]);
@@ -477,8 +487,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       continue;
     }
     for (int i = 0; i < res_; ++i) {
-      const double x0 = -1 + i * h, y0 = -1 + j * h;
-      const double area = cell_disk_area(x0, y0, h);
+      const double area = cell_area[std::size_t(j) * res_ + i];
       if (!(area > 0)) continue;
       double corner_max = 0, neighbour_max = 0, curv = 0, concave = 0, sum = 0;
       bool interpolated = false;
@@ -751,7 +760,7 @@ double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, c
   double total = 0, uncertain = 0;
   for (int j = 0; j < res_; ++j)
     for (int i = 0; i < res_; ++i) {
-      const double area = cell_disk_area(-1 + i * h, -1 + j * h, h);
+      const double area = grid_geometry(res_).cell_area[std::size_t(j) * res_ + i];
       if (!(area > 0)) continue;
       const double c[4] = {vertex(i, j), vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)};
       const double trapezoid = area * 0.25 * (c[0] + c[1] + c[2] + c[3]);
