@@ -56,7 +56,11 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
 }
 
 MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<BuiltSlice>& slices, std::uint64_t evaluations) {
-  flatbuffers::FlatBufferBuilder b(1 << 16);
+  // Sized for what it will hold (the trees, the measured table, ~100 bytes a slice around them):
+  // grown by doubling instead, the builder copied a brushed Ward–Dür's 3.4 MB six times over.
+  std::size_t expected = (1 << 16) + spec.measured_rgb.size() * sizeof(float);
+  for (const BuiltSlice& s : slices) expected += 128 + s.nodes.size() * sizeof(fb::Node) + s.leaves.size() * sizeof(fb::Leaf);
+  flatbuffers::FlatBufferBuilder b(expected);
   std::vector<flatbuffers::Offset<fb::Slice>> slice_offsets;
   for (const BuiltSlice& s : slices) {
     const auto nodes = b.CreateVectorOfStructs(s.nodes);
