@@ -80,5 +80,38 @@ TEST(QuadtreeBuilder, TheImagesOwnErrorSendsNoSliceToTheThoroughAlbedo) {
   }
 }
 
+// A shallow tree's leaves are bounded from the default depth's image. At depth 3 the leaves
+// are an eighth of the disk wide, and an image of 8 cells a finest leaf (64 across) left this
+// slice of the 45-slice test catalogue with a leaf 31 % under g, which the leaves' 8 probes and
+// 32-step search did not find; 4096 random points a leaf find it (85 of them over).
+TEST(QuadtreeBuilder, AShallowTreesBoundsComeFromTheDefaultImage) {
+  struct Case {
+    const char* entry;
+    int theta_index;  // of 45 slices
+    double phi;
+  };
+  const Case cases[] = {
+      {R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})", 31, kPi / 4}};
+  for (const Case& c : cases) {
+    const auto material = parse_material(c.entry);
+    compiler::BakeSettings settings;
+    settings.max_depth = 3;
+    const float theta = compiler::slice_theta(c.theta_index, 45), phi = float(c.phi);
+    const compiler::BuiltSlice slice = compiler::build_slice(material->brdf, theta, phi, material->spec.disk_map, settings, 5, "m");
+    const BrdfModel::Incident incident = material->brdf.incident(fb::slice_incident(theta, phi).wo);
+    detail::Pcg32 rng(31);
+    for (const fb::Leaf& leaf : slice.leaves) {
+      if (!(leaf.bound() > 0)) continue;
+      for (int k = 0; k < 4096; ++k) {
+        double px, py;
+        fb::leaf_point(leaf, rng.next_double(), rng.next_double(), &px, &py);
+        if (px * px + py * py >= 1) continue;
+        ASSERT_LE(compiler::disk_function(material->brdf, incident, material->spec.disk_map, px, py, "m"), double(leaf.bound()))
+            << c.entry << " at (" << px << ", " << py << ")";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace brdfbake::test

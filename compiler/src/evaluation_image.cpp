@@ -249,9 +249,14 @@ const GridGeometry& grid_geometry(int res) {
 }
 }  // namespace
 
-// At least 8 cells across a finest leaf for shallow trees, 256 cells from depth 5 (the paper's
-// default) on, 4 per finest leaf beyond.
-int EvaluationImage::resolution_for(int max_depth) { return max_depth < 5 ? 8 << max_depth : std::max(256, 4 << max_depth); }
+// 256 cells across up to depth 6, 4 per finest leaf beyond. A shallower tree bounds its leaves
+// from the same image as the paper's default depth 5: with 8 cells per finest leaf (a 64 grid
+// at depth 3, 32 where that resolved g) the stress catalogue at 45 slices had leaves up to 31 %
+// under g (Ward–Dür αx 0.01) and 2.2 % (Strauss at 78°), the probes of leaves an
+// eighth of the disk wide missing it; from 128 cells up none (64 probes a leaf). With 256 the
+// catalogue at depth 3 takes 0.95× the evaluations (fewer leaves need dense probing) and 0.98×
+// the trials, at depth 4 1.08× and 0.92×; depths 0–4 show no probe over a bound.
+int EvaluationImage::resolution_for(int max_depth) { return std::max(256, 4 << max_depth); }
 int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(resolution_for(max_depth) / 2, 4 << max_depth); }
 
 // Vertex values; outside the disk g is continued by its value at the rim point in the same
