@@ -17,8 +17,9 @@ namespace brdfbake::compiler {
 // read, and reading an older one throws std::logic_error rather than returning the newer's values.
 class EvaluationImage {
  public:
-  // Cells per side for a depth limit: 8 cells per finest leaf up to depth 4, 256 at depth 5,
-  // 4 per finest leaf beyond. The coarsest: half that where it still leaves 4 per finest leaf.
+  // Cells per side for a depth limit: 256 up to depth 6 (a shallower tree is bounded from the
+  // default depth's image), 4 per finest leaf beyond. The coarsest: half that where it still
+  // leaves 4 per finest leaf.
   static int resolution_for(int max_depth);
   static int coarsest_resolution_for(int max_depth);
 
