@@ -170,6 +170,21 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
     }
 }
 
+// On the projected disk θ = asin r squeezes grazing directions against the rim: Ashikhmin–Shirley
+// with nu 10, nv 3000 at 86°, φ 90° has its lobe near (−0.125, −0.989), where a 256-grid cell
+// spans 5° of θ; the vertices and their subgrid alone bounded node (14, 0) by 128 where g
+// reaches 375 (nodes 13 and 15: 4× and 4 % under). The polar lattice over the band beyond 60°.
+TEST(EvaluationImage, BoundsAGrazingLobeOnTheProjectedDisk) {
+  const Slice s = make_slice(
+      R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.1, "rs": 0.5, "nu": 10, "nv": 3000}, "disk_map": "projected"})", 86, 90);
+  ASSERT_EQ(s.map(), DiskMap::projected);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  for (int ix = 12; ix <= 16; ++ix) {
+    const double peak = node_peak(s, ix, 0, 400);
+    EXPECT_GE(image.node_bound(kDepth, ix, 0), peak) << "node " << ix << ", 0";
+  }
+}
+
 // Two images of one thread share its scratch: the older one refuses to be read rather than
 // answer with the newer one's tables (which once made two comparisons here compare an image
 // with itself).

@@ -524,6 +524,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   }
   if (transposed_) transpose_level_zero();
   raise_around_mirror(brdf, incident, map, label);
+  if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
   if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label);
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
@@ -621,6 +622,58 @@ double EvaluationImage::bin_bound(const models::Merl& table, int i, int j) const
   double nx = std::clamp(0.0, x0, x0 + h), ny = std::clamp(0.0, y0, y0 + h);
   pull_inside_rim(&nx, &ny);
   return f * disk_function_value(map_, disk_to_direction(map_, nx, ny), 1.0);
+}
+
+// On the projected disk θ = asin r: a cell at radius r spans h / cos θ of polar angle (5° at
+// 86° on the 256 grid, 16× the equal-area map's), and g = f, not damped by cos θ at the rim, so
+// a lobe near grazing fell between the vertices and their subgrid: the 45-slice test catalogue
+// had 23 probes over their leaf's bound (Ashikhmin–Shirley nv 3000 at 86°: g 3.2× it; P-F and
+// HTSG up to 28 %). Beyond 60°, where the grid is coarser in θ than the equal-area one, g is also
+// taken on a polar lattice, h apart along the circle and h in θ on average, the rings crowding
+// quadratically towards the rim (Poulin–Fournier's shadows change within the last degree: with
+// even rings 2 probes stayed over, 18 %), each lattice cell bounded like a grid cell (corner
+// max, curvature margin, relative margin) and every grid cell its sector overlaps raised to
+// that bound. Then none over (the catalogue at 45 slices, 64 probes a leaf, 1024 for
+// Poulin–Fournier; at 90 slices, 32; 47 random materials, 128), for 1.48× the projected bake's
+// evaluations and +0.7 % mean trials; the equal-area map is untouched.
+void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel::Incident& incident, const std::string& label) {
+  const double h = 2.0 / res_, t_lo = kPi / 3, t_hi = std::asin(kRimRadius);
+  const int rings = std::max(2, static_cast<int>(std::ceil((t_hi - t_lo) / h)));
+  const int spokes = static_cast<int>(std::ceil(2 * kPi / h));
+  std::vector<double> g(std::size_t(rings + 1) * spokes), radius(rings + 1);
+  for (int k = 0; k <= rings; ++k) {
+    const double from_rim = 1.0 - double(k) / rings;  // rings crowd quadratically towards the rim
+    radius[k] = std::sin(t_hi - (t_hi - t_lo) * from_rim * from_rim);
+    for (int m = 0; m < spokes; ++m) {
+      const double a = 2 * kPi * m / spokes;
+      g[std::size_t(k) * spokes + m] = disk_function(brdf, incident, map_, radius[k] * std::cos(a), radius[k] * std::sin(a), label);
+    }
+  }
+  evaluations_ += g.size();
+  auto at = [&](int k, int m) { return g[std::size_t(k) * spokes + (m + spokes) % spokes]; };
+  auto curvature = [&](int k, int m) {
+    const int kc = std::clamp(k, 1, rings - 1);  // the end rings take their neighbour's
+    const double c = at(kc, m);
+    return std::fabs(at(kc + 1, m) - 2 * c + at(kc - 1, m)) + std::fabs(at(kc, m + 1) - 2 * c + at(kc, m - 1));
+  };
+  const double bulge = h * h / 8 + 1e-12;  // an arc's sagitta over a chord of h at radius ≤ 1
+  for (int k = 0; k < rings; ++k)
+    for (int m = 0; m < spokes; ++m) {
+      double top = 0, curv = 0;
+      double x_lo = 2, x_hi = -2, y_lo = 2, y_hi = -2;
+      for (int dk = 0; dk <= 1; ++dk)
+        for (int dm = 0; dm <= 1; ++dm) {
+          top = std::max(top, at(k + dk, m + dm));
+          curv = std::max(curv, curvature(k + dk, m + dm));
+          const double a = 2 * kPi * (m + dm) / spokes, x = radius[k + dk] * std::cos(a), y = radius[k + dk] * std::sin(a);
+          x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+        }
+      const double bound = kRelativeMargin * (top + kCurvatureFactor * curv);
+      const int i0 = static_cast<int>(std::floor((x_lo - bulge + 1) / h)), i1 = static_cast<int>(std::floor((x_hi + bulge + 1) / h));
+      const int j0 = static_cast<int>(std::floor((y_lo - bulge + 1) / h)), j1 = static_cast<int>(std::floor((y_hi + bulge + 1) / h));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) raise_cell(i, j, bound);
+    }
 }
 
 void EvaluationImage::raise_cell(int i, int j, double g) {
