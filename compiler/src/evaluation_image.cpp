@@ -29,16 +29,14 @@ constexpr double kRelativeMargin = 1.01;
   throw InputError(s.str());
 }
 
-// Area of the cell [x0, x0+h]² inside the disk; the exact formula only where the circle cuts it
-// (out of line: the image asks for every cell, and few are cut).
-[[gnu::noinline]] double cut_cell_area(double x0, double y0, double h) { return rect_disk_area(x0, y0, x0 + h, y0 + h); }
-inline double cell_disk_area(double x0, double y0, double h) {
+// Area of the cell [x0, x0+h]² inside the disk; the exact formula only where the circle cuts it.
+double cell_disk_area(double x0, double y0, double h) {
   const double nx = std::min(std::fabs(x0), std::fabs(x0 + h)), ny = std::min(std::fabs(y0), std::fabs(y0 + h));
   const double fx = std::max(std::fabs(x0), std::fabs(x0 + h)), fy = std::max(std::fabs(y0), std::fabs(y0 + h));
   const double near2 = (x0 < 0 && x0 + h > 0 ? 0 : nx * nx) + (y0 < 0 && y0 + h > 0 ? 0 : ny * ny);
   if (near2 >= 1.0) return 0.0;
   if (fx * fx + fy * fy <= 1.0) return h * h;
-  return cut_cell_area(x0, y0, h);
+  return rect_disk_area(x0, y0, x0 + h, y0 + h);
 }
 
 }  // namespace
@@ -640,14 +638,16 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
   const double h = 2.0 / res_, t_lo = kPi / 3, t_hi = std::asin(kRimRadius);
   const int rings = std::max(2, static_cast<int>(std::ceil((t_hi - t_lo) / h)));
   const int spokes = static_cast<int>(std::ceil(2 * kPi / h));
-  std::vector<double> g(std::size_t(rings + 1) * spokes), radius(rings + 1);
+  std::vector<double> g(std::size_t(rings + 1) * spokes), radius(rings + 1), cos_a(spokes + 1), sin_a(spokes + 1);
+  for (int m = 0; m <= spokes; ++m) {  // the last spoke closes the circle for the cells' corners
+    const double a = 2 * kPi * m / spokes;
+    cos_a[m] = std::cos(a), sin_a[m] = std::sin(a);
+  }
   for (int k = 0; k <= rings; ++k) {
     const double from_rim = 1.0 - double(k) / rings;  // rings crowd quadratically towards the rim
     radius[k] = std::sin(t_hi - (t_hi - t_lo) * from_rim * from_rim);
-    for (int m = 0; m < spokes; ++m) {
-      const double a = 2 * kPi * m / spokes;
-      g[std::size_t(k) * spokes + m] = disk_function(brdf, incident, map_, radius[k] * std::cos(a), radius[k] * std::sin(a), label);
-    }
+    for (int m = 0; m < spokes; ++m)
+      g[std::size_t(k) * spokes + m] = disk_function(brdf, incident, map_, radius[k] * cos_a[m], radius[k] * sin_a[m], label);
   }
   evaluations_ += g.size();
   auto at = [&](int k, int m) { return g[std::size_t(k) * spokes + (m + spokes) % spokes]; };
@@ -665,7 +665,7 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
         for (int dm = 0; dm <= 1; ++dm) {
           top = std::max(top, at(k + dk, m + dm));
           curv = std::max(curv, curvature(k + dk, m + dm));
-          const double a = 2 * kPi * (m + dm) / spokes, x = radius[k + dk] * std::cos(a), y = radius[k + dk] * std::sin(a);
+          const double x = radius[k + dk] * cos_a[m + dm], y = radius[k + dk] * sin_a[m + dm];
           x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
         }
       const double bound = kRelativeMargin * (top + kCurvatureFactor * curv);
@@ -816,9 +816,10 @@ double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, c
   };
   std::vector<Cell> cells;
   double total = 0, uncertain = 0;
+  const std::vector<double>& cell_area = grid_geometry(res_).cell_area;
   for (int j = 0; j < res_; ++j)
     for (int i = 0; i < res_; ++i) {
-      const double area = grid_geometry(res_).cell_area[std::size_t(j) * res_ + i];
+      const double area = cell_area[std::size_t(j) * res_ + i];
       if (!(area > 0)) continue;
       const double c[4] = {vertex(i, j), vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)};
       const double trapezoid = area * 0.25 * (c[0] + c[1] + c[2] + c[3]);
