@@ -152,17 +152,9 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
   // it. Corner max plus curvature margin bounded node (11, 10) by 19.59; g reaches 20.80.
   const Slice s = make_slice(kThinRidge, 84, 67.5);
   const compiler::EvaluationImage image = adaptive_image(s);
-  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
-  const double size = 2.0 / (1 << kDepth);
-  constexpr int kScan = 400;
   for (int iy = 9; iy <= 11; ++iy)
     for (int ix = 10; ix <= 12; ++ix) {
-      double peak = 0;
-      for (int j = 0; j <= kScan; ++j)
-        for (int i = 0; i <= kScan; ++i) {
-          const double px = -1 + (ix + double(i) / kScan) * size, py = -1 + (iy + double(j) / kScan) * size;
-          if (px * px + py * py < 1) peak = std::max(peak, compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m"));
-        }
+      const double peak = node_peak(s, ix, iy, 400);
       EXPECT_GE(image.node_bound(kDepth, ix, iy), peak) << "node " << ix << ", " << iy;
       if (ix == 11 && iy == 10) {
         EXPECT_GT(peak, 20.5) << "the scan no longer crosses the crest";
