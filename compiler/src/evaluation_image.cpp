@@ -299,6 +299,12 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     ++evaluations_;
   };
   auto fine_at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
+  // Where row j of the full grid is evaluated: a mirrored slice evaluates the lower half and
+  // reads the rows above from below (they are copied only once the grid is complete).
+  auto stored_row = [&](int j) { return std::size_t(mirrored && j > fine / 2 ? fine - j : j); };
+  auto every = [&](int step) {  // the grid of every step-th vertex, (i, j) in its own indices
+    return [&, step](int i, int j) { return v[stored_row(step * j) * n + std::size_t(step) * i]; };
+  };
   auto evaluate = [&](int step) {
     for (int j = 0; j < rows; j += step)
       for (int i = 0; i < n; i += step) evaluate_vertex(i, j, step);
@@ -311,10 +317,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   if (try_coarse) {
     const int coarse = fine / 2, sparse = fine / 4;
     evaluate(4);
-    auto sparse_at = [&](int i, int j) {  // sparse vertex (i, j), mirrored rows read from below
-      const int row = mirrored && 4 * j > fine / 2 ? fine - 4 * j : 4 * j;
-      return v[std::size_t(row) * n + 4 * i];
-    };
+    const auto sparse_at = every(4);
     std::vector<unsigned char>& refine = scratch.refine;
     mark_unresolved(sparse_at, sparse, &refine);
     for (int cj = 0; cj < sparse; ++cj)
@@ -332,9 +335,8 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     vertex_known.assign(std::size_t(coarse + 1) * (coarse + 1), 0);
     for (int j = 0; j <= coarse; ++j)
       for (int i = 0; i <= coarse; ++i) {
-        const int row = mirrored && 2 * j > fine / 2 ? fine - 2 * j : 2 * j;
         v[std::size_t(j) * (coarse + 1) + i] = v[std::size_t(2 * j) * n + 2 * i];
-        vertex_known[std::size_t(j) * (coarse + 1) + i] = known[std::size_t(row) * n + 2 * i];
+        vertex_known[std::size_t(j) * (coarse + 1) + i] = known[stored_row(2 * j) * n + 2 * i];
       }
     mirror_rows(coarse);
     if (resolves(v, coarse)) {
@@ -357,10 +359,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     for (int j = 0; j <= coarse; ++j)
       for (int i = 0; i <= coarse; ++i) predicted[std::size_t(j) * (coarse + 1) + i] = bilinear_from(spread_at, i, j, 2, coarse);
     evaluate(2);
-    auto coarse_at = [&](int i, int j) {  // coarse vertex (i, j), mirrored rows read from below
-      const int row = mirrored && 2 * j > fine / 2 ? fine - 2 * j : 2 * j;
-      return v[std::size_t(row) * n + 2 * i];
-    };
+    const auto coarse_at = every(2);
     mark_unresolved(coarse_at, coarse, &refine);
     mark_interpolation_misses(coarse_at, predicted, coarse, mirrored ? coarse / 2 : coarse - 1, &refine);
     for (int cj = 0; cj < coarse; ++cj)
@@ -375,10 +374,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
       }
     mirror_rows(fine);
     vertex_known.assign(std::size_t(n) * n, 0);
-    for (int j = 0; j <= fine; ++j) {
-      const int row = mirrored && j > fine / 2 ? fine - j : j;
-      std::copy_n(&known[std::size_t(row) * n], n, &vertex_known[std::size_t(j) * n]);
-    }
+    for (int j = 0; j <= fine; ++j) std::copy_n(&known[stored_row(j) * n], n, &vertex_known[std::size_t(j) * n]);
     return;
   }
   evaluate(1);
