@@ -107,9 +107,23 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
   EXPECT_GT(probes, 3000u * data->slices()->size());
 }
 
+// Crests thinner than the evaluation image's spacing (ridge_axis): along h.x = 0, along h.y = 0,
+// and both at once in different channels. Bounds only: the chi-square test's cell integration
+// (8 pieces a cell side, then adaptive) steps over a crest 0.1° wide.
+const std::vector<CatalogueEntry>& crest_catalogue() {
+  static const std::vector<CatalogueEntry> all = {
+      {"ward_crest_x", R"({"name": "ward_crest_x", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})", true},
+      {"ward_duer_crest_y", R"({"name": "ward_duer_crest_y", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.5, "alpha_x": 0.4, "alpha_y": 0.002, "variant": "duer"}})", true},
+      {"ward_crests_rgb", R"({"name": "ward_crests_rgb", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.6, "alpha_x": [0.001, 0.3, 0.3], "alpha_y": [0.3, 0.3, 0.003]}})", true},
+  };
+  return all;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModels, Bounds, ::testing::ValuesIn(analytic_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Stress, Bounds, ::testing::ValuesIn(stress_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Crests, Bounds, ::testing::ValuesIn(crest_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace

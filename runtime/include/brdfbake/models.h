@@ -70,13 +70,22 @@ struct HasCrossSectionAxis : std::false_type {};
 template <class M>
 struct HasCrossSectionAxis<M, std::void_t<decltype(std::declval<const M&>().cross_section_axis(nullptr))>> : std::true_type {};
 
-// Models with a ridge thinner than any grid declare has_ridge() and ridge(), a function whose
-// zero set is the ridge. The ridge lies along the half vectors with h.x = 0 (Schlick's
-// anisotropy): the bake's bounds look for it there and its albedo is integrated over h.
+// Models whose lobe can be a ridge thinner than any grid declare ridge_axis(): 0 when it lies
+// along the half vectors with h.x = 0 (Schlick's anisotropy, Ward with αx ≪ αy), 1 for h.y = 0,
+// −1 for none. The bake's bounds look for it there (where ridge() changes sign) and its albedo
+// is integrated over h.
 template <class M, class = void>
 struct HasRidge : std::false_type {};
 template <class M>
-struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().has_ridge())>> : std::true_type {};
+struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis())>> : std::true_type {};
+// A function of (wi, wo) whose zero set is the crest h.x = 0 (bit 0 of `axes`), h.y = 0 (bit 1)
+// or both: wi + wo = 2 h cos θd, so the sign of a component of h is that of wi + wo.
+inline double ridge_function(unsigned axes, const Dir& wi, const Dir& wo) {
+  double r = 1.0;
+  if (axes & 1u) r *= wi.x + wo.x;
+  if (axes & 2u) r *= wi.y + wo.y;
+  return r;
+}
 
 // Models that compute part of f from wo alone declare a struct Incident, incident(wo) and
 // eval(wi, wo, incident): callers evaluating many wi against one wo (a bake's slice) compute it once.
@@ -185,16 +194,19 @@ struct Channels {
     }
     return grey.load(mixed);
   }
-  bool has_ridge() const {
+  // The crests of all channels (bit k: the crest h[k] = 0 of ridge_function).
+  unsigned ridge_axes() const {
+    unsigned axes = 0;
     if constexpr (HasRidge<M>::value) {
       for (int k = 0; k < count; ++k)
-        if (channel[k].has_ridge()) return true;
+        if (channel[k].ridge_axis() >= 0) axes |= 1u << channel[k].ridge_axis();
     }
-    return false;
+    return axes;
   }
+  bool has_ridge() const { return ridge_axes() != 0; }
   double ridge(const Dir& wi, const Dir& wo) const {
     if constexpr (HasRidge<M>::value) {
-      return M::ridge(wi, wo);
+      return ridge_function(ridge_axes(), wi, wo);
     } else {
       return 1.0;
     }
@@ -318,7 +330,7 @@ class BrdfModel {
   bool cross_section_axis(double* axis) const {
     return visit(*this, [&](const auto& m) { return m.cross_section_axis(axis); });
   }
-  // For the bake: whether f has a ridge narrower than any grid along h.x = 0, the zero set of ridge().
+  // For the bake: whether f has a ridge narrower than any grid along h.x = 0 or h.y = 0, the zero set of ridge().
   bool has_ridge() const {
     return visit(*this, [](const auto& m) { return m.has_ridge(); });
   }

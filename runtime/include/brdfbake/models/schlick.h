@@ -7,7 +7,7 @@
 // single: f = S(cd) D;  double: f = S(cd) D + (1 − S(cd)) S2(cd) D2 (upper c, r, p over lower
 // c2, r2, p2). G(v)/v = 1/(r − r v + v) is used directly: finite at the horizon.
 // With p < 1, A(w) is a ridge along w = 0 (h.x = 0) whose width shrinks to nothing at h = n:
-// ridge() gives the bake a function whose zero set is that ridge, so that bounds look there.
+// ridge_axis() tells the bake where that ridge lies, so that bounds look there.
 // Coefficients: single [c, r, p]; double [c, r, p, c2, r2, p2].
 #pragma once
 #include <cmath>
@@ -50,8 +50,7 @@ struct SchlickSingle {
   }
   bool anisotropic() const { return upper.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  bool has_ridge() const { return anisotropic(); }
-  static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
+  int ridge_axis() const { return anisotropic() ? 0 : -1; }  // the crest h.x = 0
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);
@@ -70,8 +69,7 @@ struct SchlickDouble {
   }
   bool anisotropic() const { return upper.p != 1 || lower.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  bool has_ridge() const { return anisotropic(); }
-  static double ridge(const Dir& wi, const Dir& wo) { return wi.x + wo.x; }
+  int ridge_axis() const { return anisotropic() ? 0 : -1; }  // the crest h.x = 0
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);
