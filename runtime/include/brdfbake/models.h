@@ -70,22 +70,15 @@ struct HasCrossSectionAxis : std::false_type {};
 template <class M>
 struct HasCrossSectionAxis<M, std::void_t<decltype(std::declval<const M&>().cross_section_axis(nullptr))>> : std::true_type {};
 
-// Models whose lobe can be a ridge thinner than any grid declare ridge_axis(): 0 when it lies
-// along the half vectors with h.x = 0 (Schlick's anisotropy, Ward with αx ≪ αy), 1 for h.y = 0,
-// −1 for none. The bake's bounds look for it there (where ridge() changes sign) and its albedo
-// is integrated over h.
+// Models whose lobe can be a crest thinner than any grid declare ridge_axis(axis): true, with
+// the unit vector a in the surface plane, when the crest is the half vectors with h·a = 0
+// (Schlick's anisotropy and Ward with αx ≪ αy: a = x; Poulin–Fournier's streak: a = the
+// cylinders' axis). The bake's bounds look for it where (wi + wo)·a changes sign, and albedos
+// are integrated over h (or about the cylinders' axis).
 template <class M, class = void>
 struct HasRidge : std::false_type {};
 template <class M>
-struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis())>> : std::true_type {};
-// A function of (wi, wo) whose zero set is the crest h.x = 0 (bit 0 of `axes`), h.y = 0 (bit 1)
-// or both: wi + wo = 2 h cos θd, so the sign of a component of h is that of wi + wo.
-inline double ridge_function(unsigned axes, const Dir& wi, const Dir& wo) {
-  double r = 1.0;
-  if (axes & 1u) r *= wi.x + wo.x;
-  if (axes & 2u) r *= wi.y + wo.y;
-  return r;
-}
+struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis(nullptr))>> : std::true_type {};
 
 // Models that compute part of f from wo alone declare a struct Incident, incident(wo) and
 // eval(wi, wo, incident): callers evaluating many wi against one wo (a bake's slice) compute it once.
@@ -194,22 +187,32 @@ struct Channels {
     }
     return grey.load(mixed);
   }
-  // The crests of all channels (bit k: the crest h[k] = 0 of ridge_function).
-  unsigned ridge_axes() const {
-    unsigned axes = 0;
+  // The crests of all channels: distinct axes, up to one a channel.
+  int ridge_axes(double (*axes)[2]) const {
+    int found = 0;
     if constexpr (HasRidge<M>::value) {
-      for (int k = 0; k < count; ++k)
-        if (channel[k].ridge_axis() >= 0) axes |= 1u << channel[k].ridge_axis();
+      for (int k = 0; k < count; ++k) {
+        double a[2];
+        if (!channel[k].ridge_axis(a)) continue;
+        bool known = false;
+        for (int j = 0; j < found; ++j) known = known || (axes[j][0] == a[0] && axes[j][1] == a[1]);
+        if (!known) axes[found][0] = a[0], axes[found][1] = a[1], ++found;
+      }
     }
-    return axes;
+    return found;
   }
-  bool has_ridge() const { return ridge_axes() != 0; }
+  bool has_ridge() const {
+    double axes[3][2];
+    return ridge_axes(axes) > 0;
+  }
+  // A function of (wi, wo) whose zero set is every channel's crest: wi + wo = 2 (h·wi) h, so
+  // (wi + wo)·a has the sign of h·a; the product of those changes sign wherever one does.
   double ridge(const Dir& wi, const Dir& wo) const {
-    if constexpr (HasRidge<M>::value) {
-      return ridge_function(ridge_axes(), wi, wo);
-    } else {
-      return 1.0;
-    }
+    double axes[3][2];
+    const int n = ridge_axes(axes);
+    double r = 1.0;
+    for (int j = 0; j < n; ++j) r *= (wi.x + wo.x) * axes[j][0] + (wi.y + wo.y) * axes[j][1];
+    return r;
   }
   bool anisotropic() const {
     if constexpr (HasAnisotropic<M>::value) {
@@ -330,7 +333,7 @@ class BrdfModel {
   bool cross_section_axis(double* axis) const {
     return visit(*this, [&](const auto& m) { return m.cross_section_axis(axis); });
   }
-  // For the bake: whether f has a ridge narrower than any grid along h.x = 0 or h.y = 0, the zero set of ridge().
+  // For the bake: whether f has a crest narrower than any grid (HasRidge), the zero set of ridge().
   bool has_ridge() const {
     return visit(*this, [](const auto& m) { return m.has_ridge(); });
   }

@@ -26,6 +26,15 @@ struct AshikhminShirley {
   }
   bool anisotropic() const { return nu != nv; }
   bool mirror_y() const { return true; }  // h.y enters squared
+  // One exponent above kRidgeExponent and the other at most a quarter of it: the lobe is a crest
+  // along h.y = 0 (nv the larger) or h.x = 0, as Ward's below α 0.01 (e ≈ 2/α²): nu 1, nv 10⁶
+  // had probes 9 600× over a leaf bound at 87°; nu 10, nv 10⁴ none.
+  static constexpr double kRidgeExponent = 2e4;
+  bool ridge_axis(double* axis) const {
+    const double lo = std::min(nu, nv), hi = std::max(nu, nv);
+    if (axis != nullptr) axis[0] = nv > nu ? 0 : 1, axis[1] = nv > nu ? 1 : 0;
+    return hi > kRidgeExponent && hi >= 4 * lo;
+  }
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;

@@ -54,6 +54,11 @@ struct PoulinFournier {
     if (axis != nullptr) axis[0] = tx, axis[1] = ty;
     return anisotropic();
   }
+  // Every cylinder normal is across the axis, so each point's lobe peaks where wi·t = −wo·t:
+  // the highlight is a streak along h·t = 0, as thin as the lobe. Beyond kRidgeExponent it is
+  // thinner than the bake's grids (n 10⁶: probes 7 900× over a leaf bound at 81°).
+  static constexpr double kRidgeExponent = 2e4;
+  bool ridge_axis(double* axis) const { return ks > 0 && n > kRidgeExponent && cross_section_axis(axis); }
 
   struct Interval {
     double lo, hi;

@@ -50,7 +50,10 @@ struct SchlickSingle {
   }
   bool anisotropic() const { return upper.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  int ridge_axis() const { return anisotropic() ? 0 : -1; }  // the crest h.x = 0
+  bool ridge_axis(double* axis) const {  // the crest h.x = 0
+    if (axis != nullptr) axis[0] = 1, axis[1] = 0;
+    return anisotropic();
+  }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);
@@ -69,7 +72,10 @@ struct SchlickDouble {
   }
   bool anisotropic() const { return upper.p != 1 || lower.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  int ridge_axis() const { return anisotropic() ? 0 : -1; }  // the crest h.x = 0
+  bool ridge_axis(double* axis) const {  // the crest h.x = 0
+    if (axis != nullptr) axis[0] = 1, axis[1] = 0;
+    return anisotropic();
+  }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const Dir h = normalize(wi + wo);

@@ -34,10 +34,10 @@ struct Ward {
   // of the evaluation image and the probes of the leaves (αx 0.005 and 0.01 showed none over).
   // A spot (both small) is the mirror direction's, which the bake looks at anyway.
   static constexpr double kRidgeAlpha = 0.01;
-  int ridge_axis() const {
+  bool ridge_axis(double* axis) const {
     const double lo = std::fmin(alpha_x, alpha_y), hi = std::fmax(alpha_x, alpha_y);
-    if (!(lo < kRidgeAlpha) || !(hi >= 2 * lo)) return -1;
-    return alpha_x < alpha_y ? 0 : 1;
+    if (axis != nullptr) axis[0] = alpha_x < alpha_y ? 1 : 0, axis[1] = alpha_x < alpha_y ? 0 : 1;
+    return lo < kRidgeAlpha && hi >= 2 * lo;
   }
 
   double eval(const Dir& wi, const Dir& wo) const {
