@@ -1,7 +1,7 @@
 // Random parameter fuzzing: for every model, random valid parameter sets (uniform in each
 // range, log-uniform for exponents, RGB triples at random, Lafortune with 1–3 lobes) load,
-// bake and sample finitely and consistently; values outside a range are rejected naming the
-// parameter. Fixed seed.
+// bake and sample finitely and consistently, and sets favouring the ranges' ends keep every
+// leaf bound; values outside a range are rejected naming the parameter. Fixed seed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,8 +9,12 @@
 #include <sstream>
 
 #include "brdfbake/compiler/material_library.h"
+#include "brdfbake/baked_library_generated.h"
 #include "brdfbake/compiler/model_catalogue.h"
+#include "brdfbake/disk_map.h"
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
+#include "brdfbake/slice_incident.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -26,32 +30,41 @@ int sets_for(const ModelTable& t) {
   return t.model == ModelId::htsg ? kHtsgSets : t.model == ModelId::poulin_fournier ? kPoulinFournierSets : kSets;
 }
 
-double draw(const NumericParameter& p, detail::Pcg32& rng) {
+// How values are drawn: `typical` keeps exponents up to 10⁴ (sharper lobes need a deeper tree
+// than the default depth 5 to keep the rejection trials bounded, which sampling tests pay for);
+// `range_ends` takes each range's ends a third of the time and exponents up to the range's top.
+enum class Draw { typical, range_ends };
+
+double draw(const NumericParameter& p, detail::Pcg32& rng, Draw how = Draw::typical) {
   const double u = rng.next_double();
-  // Exponents: log-uniform up to 10⁴ (sharper lobes need a deeper tree than the default depth 5
-  // to keep the rejection trials bounded; see the stress suite).
-  if (p.hi >= 1000 && p.lo >= 0) return p.lo + std::expm1(u * std::log1p(std::min(p.hi, 1e4) - p.lo));
+  if (how == Draw::range_ends) {
+    const double end = rng.next_double();
+    if (end < 1.0 / 6) return p.lo;
+    if (end < 2.0 / 6) return p.hi;
+  }
+  const double top = how == Draw::typical ? std::min(p.hi, 1e4) : p.hi;
+  if (p.hi >= 1000 && p.lo >= 0) return p.lo + std::expm1(u * std::log1p(top - p.lo));  // exponents: log-uniform
   return p.lo + u * (p.hi - p.lo);
 }
 
-std::string value_json(const NumericParameter& p, detail::Pcg32& rng, bool rgb) {
+std::string value_json(const NumericParameter& p, detail::Pcg32& rng, bool rgb, Draw how) {
   std::ostringstream s;
   s.precision(17);
   if (rgb) {
-    s << "[" << draw(p, rng) << ", " << draw(p, rng) << ", " << draw(p, rng) << "]";
+    s << "[" << draw(p, rng, how) << ", " << draw(p, rng, how) << ", " << draw(p, rng, how) << "]";
   } else {
-    s << draw(p, rng);
+    s << draw(p, rng, how);
   }
   return s.str();
 }
 
-std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng) {
+std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng, Draw how = Draw::typical) {
   std::string params;
   auto add = [&](const std::string& key, const std::string& value) { params += (params.empty() ? "" : ", ") + ("\"" + key + "\": " + value); };
   const std::string skipped = rng.next_double() < 0.5 ? "n" : "f0";  // cook_torrance takes n or f0, not both
   for (const NumericParameter& p : t.numeric) {
     if (t.model == ModelId::cook_torrance && p.name == skipped) continue;
-    add(p.name, value_json(p, rng, p.name != "tangent_deg" && rng.next_double() < 0.3));
+    add(p.name, value_json(p, rng, p.name != "tangent_deg" && rng.next_double() < 0.3, how));
   }
   for (const auto& p : t.text)
     if (!p.choices.empty()) add(p.name, "\"" + p.choices[rng.next_u32() % p.choices.size()] + "\"");
@@ -64,7 +77,7 @@ std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng) {
       double c[3], n = 0, rho = 0;
       do {
         for (double& w : c) w = -1.5 + 3 * rng.next_double();
-        n = draw(t.lobe[3], rng), rho = draw(t.lobe[4], rng);
+        n = draw(t.lobe[3], rng, how), rho = draw(t.lobe[4], rng, how);
       } while (!(rho * std::pow(std::max({std::fabs(c[0]), std::fabs(c[1]), std::fabs(c[2])}), n) <= 1e12));
       std::ostringstream lobe;
       lobe.precision(17);
@@ -101,6 +114,52 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
         ASSERT_TRUE(s.weight.r >= 0 && s.weight.g >= 0 && s.weight.b >= 0) << what;
         ASSERT_EQ(s.pdf, m.pdf(wo, s.wi)) << what;
       }
+    }
+  }
+}
+
+// The entry of material `name` (a library lists its materials sorted by name, not as given).
+std::string entry_named(const std::vector<std::string>& entries, std::string_view name) {
+  const std::string key = "\"name\": \"" + std::string(name) + "\"";
+  for (const std::string& e : entries)
+    if (e.find(key) != std::string::npos) return e;
+  return std::string(name);
+}
+
+// Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
+// 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
+// leaf of a coarse bake (4 elevations, 2 azimuths). Crests thinner than the evaluation image's
+// spacing were found this way (Ward αx 0.001: probes 2 600× over a leaf bound).
+// Except within kHorizonSliver of the horizon for Lafortune: weights can confine a lobe to a
+// band there thinner than the image's rim cells (cz < 0, the horizontal weights small), whose
+// peak the rim cells' subgrid steps over (10 % over a bound, in a material of albedo 1e-6).
+constexpr double kHorizonSliver = 0.01;  // cos θ: the last 0.6°
+TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
+  const ModelTable& t = *compiler::find_model_table(GetParam());
+  detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));
+  const int sets = std::max(6, sets_for(t) / 4);
+  std::vector<std::string> entries;
+  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, Draw::range_ends));
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 4, "phi_slices": 2})")));
+  ASSERT_EQ(lib->size(), std::size_t(sets));
+  for (std::size_t i = 0; i < lib->size(); ++i) {
+    const Material& m = lib->material(i);
+    const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
+    const auto map = static_cast<DiskMap>(data->settings()->disk_map());
+    for (const fb::Slice* s : *data->slices()) {
+      const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
+      for (const fb::Leaf* leaf : *s->leaves())
+        for (int k = 0; k < 16; ++k) {
+          double px, py;
+          fb::leaf_point(*leaf, rng.next_double(), rng.next_double(), &px, &py);
+          if (px * px + py * py >= 1) continue;
+          const Dir d = disk_to_direction(map, px, py);
+          if (t.model == ModelId::lafortune && d.z < kHorizonSliver) continue;  // the README's known limitation
+          const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+          ASSERT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << px
+                                              << ", " << py << ")";
+        }
     }
   }
 }
@@ -154,6 +213,25 @@ TEST_P(Fuzz, ValuesOutsideARangeAreRejectedNamingTheParameter) {
         EXPECT_NE(what.find("library.json"), std::string::npos) << what;
       }
     }
+}
+
+// A lobe cut off where its cosine changes sign jumps there below exponent 1 (see
+// cut_lobe_exponent): such exponents are refused, naming the parameter.
+TEST(FuzzCutLobes, ExponentsBelowOneAreRejected) {
+  TempDir dir;
+  const std::string path = dir.path("library.json");
+  for (const char* entry : {R"({"name": "x", "model": "phong", "params": {"n": 0.5}})", R"({"name": "x", "model": "lewis", "params": {"n": 0}})",
+                            R"({"name": "x", "model": "poulin_fournier", "params": {"n": 0.9}})",
+                            R"({"name": "x", "model": "lafortune", "params": {"lobes": [{"cx": -1, "cy": -1, "cz": 1, "n": 0.5}]}})"}) {
+    write_text(path, library_json({entry}));
+    try {
+      compiler::load_material_library(path, {});
+      ADD_FAILURE() << entry << " was accepted";
+    } catch (const compiler::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("n' = "), std::string::npos) << e.what();  // 'n', or Lafortune's 'lobes[0].n'
+      EXPECT_NE(std::string(e.what()).find("out of range [1,"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(FuzzLafortune, ALobeWhosePeakOverflowsIsRejectedNamingTheLobe) {

@@ -15,6 +15,11 @@ constexpr double kMaxExponent = 1e6;
 
 NumericParameter reflectance(const std::string& name, double d, const std::string& doc) { return {name, d, 0, 1, doc}; }
 NumericParameter exponent(const std::string& name, double d, const std::string& doc) { return {name, d, 0, kMaxExponent, doc}; }
+// The exponent of a lobe max(0, c)^n that is cut off where c changes sign (Phong, Lewis,
+// Lafortune, Poulin–Fournier's facets): from 1, where the lobe is continuous. Below, it jumps
+// (n = 0) or rises steeply at that edge, and a jump passing between the bake's vertices left a
+// leaf bound under g (a Lafortune n = 0 lobe in a sliver at the horizon: 1.23 against 0.785).
+NumericParameter cut_lobe_exponent(const std::string& name, double d, const std::string& doc) { return {name, d, 1, kMaxExponent, doc}; }
 
 std::vector<ModelTable> build_tables() {
   return {
@@ -42,19 +47,19 @@ std::vector<ModelTable> build_tables() {
        {}, {}},
       {"lafortune", ModelId::lafortune, "Lafortune 1997 generalised cosine lobes", {reflectance("rho_d", 0.1, "diffuse")}, {},
        {{"cx", -0.577, -100, 100, "lobe weight of wi.x wo.x"}, {"cy", -0.577, -100, 100, "lobe weight of wi.y wo.y"},
-        {"cz", 0.577, -100, 100, "lobe weight of wi.z wo.z"}, exponent("n", 20, "lobe exponent"),
+        {"cz", 0.577, -100, 100, "lobe weight of wi.z wo.z"}, cut_lobe_exponent("n", 20, "lobe exponent"),
         {"rho_s", 1, 0, 1e4, "lobe scale"}}},
       {"lewis", ModelId::lewis, "Lewis 1993 normalised Phong",
-       {reflectance("kd", 0.5, "diffuse"), reflectance("ks", 0.5, "specular"), exponent("n", 100, "exponent")}, {}, {}},
+       {reflectance("kd", 0.5, "diffuse"), reflectance("ks", 0.5, "specular"), cut_lobe_exponent("n", 100, "exponent")}, {}, {}},
       {"minnaert", ModelId::minnaert, "Minnaert 1941 limb darkening (k < 1 unbounded at the horizon)",
        {reflectance("rho", 0.8, "reflectance"), {"k", 0.8, 0, 2, "darkening exponent (1: Lambert)"}}, {}, {}},
       {"oren_nayar", ModelId::oren_nayar, "Oren–Nayar 1994 with interreflection",
        {reflectance("rho", 0.9, "albedo"), {"sigma_deg", 30, 0, 90, "facet slope deviation (degrees)"}}, {}, {}},
       {"phong", ModelId::phong, "Phong 1975, un-normalised (not energy-conserving)",
-       {reflectance("kd", 0.5, "diffuse"), reflectance("ks", 0.5, "specular"), exponent("n", 100, "exponent")}, {}, {}},
+       {reflectance("kd", 0.5, "diffuse"), reflectance("ks", 0.5, "specular"), cut_lobe_exponent("n", 100, "exponent")}, {}, {}},
       {"poulin_fournier", ModelId::poulin_fournier, "Poulin–Fournier 1990 parallel cylinders",
        {reflectance("kd", 0.5, "diffuse of the cylinder surface"), reflectance("ks", 0.5, "specular of the cylinder surface"),
-        exponent("n", 50, "Phong exponent of the cylinder surface"), {"spacing", 0.5, 0, 100, "gap between cylinders (radii)"},
+        cut_lobe_exponent("n", 50, "Phong exponent of the cylinder surface"), {"spacing", 0.5, 0, 100, "gap between cylinders (radii)"},
         {"height", 0, -1, 0.99, "axis height above the floor (radii; 0: half cylinders)"},
         {"tangent_deg", 0, -360, 360, "cylinder direction from x (degrees; a number, not RGB)"}},
        {}, {}},
