@@ -30,7 +30,7 @@ struct Ward {
   bool mirror_y() const { return true; }  // h.y enters squared
   // With one α below kRidgeAlpha and the other at least twice it, the lobe is a crest along
   // h.x = 0 (αx the smaller) or h.y = 0, thinner than the bake's grids: αx 0.003, αy 0.5 had
-  // leaves 16 % under f at 75°, αx 0.001 2 600× at 87°, where the crest ran between the vertices
+  // probes 16 % over a leaf bound at 75°, αx 0.001 2 600× at 87°, where the crest ran between the vertices
   // of the evaluation image and the probes of the leaves (αx 0.005 and 0.01 showed none over).
   // A spot (both small) is the mirror direction's, which the bake looks at anyway.
   static constexpr double kRidgeAlpha = 0.01;
