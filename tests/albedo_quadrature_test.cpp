@@ -50,6 +50,45 @@ double albedo_by_midpoints(const BrdfModel& brdf, const Dir& wo, int n) {
   return sum * 2 * kPi / (4.0 * n * n);
 }
 
+// ∫ f cos θi dωi over half vectors h (wi = 2 (wo·h) h − wo, dωi = 4 (wo·h) dωh), midpoints in
+// t with θh = (π/2) t³ (crowded at h = n, where a mirror-like lobe sits) and n_phi in φh.
+double albedo_over_half_vectors(const BrdfModel& brdf, const Dir& wo, int n_t, int n_phi) {
+  double sum = 0;
+  for (int k = 0; k < n_t; ++k) {
+    const double t = (k + 0.5) / n_t, theta = kPi / 2 * t * t * t, dtheta = kPi / 2 * 3 * t * t / n_t;
+    for (int p = 0; p < n_phi; ++p) {
+      const double phi = (p + 0.5) * 2 * kPi / n_phi;
+      const Dir h{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+      const double oh = dot(wo, h);
+      const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
+      if (oh > 0 && wi.z > 0) sum += brdf.eval_luminance(wi, wo) * wi.z * 4 * oh * std::sin(theta) * dtheta;
+    }
+  }
+  return sum * 2 * kPi / n_phi;
+}
+
+// Lobes narrower than a cell of the image (and than the rings' nodes): Cook–Torrance m 0.001
+// on rings gave 1.084 at 85° against 0.6283 and was 0.2 % high at 38° (the bake's cross-check
+// let it stand); Lewis n 10⁶ at normal incidence, 5e-4 rad wide in θh, fell between the first
+// nodes of the half-vector rule (2e-8 against 1). With the bake's image, as a slice calls it.
+TEST(AlbedoQuadrature, ALobeNarrowerThanACellIsIntegratedOverTheHalfVector) {
+  const std::pair<const char*, double> cases[] = {
+      {R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.001}})", 85.263},
+      {R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.001}})", 37.895},
+      {R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.002}})", 61.579},
+      {R"({"name": "m", "model": "lewis", "params": {"kd": 0, "ks": 1, "n": 1000000}})", 0.0}};
+  for (const auto& [entry, theta] : cases) {
+    const auto material = parse_material(entry);
+    const Dir wo = incident_dir(theta);
+    const compiler::EvaluationImage image(material->brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m",
+                                          compiler::EvaluationImage::coarsest_resolution_for(5));
+    std::uint64_t cost = 0;
+    const double albedo = compiler::directional_albedo(material->brdf, wo, false, &cost, &image);
+    const double reference = albedo_over_half_vectors(material->brdf, wo, 3000, 400);
+    EXPECT_NEAR(albedo, reference, 1e-5 * reference) << entry << " θ " << theta;
+  }
+}
+
 TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
   // Ward–Dür αx 0.01, αy 0.3 at θ 60°, φ 45°: the thin lobe crosses the rings obliquely and
   // without the image the quadrature returned 0.5025175, 3.9e-3 below the integral.

@@ -50,8 +50,8 @@ TEST(QuadtreeBuilder, ProbesRaiseABoundThatMissedANarrowPeak) {
 // Cook–Torrance lobe (m 0.05) a few coarse cells wide, whose image interpolates vertices over
 // its convex tails (~2 % high), and a Ward lobe (α 0.01) squeezed against the rim at 79°,
 // narrower than a cell (~28 % high). The checked integral agrees with the albedo, so each slice
-// keeps its adaptive albedo (within 1e-6 of the thorough one) instead of also paying for the
-// thorough rule, which alone takes more evaluations than the whole slice.
+// keeps its adaptive albedo (bit for bit the first pass with the same image, and within 1e-6
+// of the thorough one) instead of also paying for the thorough rule.
 TEST(QuadtreeBuilder, TheImagesOwnErrorSendsNoSliceToTheThoroughAlbedo) {
   struct Case {
     const char* entry;
@@ -66,17 +66,19 @@ TEST(QuadtreeBuilder, TheImagesOwnErrorSendsNoSliceToTheThoroughAlbedo) {
     const compiler::BakeSettings settings;  // depth 5: a 256 grid, 128 where that resolves g
     const float theta = compiler::slice_theta(int(c.theta_deg), 90);
     const Dir wo = fb::slice_incident(theta, 0.0f).wo;
-    std::uint64_t thorough_evaluations = 0, check_evaluations = 0;
-    const double thorough = compiler::directional_albedo(brdf, wo, true, &thorough_evaluations);
+    std::uint64_t evaluations = 0;
+    const double thorough = compiler::directional_albedo(brdf, wo, true, &evaluations);
+    double first_pass = 0;
     {
       const compiler::EvaluationImage image(brdf, wo, map, compiler::EvaluationImage::resolution_for(settings.max_depth), "m",
                                             compiler::EvaluationImage::coarsest_resolution_for(settings.max_depth));
       EXPECT_GT(image.integral(), 1.01 * thorough) << c.entry;
-      EXPECT_NEAR(image.checked_integral(brdf, wo, "m", &check_evaluations), thorough, 2e-3 * thorough) << c.entry;
+      EXPECT_NEAR(image.checked_integral(brdf, wo, "m", &evaluations), thorough, 2e-3 * thorough) << c.entry;
+      first_pass = compiler::directional_albedo(brdf, wo, false, &evaluations, &image);
     }
     const compiler::BuiltSlice slice = compiler::build_slice(brdf, theta, 0.0f, map, settings, 1, "m");
+    EXPECT_EQ(slice.integral, first_pass) << c.entry << ": the slice took the thorough rule";
     EXPECT_NEAR(slice.integral, thorough, 1e-6 * thorough) << c.entry;
-    EXPECT_LT(slice.evaluations, thorough_evaluations) << c.entry;
   }
 }
 
