@@ -40,7 +40,9 @@ constexpr double kThoroughTolerance = 1e-7;
 // would starve the rest of a ring of nodes. It falls short of a lobe's ~cos θo width beyond
 // 2 cos θo < kMinCrowd (θo > 88.6°), where analytic models are integrated over the half vector.
 constexpr double kMinCrowd = 0.05;
-constexpr double kSpikeShare = 2;  // see directional_albedo
+// See directional_albedo. The cell is the default depth's (a 256 grid), whatever the image's
+// resolution: the rings' resolution does not grow with the tree's.
+constexpr double kSpikeShare = 0.5, kSpikeCell = (2.0 / 256) * (2.0 / 256);
 // A ring's nodes all below this share of the image's peak of g on it have missed a lobe. Only
 // gross misses: near the rim a cell spans a wide range of θ (g = 2 cos θ f grows inwards), so
 // the image's value on a ring can exceed the ring's own maximum severalfold.
@@ -73,15 +75,15 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // for every analytic model, and so does a lobe narrower than the rings resolve: it sits at
   // h = n there, where the rule grades its nodes. Cook–Torrance m 0.001 at 85° gave 1.084 on
   // rings (thorough too) against a brute-force sum over h of 0.6283 (half-vector rule 0.62826),
-  // m 0.002 0.9 % high at 62° where the image's estimates let the first pass stand. Such a lobe
-  // is one a cell of the image cannot hold: its peak bound times a cell's area exceeds
-  // kSpikeShare of the rings' albedo (m 0.002: 7 at 57°, 270 at 88°; m 0.01 22 at 88°).
+  // m 0.002 0.9 % high at 62° where the image's estimates let the first pass stand, and an RGB
+  // Cook–Torrance with m 0.001 in one channel 3.7 % high at 71°. Such a lobe is one a cell
+  // cannot hold: its peak bound times a cell's area exceeds kSpikeShare of the rings' albedo
+  // (m 0.002: 7 at 57°, 270 at 88°; that RGB material 0.64–2.5).
   const bool analytic = !brdf.piecewise_constant();
   if (brdf.has_ridge() || (analytic && (thorough || 2 * wo.z < kMinCrowd)))
     return half_vector_albedo(brdf, wo, thorough, evaluations, image);
   const double rings = ring_albedo(brdf, wo, thorough, evaluations, image);
-  const bool spike = analytic && image != nullptr &&
-                     image->node_bound(0, 0, 0) * std::pow(2.0 / image->resolution(), 2) > kSpikeShare * rings;
+  const bool spike = analytic && image != nullptr && image->node_bound(0, 0, 0) * kSpikeCell > kSpikeShare * rings;
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 
