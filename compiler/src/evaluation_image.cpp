@@ -679,7 +679,7 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
 }
 
 // A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
-// ridge() changes sign along a cell edge, its crossing is found by bisection and g there
+// ridge_side() of the model's crest axes changes sign along a cell edge, its crossing is found by bisection and g there
 // (on the ridge's crest) bounds the cells on both sides of that edge.
 void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label) {
@@ -690,13 +690,16 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
     *px = -1 + i * h, *py = -1 + j * h;
     pull_inside_rim(px, py);
   };
+  double axes[models::kMaxRidgeAxes][2];
+  const int axis_count = brdf.ridge_axes(axes);
+  auto ridge = [&](double px, double py) { return models::ridge_side(axes, axis_count, disk_to_direction(map, px, py), wo); };
   std::vector<double>& side = scratch.ridge_side;
   side.resize(std::size_t(n) * n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       double px, py;
       vertex(i, j, &px, &py);
-      side[std::size_t(j) * n + i] = brdf.ridge(disk_to_direction(map, px, py), wo);
+      side[std::size_t(j) * n + i] = ridge(px, py);
     }
   auto crest = [&](int i0, int j0, int i1, int j1) {
     double ax, ay, bx, by;
@@ -705,7 +708,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
     double sa = side[std::size_t(j0) * n + i0];
     for (int k = 0; k < 40; ++k) {
       const double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
-      const double sm = brdf.ridge(disk_to_direction(map, mx, my), wo);
+      const double sm = ridge(mx, my);
       if ((sm < 0) == (sa < 0)) ax = mx, ay = my, sa = sm; else bx = mx, by = my;
     }
     ++evaluations_;

@@ -80,6 +80,16 @@ struct HasRidge : std::false_type {};
 template <class M>
 struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis(nullptr))>> : std::true_type {};
 
+// The crests of a material: up to one axis a channel (ridge_axes), and a function of (wi, wo)
+// whose zero set is all of them: wi + wo = 2 (h·wi) h, so (wi + wo)·a has the sign of h·a, and
+// the product over the axes changes sign wherever one factor does.
+inline constexpr int kMaxRidgeAxes = 3;
+inline double ridge_side(const double (*axes)[2], int count, const Dir& wi, const Dir& wo) {
+  double r = 1.0;
+  for (int j = 0; j < count; ++j) r *= (wi.x + wo.x) * axes[j][0] + (wi.y + wo.y) * axes[j][1];
+  return r;
+}
+
 // Models that compute part of f from wo alone declare a struct Incident, incident(wo) and
 // eval(wi, wo, incident): callers evaluating many wi against one wo (a bake's slice) compute it once.
 template <class M, class = void>
@@ -187,7 +197,7 @@ struct Channels {
     }
     return grey.load(mixed);
   }
-  // The crests of all channels: distinct axes, up to one a channel.
+  // The crests of all channels: their distinct axes into axes[0, kMaxRidgeAxes), and how many.
   int ridge_axes(double (*axes)[2]) const {
     int found = 0;
     if constexpr (HasRidge<M>::value) {
@@ -200,19 +210,6 @@ struct Channels {
       }
     }
     return found;
-  }
-  bool has_ridge() const {
-    double axes[3][2];
-    return ridge_axes(axes) > 0;
-  }
-  // A function of (wi, wo) whose zero set is every channel's crest: wi + wo = 2 (h·wi) h, so
-  // (wi + wo)·a has the sign of h·a; the product of those changes sign wherever one does.
-  double ridge(const Dir& wi, const Dir& wo) const {
-    double axes[3][2];
-    const int n = ridge_axes(axes);
-    double r = 1.0;
-    for (int j = 0; j < n; ++j) r *= (wi.x + wo.x) * axes[j][0] + (wi.y + wo.y) * axes[j][1];
-    return r;
   }
   bool anisotropic() const {
     if constexpr (HasAnisotropic<M>::value) {
@@ -270,8 +267,7 @@ struct MerlChannels {
   Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
   bool anisotropic() const { return false; }
   bool mirror_y() const { return false; }  // a measured table's noise is not symmetric
-  bool has_ridge() const { return false; }
-  double ridge(const Dir&, const Dir&) const { return 1.0; }
+  int ridge_axes(double (*)[2]) const { return 0; }
   bool cross_section_axis(double*) const { return false; }
 };
 
@@ -333,12 +329,14 @@ class BrdfModel {
   bool cross_section_axis(double* axis) const {
     return visit(*this, [&](const auto& m) { return m.cross_section_axis(axis); });
   }
-  // For the bake: whether f has a crest narrower than any grid (HasRidge), the zero set of ridge().
-  bool has_ridge() const {
-    return visit(*this, [](const auto& m) { return m.has_ridge(); });
+  // For the bake: the axes of f's crests narrower than any grid (HasRidge; ridge_side gives
+  // the function whose zero set they are), into axes[0, kMaxRidgeAxes), and how many.
+  int ridge_axes(double (*axes)[2]) const {
+    return visit(*this, [&](const auto& m) { return m.ridge_axes(axes); });
   }
-  double ridge(const Dir& wi, const Dir& wo) const {
-    return visit(*this, [&](const auto& m) { return m.ridge(wi, wo); });
+  bool has_ridge() const {
+    double axes[models::kMaxRidgeAxes][2];
+    return ridge_axes(axes) > 0;
   }
   // f_r(wi, wo) (RGB) and its luminance, the function the sampler follows. Zero below the horizon.
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
