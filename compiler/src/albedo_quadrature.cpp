@@ -40,9 +40,9 @@ constexpr double kThoroughTolerance = 1e-7;
 // would starve the rest of a ring of nodes. It falls short of a lobe's ~cos θo width beyond
 // 2 cos θo < kMinCrowd (θo > 88.6°), where analytic models are integrated over the half vector.
 constexpr double kMinCrowd = 0.05;
-// See directional_albedo. The cell is the default depth's (a 256 grid), whatever the image's
-// resolution: the rings' resolution does not grow with the tree's.
-constexpr double kSpikeShare = 0.5, kSpikeCell = (2.0 / 256) * (2.0 / 256);
+// See directional_albedo. EvaluationImage::peak_cell_mass takes the default depth's cell
+// whatever the image's resolution: the rings' resolution does not grow with the tree's.
+constexpr double kSpikeShare = 0.5;
 // A ring's nodes all below this share of the image's peak of g on it have missed a lobe. Only
 // gross misses: near the rim a cell spans a wide range of θ (g = 2 cos θ f grows inwards), so
 // the image's value on a ring can exceed the ring's own maximum severalfold.
@@ -83,7 +83,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   if (brdf.has_ridge() || (analytic && (thorough || 2 * wo.z < kMinCrowd)))
     return half_vector_albedo(brdf, wo, thorough, evaluations, image);
   const double rings = ring_albedo(brdf, wo, thorough, evaluations, image);
-  const bool spike = analytic && image != nullptr && image->node_bound(0, 0, 0) * kSpikeCell > kSpikeShare * rings;
+  const bool spike = analytic && image != nullptr && image->peak_cell_mass() > kSpikeShare * rings;
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 

@@ -39,6 +39,10 @@ class EvaluationImage {
   // The whole disk's integral (trapezoid rule): the slice's albedo to within a few per cent,
   // which scales the albedo rules' tolerances and cross-checks their result.
   double integral() const { return node_integral(0, 0, 0); }
+  // The largest bound times the area of a cell of the default depth's 256 grid, whatever this
+  // image's resolution: where it is a sizeable share of the albedo, a lobe narrower than such a
+  // cell holds it, which the albedo rules must look for (albedo_quadrature.cpp).
+  double peak_cell_mass() const { return node_bound(0, 0, 0) * (2.0 / 256) * (2.0 / 256); }
   // integral() made a check on the albedo quadrature: interpolated vertices evaluated and the
   // cells whose integral is least certain integrated on a fine grid (see the .cpp). Adds its
   // evaluations to *evaluations.

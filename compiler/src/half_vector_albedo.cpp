@@ -120,16 +120,14 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // towards where the cutting starts: there the arc's gap opens like sqrt(θ − θc) across
   // whatever lies opposite wo (Ward–Dür αx 0.01 at 60°, φ 90°: its lobe's thin crest, lost
   // within 1e-3 of θc by a panel 0.5 long: 3.2e-5 of the albedo).
-  // Where the image shows a peak that a cell cannot hold (its peak bound times the area of a
-  // 256-grid cell, whatever the image's resolution, over kSharpShare of its integral; without
-  // an image, always), the whole rings are
-  // graded geometrically towards θ = 0 (h = n) as well: a lobe about the mirror direction
+  // Where the image shows a peak that a cell cannot hold (peak_cell_mass over kSharpShare of
+  // its integral; without an image, always), the whole rings are graded geometrically towards
+  // θ = 0 (h = n) as well: a lobe about the mirror direction
   // narrower than their first nodes (Lewis n 10⁶ at normal incidence, 5e-4 rad wide in θh) was
   // missed altogether by one panel over [0, π/4] (albedo 2e-8 against 1).
   constexpr int kGrading = 10, kNormalGrading = 12;
   constexpr double kSharpShare = 0.5;
-  const bool sharp = image == nullptr ||
-                     image->node_bound(0, 0, 0) * (2.0 / 256) * (2.0 / 256) > kSharpShare * image->integral();
+  const bool sharp = image == nullptr || image->peak_cell_mass() > kSharpShare * image->integral();
   double cuts[kNormalGrading + kGrading + 3];
   int panels = 0;
   cuts[0] = 0;
