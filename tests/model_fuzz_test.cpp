@@ -130,10 +130,6 @@ std::string entry_named(const std::vector<std::string>& entries, std::string_vie
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
 // leaf of a coarse bake (4 elevations, 2 azimuths). Crests thinner than the evaluation image's
 // spacing were found this way (Ward αx 0.001: probes 2 600× over a leaf bound).
-// Except within kHorizonSliver of the horizon for Lafortune: weights can confine a lobe to a
-// band there thinner than the image's rim cells (cz < 0, the horizontal weights small), whose
-// peak the rim cells' subgrid steps over (10 % over a bound, in a material of albedo 1e-6).
-constexpr double kHorizonSliver = 0.01;  // cos θ: the last 0.6°
 TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));
@@ -155,7 +151,6 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
           fb::leaf_point(*leaf, rng.next_double(), rng.next_double(), &px, &py);
           if (px * px + py * py >= 1) continue;
           const Dir d = disk_to_direction(map, px, py);
-          if (t.model == ModelId::lafortune && d.z < kHorizonSliver) continue;  // the README's known limitation
           const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
           ASSERT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << px
                                               << ", " << py << ")";

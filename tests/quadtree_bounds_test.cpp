@@ -86,11 +86,12 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       const float bound = leaf->bound();
       std::memcpy(&bits, &bound, sizeof bits);
       EXPECT_EQ(bits & 0xffffu, 0u) << c.name << " θ=" << s->theta() << " leaf " << i << " bound " << bound;
-      // 64 probes a leaf, and at least 4096 a slice however few leaves it has.
+      // 64 probes a leaf, and at least 4096 a slice however few leaves it has (probe_fraction:
+      // every fourth near the rectangle's sides).
       const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
       for (int k = 0; k < count; ++k) {
         double px, py;
-        const double u = rng.next_double(), v = rng.next_double();
+        const double u = probe_fraction(rng.next_double(), k), v = probe_fraction(rng.next_double(), k);
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
         const Dir d = disk_to_direction(map, px, py);
@@ -99,12 +100,16 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
         ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
       }
     }
+    if (s->integral() == 0) {  // f = 0 at every wi (a horizon lobe at normal incidence): nothing to pick
+      EXPECT_EQ(s->envelope(), 0.0) << c.name << " θ=" << s->theta();
+      continue;
+    }
     const double trials = s->envelope() / s->integral();
     if (!depth_limited) {
       EXPECT_LE(trials, n_max * 1.01) << c.name << " θ=" << s->theta();
     }
   }
-  EXPECT_GT(probes, 3000u * data->slices()->size());
+  EXPECT_GT(probes, 2000u * data->slices()->size());  // those near the sides fall outside the disk more often
 }
 
 // Crests thinner than the evaluation image's spacing (ridge_axis): along h.x = 0, along h.y = 0,
@@ -122,11 +127,25 @@ const std::vector<CatalogueEntry>& crest_catalogue() {
   return all;
 }
 
+// Lafortune lobes with cz < 0, alive only in a band along the horizon (BrdfModel::hugs_horizon):
+// the range-ends fuzzing's lobe (g 4 200× a leaf bound at cos θ 0.002 before horizon_sup), a
+// sharper one, and RGB channels with different lobes (the luminance of the channels' sups).
+const std::vector<CatalogueEntry>& horizon_catalogue() {
+  static const std::vector<CatalogueEntry> all = {
+      {"lafortune_horizon_band", R"({"name": "lafortune_horizon_band", "model": "lafortune", "params": {"rho_d": 0, "lobes": [{"cx": -0.44, "cy": 0.04, "cz": -0.69, "n": 2.1, "rho_s": 1810}]}})", true},
+      {"lafortune_horizon_sharp", R"({"name": "lafortune_horizon_sharp", "model": "lafortune", "params": {"rho_d": 0.01, "lobes": [{"cx": -1, "cy": -0.8, "cz": -20, "n": 8, "rho_s": 10}]}})", true},
+      {"lafortune_horizon_rgb", R"({"name": "lafortune_horizon_rgb", "model": "lafortune", "params": {"rho_d": [0, 0.01, 0], "lobes": [{"cx": [-0.44, 0.5, -0.3], "cy": 0.04, "cz": [-0.69, 0.9, -0.2], "n": [2.1, 20, 5], "rho_s": [1810, 1, 400]}]}})", true},
+  };
+  return all;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModels, Bounds, ::testing::ValuesIn(analytic_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Stress, Bounds, ::testing::ValuesIn(stress_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Crests, Bounds, ::testing::ValuesIn(crest_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Horizon, Bounds, ::testing::ValuesIn(horizon_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace

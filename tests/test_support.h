@@ -1,6 +1,7 @@
 // Helpers shared by the tests: temporary folders, baking a library given as JSON text.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -69,5 +70,13 @@ const std::vector<CatalogueEntry>& stress_catalogue();
 std::vector<std::string> catalogue_entries();
 // A library with just `entries` (and optional "defaults" JSON).
 std::string library_json(const std::vector<std::string>& entries, const std::string& defaults = "");
+
+// A bound probe's fraction u ∈ [0, 1) of a leaf side, for probe k of a leaf: uniform, except
+// every fourth crowded within ~1e-6 of the sides (t^20 from either end), where a fitted
+// rectangle touches the rim and a lobe along the horizon hides.
+inline double probe_fraction(double u, int k) {
+  if (k % 4 != 3) return u;
+  return u < 0.5 ? 0.5 * std::pow(2 * u, 20) : 1 - 0.5 * std::pow(2 * (1 - u), 20);
+}
 
 }  // namespace brdfbake::test

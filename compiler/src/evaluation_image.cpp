@@ -520,6 +520,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   raise_around_mirror(brdf, incident, map, label);
   if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
   if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label);
+  if (brdf.hugs_horizon()) raise_near_horizon(brdf, incident.wo());
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
     for (int y = 0; y < side; ++y)
@@ -669,6 +670,39 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
       const int j0 = static_cast<int>(std::floor((y_lo - bulge + 1) / h)), j1 = static_cast<int>(std::floor((y_hi + bulge + 1) / h));
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) raise_cell(i, j, bound);
+    }
+}
+
+// A lobe can live only along the horizon (Lafortune's with cz < 0: wi·c·wo > 0 where wi.z is
+// small), in a band a fraction of a rim cell thick whose peak g = 2 z f falls between the rim
+// cells' subgrid points: in the range-ends fuzzing, 10 % over a leaf bound, and a lobe of weight
+// 1810 at 68° from its... 4 200× (z 0.002). The model bounds f over a polar box
+// (BrdfModel::horizon_sup); every cell within two of the rim is raised to that bound over the
+// box around it, cut into layers of cos θ a factor kLayer apart so that g's factor z changes by
+// at most that within one, down to cos θ 1e-9.
+void EvaluationImage::raise_near_horizon(const BrdfModel& brdf, const Dir& wo) {
+  constexpr double kLayer = 1.25, kLowest = 1e-9;
+  const double h = 2.0 / res_, band = 1 - 2 * h;
+  auto cos_theta = [&](double r2) { return map_ == DiskMap::projected ? std::sqrt(std::max(0.0, 1 - r2)) : 1 - r2; };
+  for (int j = 0; j < res_; ++j)
+    for (int i = 0; i < res_; ++i) {
+      const double x0 = -1 + i * h, y0 = -1 + j * h, x1 = x0 + h, y1 = y0 + h;
+      const double far2 = std::max(x0 * x0, x1 * x1) + std::max(y0 * y0, y1 * y1);
+      const double nx = std::clamp(0.0, x0, x1), ny = std::clamp(0.0, y0, y1), near2 = nx * nx + ny * ny;
+      if (far2 < band * band || near2 >= 1) continue;
+      // The cell is convex and far from the centre: its corners span its azimuths.
+      double phi[4] = {std::atan2(y0, x0), std::atan2(y0, x1), std::atan2(y1, x0), std::atan2(y1, x1)};
+      if (*std::max_element(phi, phi + 4) - *std::min_element(phi, phi + 4) > kPi)
+        for (double& p : phi) p += p < 0 ? 2 * kPi : 0;  // the cell straddles φ = ±π
+      const double phi0 = *std::min_element(phi, phi + 4), phi1 = *std::max_element(phi, phi + 4);
+      const double z_lo = cos_theta(std::min(1.0, far2));
+      double bound = 0;
+      for (double hi = cos_theta(near2);; hi /= kLayer) {
+        const double lo = hi < kLowest ? z_lo : std::max(z_lo, hi / kLayer);
+        bound = std::max(bound, disk_function_value(map_, Dir{0, 0, hi}, brdf.horizon_sup(wo, phi0, phi1, lo, hi)));
+        if (lo <= z_lo) break;
+      }
+      raise_cell(i, j, kRelativeMargin * bound);
     }
 }
 

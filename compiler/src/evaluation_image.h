@@ -59,6 +59,7 @@ class EvaluationImage {
   void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   void raise_grazing_band(const BrdfModel& brdf, const BrdfModel::Incident& incident, const std::string& label);
+  void raise_near_horizon(const BrdfModel& brdf, const Dir& wo);
   double bin_bound(const models::Merl& table, int i, int j) const;  // measured data: cell (i, j) by its bins
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
   // g at grid point (px, py), or at (py, px) while the image is built transposed.

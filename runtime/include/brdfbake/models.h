@@ -80,6 +80,15 @@ struct HasRidge : std::false_type {};
 template <class M>
 struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis(nullptr))>> : std::true_type {};
 
+// Models whose lobe can be confined to a band along the horizon thinner than any grid declare
+// hugs_horizon() (whether it can, for these coefficients) and horizon_sup(wo, φ0, φ1, z0, z1):
+// an upper bound of f over the wi of azimuth in [φ0, φ1] and cos θ in [z0, z1]. The bake
+// bounds the cells along the disk's rim with it (Lafortune lobes with cz < 0).
+template <class M, class = void>
+struct HasHorizonBand : std::false_type {};
+template <class M>
+struct HasHorizonBand<M, std::void_t<decltype(std::declval<const M&>().horizon_sup(Dir{}, 0.0, 0.0, 0.0, 0.0))>> : std::true_type {};
+
 // The crests of a material: up to one axis a channel (ridge_axes), and a function of (wi, wo)
 // whose zero set is all of them: wi + wo = 2 (h·wi) h, so (wi + wo)·a has the sign of h·a, and
 // the product over the axes changes sign wherever one factor does.
@@ -211,6 +220,24 @@ struct Channels {
     }
     return found;
   }
+  bool hugs_horizon() const {
+    if constexpr (HasHorizonBand<M>::value) {
+      for (int k = 0; k < count; ++k)
+        if (channel[k].hugs_horizon()) return true;
+    }
+    return false;
+  }
+  // The luminance's bound from the channels' (its weights are positive).
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1) const {
+    if constexpr (HasHorizonBand<M>::value) {
+      auto sup = [&](const M& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1); };
+      if (count == 1) return sup(channel[0]);
+      if (single_luminance) return sup(grey);
+      return brdfbake::luminance(sup(channel[0]), sup(channel[1]), sup(channel[2]));
+    } else {
+      return 0.0;
+    }
+  }
   bool anisotropic() const {
     if constexpr (HasAnisotropic<M>::value) {
       for (int k = 0; k < count; ++k)
@@ -269,6 +296,8 @@ struct MerlChannels {
   bool mirror_y() const { return false; }  // a measured table's noise is not symmetric
   int ridge_axes(double (*)[2]) const { return 0; }
   bool cross_section_axis(double*) const { return false; }
+  bool hugs_horizon() const { return false; }
+  double horizon_sup(const Dir&, double, double, double, double) const { return 0.0; }
 };
 
 }  // namespace models
@@ -333,6 +362,14 @@ class BrdfModel {
   // the function whose zero set they are), into axes[0, kMaxRidgeAxes), and how many.
   int ridge_axes(double (*axes)[2]) const {
     return visit(*this, [&](const auto& m) { return m.ridge_axes(axes); });
+  }
+  // For the bake: whether a lobe can hug the horizon more tightly than any grid, and then an
+  // upper bound of the luminance f over the wi of azimuth in [phi0, phi1], cos θ in [z0, z1].
+  bool hugs_horizon() const {
+    return visit(*this, [](const auto& m) { return m.hugs_horizon(); });
+  }
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1) const {
+    return visit(*this, [&](const auto& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1); });
   }
   bool has_ridge() const {
     double axes[models::kMaxRidgeAxes][2];
