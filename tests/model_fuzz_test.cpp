@@ -128,7 +128,7 @@ std::string entry_named(const std::vector<std::string>& entries, std::string_vie
 
 // Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
-// leaf of a coarse bake (4 elevations, 2 azimuths). Crests thinner than the evaluation image's
+// leaf of a coarse bake (4 elevations, 2 azimuths; probe_fraction). Crests thinner than the evaluation image's
 // spacing were found this way (Ward αx 0.001: probes 2 600× over a leaf bound).
 TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
@@ -148,7 +148,7 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
       for (const fb::Leaf* leaf : *s->leaves())
         for (int k = 0; k < 16; ++k) {
           double px, py;
-          fb::leaf_point(*leaf, rng.next_double(), rng.next_double(), &px, &py);
+          fb::leaf_point(*leaf, probe_fraction(rng.next_double(), k), probe_fraction(rng.next_double(), k), &px, &py);
           if (px * px + py * py >= 1) continue;
           const Dir d = disk_to_direction(map, px, py);
           const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));

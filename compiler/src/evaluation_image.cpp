@@ -215,6 +215,9 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
 // 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
+// Golden-section steps along an edge a crest crosses (raise_along_ridge): the bracket shrinks
+// to 0.618^32 ≈ 2e-7 of the edge.
+constexpr int kCrestSearchSteps = 32;
 
 // What depends on the grid alone, the same for every image of a resolution: computed once a
 // thread and resolution (a bake alternates between two), not again per slice.
@@ -735,18 +738,40 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
       vertex(i, j, &px, &py);
       side[std::size_t(j) * n + i] = ridge(px, py);
     }
+  // The crossing on the edge from vertex 0 to vertex 1, at fraction t: bisection on the sign.
+  // Where the lobe's tail falls steeply along the edge, g peaks off the crest's centre, towards
+  // the tail's rise (Ashikhmin–Shirley nu 98, nv 10⁶: 2.7 % above the crossing's g, at 1e-12):
+  // a golden-section search along the edge from the crossing, which always keeps the best point
+  // seen, finds that peak.
   auto crest = [&](int i0, int j0, int i1, int j1) {
     double ax, ay, bx, by;
     vertex(i0, j0, &ax, &ay);
     vertex(i1, j1, &bx, &by);
-    double sa = side[std::size_t(j0) * n + i0];
+    auto g_at = [&](double t) {
+      ++evaluations_;
+      return disk_function(brdf, incident, map, ax + t * (bx - ax), ay + t * (by - ay), label);
+    };
+    const double sa = side[std::size_t(j0) * n + i0];
+    double lo = 0, hi = 1;
     for (int k = 0; k < 40; ++k) {
-      const double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
-      const double sm = ridge(mx, my);
-      if ((sm < 0) == (sa < 0)) ax = mx, ay = my, sa = sm; else bx = mx, by = my;
+      const double t = 0.5 * (lo + hi);
+      if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == (sa < 0)) lo = t; else hi = t;
     }
-    ++evaluations_;
-    return kRelativeMargin * disk_function(brdf, incident, map, 0.5 * (ax + bx), 0.5 * (ay + by), label);
+    double best_t = 0.5 * (lo + hi), best = g_at(best_t);
+    lo = 0, hi = 1;
+    for (int k = 0; k < kCrestSearchSteps; ++k) {
+      constexpr double kGolden = 0.3819660112501051;  // (3 − √5) / 2
+      const bool left = best_t - lo > hi - best_t;
+      const double t = left ? best_t - kGolden * (best_t - lo) : best_t + kGolden * (hi - best_t);
+      const double g = g_at(t);
+      if (g > best) {
+        (left ? hi : lo) = best_t;
+        best_t = t, best = g;
+      } else {
+        (left ? lo : hi) = t;
+      }
+    }
+    return kRelativeMargin * best;
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
