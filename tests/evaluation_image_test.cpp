@@ -177,6 +177,28 @@ TEST(EvaluationImage, BoundsAGrazingLobeOnTheProjectedDisk) {
   }
 }
 
+// The projected disk's rim sits at cos θ ≈ 2e-7 (radius 1 − 2e-14), as the equal-area one's: at
+// radius 1 − 1e-7 (cos θ 4.5e-4) the last 0.026° went unseen, where a Poulin–Fournier surface's
+// shadows still change. At 83.1° (a slice of a 13-elevation bake) g at radius 1 − 5e-9 (cos θ
+// 1e-4) was up to 1.19× the bound of its node along the rim; every node the rim crosses now
+// covers g on arcs at radii 1 − 5e-9 and 1 − 1e-12 (fails with the old rim).
+TEST(EvaluationImage, BoundsTheProjectedDisksLastHundredthOfADegree) {
+  const Slice s = make_slice(
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0, "ks": 0.57, "n": 35, "spacing": 7.95, "height": 0.905}, "disk_map": "projected"})",
+      83.08, 90);
+  ASSERT_EQ(s.map(), DiskMap::projected);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+  const int side = 1 << kDepth;
+  for (const double r : {1 - 5e-9, 1 - 1e-12})
+    for (int k = 0; k < 4096; ++k) {
+      const double a = 2 * kPi * (k + 0.5) / 4096, px = r * std::cos(a), py = r * std::sin(a);
+      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
+      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
+      ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "radius " << r << " azimuth " << a << " node " << ix << ", " << iy;
+    }
+}
+
 // Two images of one thread share its scratch: the older one refuses to be read rather than
 // answer with the newer one's tables (which once made two comparisons here compare an image
 // with itself).

@@ -76,12 +76,15 @@ struct Scratch {
 thread_local Scratch scratch;
 thread_local std::uint64_t newest_image = 0;  // generation of the image that owns the scratch
 // Vertices outside the disk take the value just inside the rim in their direction (exactly
-// at the rim z = 0 and every model returns 0, which would hide the value next to it).
-constexpr double kRimRadius = 1.0 - 1e-7;
-void pull_inside_rim(double* px, double* py) {
-  const double r2 = *px * *px + *py * *py;
-  if (r2 > kRimRadius * kRimRadius) {
-    const double k = kRimRadius / std::sqrt(r2);
+// at the rim z = 0 and every model returns 0, which would hide the value next to it). The rim
+// is at cos θ ≈ 2e-7 on either map: radius 1 − 1e-7 on the equal-area one, 1 − 2e-14 on the
+// projected one, where 1 − 1e-7 left the last 0.026° unseen (cos θ 4.5e-4), and
+// Poulin–Fournier's shadows changed there (g 1.19× a leaf bound at cos θ 1e-4).
+double rim_radius(DiskMap map) { return map == DiskMap::projected ? 1.0 - 2e-14 : 1.0 - 1e-7; }
+void pull_inside_rim(DiskMap map, double* px, double* py) {
+  const double r2 = *px * *px + *py * *py, rim = rim_radius(map);
+  if (r2 > rim * rim) {
+    const double k = rim / std::sqrt(r2);
     *px *= k, *py *= k;
   }
 }
@@ -296,7 +299,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     double px = -1 + i * h, py = -1 + j * h;
     const double reach = 1 + 3 * step * h;
     if (known[at] || px * px + py * py > reach * reach) return;
-    pull_inside_rim(&px, &py);
+    pull_inside_rim(map, &px, &py);
     v[at] = table ? measured_disk_value(*table, incident, map, px, py, label, &scratch.bins[at]) : grid_value(brdf, incident, map, px, py, label);
     known[at] = 1;
     ++evaluations_;
@@ -437,7 +440,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     for (int b2 = 0; b2 <= kSubgrid; ++b2)
       for (int a2 = 0; a2 <= kSubgrid; ++a2) {
         const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
-        if (px * px + py * py >= kRimRadius * kRimRadius) continue;
+        if (px * px + py * py >= rim_radius(map) * rim_radius(map)) continue;
         const std::size_t column = std::size_t(kSubgrid) * i + a2;
         double g;
         if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid) && known_vertex(i + a2 / kSubgrid, j + b2 / kSubgrid)) {
@@ -549,14 +552,14 @@ void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const BrdfModel
   const Dir mirror = reflect_about_normal(incident.wo());
   double px, py;
   direction_to_disk(map, mirror, &px, &py);
-  pull_inside_rim(&px, &py);
+  pull_inside_rim(map, &px, &py);
   // The exact mirror direction (h = n exactly: a model's convention there holds) and a tiny
   // ring around it: a point discontinuity takes its sup along some direction of approach.
   double g = checked_disk_value(brdf, mirror, incident, map, label);
   for (int k = 0; k < kMirrorRing; ++k) {
     const double a = 2 * kPi * k / kMirrorRing;
     double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
-    pull_inside_rim(&qx, &qy);
+    pull_inside_rim(map, &qx, &qy);
     g = std::max(g, disk_function(brdf, incident, map, qx, qy, label));
   }
   g *= kRelativeMargin;
@@ -618,7 +621,7 @@ double EvaluationImage::bin_bound(const models::Merl& table, int i, int j) const
       for (int p = p0; p <= p1; ++p) f = std::max(f, table.luminance_at(models::merl_offset(ih, id, p % models::kMerlPhiD)));
   const double h = 2.0 / res_, x0 = -1 + i * h, y0 = -1 + j * h;
   double nx = std::clamp(0.0, x0, x0 + h), ny = std::clamp(0.0, y0, y0 + h);
-  pull_inside_rim(&nx, &ny);
+  pull_inside_rim(map_, &nx, &ny);
   return f * disk_function_value(map_, disk_to_direction(map_, nx, ny), 1.0);
 }
 
@@ -635,7 +638,7 @@ double EvaluationImage::bin_bound(const models::Merl& table, int i, int j) const
 // Poulin–Fournier; at 90 slices, 32; 47 random materials, 128), for 1.48× the projected bake's
 // evaluations and +0.7 % mean trials; the equal-area map is untouched.
 void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel::Incident& incident, const std::string& label) {
-  const double h = 2.0 / res_, t_lo = kPi / 3, t_hi = std::asin(kRimRadius);
+  const double h = 2.0 / res_, t_lo = kPi / 3, t_hi = std::asin(rim_radius(map_));
   const int rings = std::max(2, static_cast<int>(std::ceil((t_hi - t_lo) / h)));
   const int spokes = static_cast<int>(std::ceil(2 * kPi / h));
   std::vector<double> g(std::size_t(rings + 1) * spokes), radius(rings + 1), cos_a(spokes + 1), sin_a(spokes + 1);
@@ -725,7 +728,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
   const double h = 2.0 / res_;
   auto vertex = [&](int i, int j, double* px, double* py) {
     *px = -1 + i * h, *py = -1 + j * h;
-    pull_inside_rim(px, py);
+    pull_inside_rim(map, px, py);
   };
   double axes[models::kMaxRidgeAxes][2];
   const int axis_count = brdf.ridge_axes(axes);
@@ -809,7 +812,7 @@ double EvaluationImage::ring_peak(double z, double below) const {
   for (std::size_t b = lo; b <= hi; ++b) near = std::max(near, radial_peak_[b]);
   if (near <= below) return near;
   const int points = std::max(8, static_cast<int>(std::ceil(2 * kPi * rho / (0.5 * h))));
-  const double r = std::min(rho, kRimRadius);
+  const double r = std::min(rho, rim_radius(map_));
   double peak = 0;
   for (int k = 0; k < points; ++k) {
     const double a = 2 * kPi * k / points;
@@ -852,7 +855,7 @@ double EvaluationImage::checked_integral(const BrdfModel& brdf, const Dir& wo, c
   const int n = res_ + 1;
   const double h = 2.0 / res_;
   auto g_at = [&](double px, double py) {
-    pull_inside_rim(&px, &py);
+    pull_inside_rim(map_, &px, &py);
     ++*evaluations;
     return disk_function(brdf, incident, map_, px, py, label);
   };
