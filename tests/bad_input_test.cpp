@@ -47,6 +47,11 @@ TEST(BadLibrary, EachKindOfBadEntryIsAnErrorNamingTheEntryAndTheProblem) {
       {R"({"materials": [ {"name": "a", "model": "lambert" ]})", "invalid JSON"},
       {R"({"materials": []})", "'materials' is empty"},
       {R"({"materials": [{"name": "w", "model": "ward", "disk_map": "projected"}]})", "unbounded at the horizon"},
+      {R"({"materials": [{"name": "l", "model": "lafortune", "params": {"lobes": [{"cx": 3, "cz": 1, "n": 40, "rho_s": 1}]}}]})",
+       "materials[0] 'l': lobes[0]: rho_s · max(|cx|, |cy|, |cz|)^n = 1 · 3^40 = 1.21577e+19 is too large (at most 1e12)"},
+      // rho_s 0 does not excuse a power that overflows (0 · inf is NaN, once "-nan is too large").
+      {R"({"materials": [{"name": "l", "model": "lafortune", "params": {"lobes": [{"cx": 3, "cz": 1, "n": 1000, "rho_s": 0}]}}]})",
+       "materials[0] 'l': lobes[0]: rho_s · max(|cx|, |cy|, |cz|)^n = 0 · 3^1000 overflows (at most 1e12)"},
   };
   for (const Case& c : cases) {
     const std::string e = load_error(c.json);

@@ -184,11 +184,14 @@ std::vector<double> coefficients_for(const ModelTable& t, const std::vector<Para
           const std::string p = "lobes[" + std::to_string(i) + "].";
           const double cx = number(p + "cx"), cy = number(p + "cy"), cz = number(p + "cz"), n = number(p + "n"), rho = number(p + "rho_s");
           // The lobe peaks at rho_s · max|c|^n (unit directions); past ~1e12 f overflows or
-          // dwarfs everything else.
-          const double peak = rho * std::pow(std::max({std::fabs(cx), std::fabs(cy), std::fabs(cz)}), n);
-          if (!(peak <= 1e12)) {
+          // dwarfs everything else. The power alone may overflow (rho_s 0 would then make the
+          // lobe 0 · inf = NaN), which is said as such.
+          const double widest = std::max({std::fabs(cx), std::fabs(cy), std::fabs(cz)}), power = std::pow(widest, n);
+          if (!std::isfinite(power) || !(rho * power <= 1e12)) {
             std::ostringstream s;
-            s << label << ": lobes[" << i << "]: rho_s · max(|cx|, |cy|, |cz|)^n = " << peak << " is too large (at most 1e12)";
+            s << label << ": lobes[" << i << "]: rho_s · max(|cx|, |cy|, |cz|)^n = " << rho << " · " << widest << "^" << n;
+            if (std::isfinite(power)) s << " = " << rho * power << " is too large (at most 1e12)";
+            else s << " overflows (at most 1e12)";
             throw InputError(s.str());
           }
           push({cx, cy, cz, n, rho});
