@@ -115,5 +115,24 @@ TEST(QuadtreeBuilder, AShallowTreesBoundsComeFromTheDefaultImage) {
   }
 }
 
+// A lobe whose g stays below 1e-30 (Lafortune |c·wo| ≤ 0.5 to the power 50: albedo 5e-57 at
+// 11.25°) is stored black, no leaf picked and albedo 0, and flagged so the bake says so; with
+// bounds kept it had 1e26 mean trials (floats near their smallest normal keep no 8 significant
+// bits). At 78.75° the same lobe (albedo 2.5e-19) is baked as any other.
+TEST(QuadtreeBuilder, ASliceWhoseGStaysBelowFloatRangeIsStoredBlack) {
+  const auto material = parse_material(
+      R"({"name": "m", "model": "lafortune", "params": {"rho_d": 0, "lobes": [{"cx": -0.5, "cy": 0.3, "cz": -0.9, "n": 50, "rho_s": 1}]}})");
+  compiler::BakeSettings settings;
+  const compiler::BuiltSlice faint = compiler::build_slice(material->brdf, compiler::slice_theta(1, 8), 0.0f, material->spec.disk_map, settings, 3, "m");
+  EXPECT_TRUE(faint.below_least_peak);
+  EXPECT_EQ(faint.envelope, 0.0);
+  EXPECT_EQ(faint.integral, 0.0);
+  for (const fb::Leaf& leaf : faint.leaves) EXPECT_EQ(leaf.bound(), 0.0f);
+  const compiler::BuiltSlice dim = compiler::build_slice(material->brdf, compiler::slice_theta(7, 8), 0.0f, material->spec.disk_map, settings, 3, "m");
+  EXPECT_FALSE(dim.below_least_peak);
+  EXPECT_NEAR(dim.integral, 2.503e-19, 1e-3 * 2.503e-19);
+  EXPECT_LT(dim.envelope / dim.integral, 10.0);
+}
+
 }  // namespace
 }  // namespace brdfbake::test

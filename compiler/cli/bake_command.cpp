@@ -60,6 +60,10 @@ int run_bake(const BakeArgs& args) {
     std::printf("%-24s %-14s %7d %8zu %10zu %7.3f %8.4f..%-7.4f %9.3f\n", s.name.c_str(), s.model.c_str(),
                 s.theta_slices * s.phi_slices, s.leaves, s.stored_bytes, s.mean_trials, s.albedo_min, s.albedo_max, s.cpu_seconds);
     timings += (i ? ",\n    " : "\n    ") + json_string(s.name) + ": " + std::to_string(s.cpu_seconds);
+    if (s.slices_stored_black > 0)
+      spdlog::warn("{}: {} of {} slices have f·cos below 1e-30 everywhere (beyond what float bounds keep): stored black, "
+                   "sample() reports a zero albedo there",
+                   s.name, s.slices_stored_black, s.theta_slices * s.phi_slices);
   }
   timings += "\n  },\n  \"wall_seconds\": " + std::to_string(wall) + "\n}\n";
   std::printf("wrote %s in %.2f s\n", args.output.c_str(), wall);

@@ -68,6 +68,7 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
       s.albedo_min = std::min(s.albedo_min, b.integral);
       s.albedo_max = std::max(s.albedo_max, b.integral);
       s.slices_over_n_max += b.leaves_over_n_max > 0;
+      s.slices_stored_black += b.below_least_peak;
     }
     sections.push_back(serialize_material(spec, slices, s.evaluations));
     s.stored_bytes = sections.back().bytes.size();

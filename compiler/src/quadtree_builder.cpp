@@ -23,6 +23,11 @@ constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the imag
 constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
 constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this, a thorough rerun
+// A slice whose g stays below this everywhere is stored black (no leaf is picked, sample()
+// reports a zero albedo): its bounds would be floats within a few powers of two of the smallest
+// normal one (1.2e-38), where 8 significant bits are no longer kept and a Lafortune lobe of
+// albedo 1e-57 baked with 1e26 mean trials.
+constexpr double kLeastPeak = 1e-30;
 
 struct PendingNode {
   std::uint32_t index;
@@ -141,6 +146,8 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
 
   // Top-down subdivision in breadth-first order: the four children of a node are appended
   // together, so they are adjacent and always after their parent.
+  const bool black = !(image.node_bound(0, 0, 0) >= kLeastPeak);
+  out.below_least_peak = black && image.node_bound(0, 0, 0) > 0;
   out.nodes.push_back(fb::Node(0));
   std::deque<PendingNode> queue{{0, 0, 0, 0}};
   while (!queue.empty()) {
@@ -150,8 +157,8 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     const double cx0 = -1 + n.ix * size, cy0 = -1 + n.iy * size;
     double fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0;
     const bool in_disk = fit_rect_to_disk(cx0, cy0, cx0 + size, cy0 + size, &fx0, &fy0, &fx1, &fy1);
-    const double bound = in_disk ? image.node_bound(n.depth, n.ix, n.iy) : 0.0;
-    const double integral = in_disk ? image.node_integral(n.depth, n.ix, n.iy) : 0.0;
+    const double bound = in_disk && !black ? image.node_bound(n.depth, n.ix, n.iy) : 0.0;
+    const double integral = in_disk && !black ? image.node_integral(n.depth, n.ix, n.iy) : 0.0;
     const double volume = in_disk ? (fx1 - fx0) * (fy1 - fy0) * bound : 0.0;
     const auto leaf_index = static_cast<std::uint32_t>(out.leaves.size());
     fb::Leaf leaf(0, 0, 0, 0, 0.0f);

@@ -19,6 +19,7 @@ struct BuiltSlice {
   double envelope = 0;       // Σ leaf area · bound (as stored, in float)
   std::uint64_t evaluations = 0;
   std::uint32_t leaves_over_n_max = 0;  // leaves at the depth limit still accepting < 1/n_max
+  bool below_least_peak = false;        // g > 0 somewhere but below 1e-30 everywhere: stored black
 };
 
 // Builds the slice for incident direction (theta, phi). `seed` drives the bound probes.

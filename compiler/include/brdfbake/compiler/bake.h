@@ -27,6 +27,7 @@ struct MaterialBakeSummary {
   double cpu_seconds = 0;                  // summed over the material's slices (one-core time)
   std::uint64_t evaluations = 0;
   std::uint32_t slices_over_n_max = 0;     // slices with a depth-limited leaf accepting < 1/n_max
+  std::uint32_t slices_stored_black = 0;   // slices where 0 < g < 1e-30 everywhere, stored as albedo 0
 };
 
 // Bakes `materials` into `out_path` (written to a temporary file in the same folder, then
