@@ -98,9 +98,9 @@ TEST(EvaluationImage, StaysOnTheCoarseGridWhereItResolvesTheSlice) {
 }
 
 // Largest g over node (ix, iy) at the finest depth, on a (scan + 1)² grid of its points.
-double node_peak(const Slice& s, int ix, int iy, int scan) {
+double node_peak(const Slice& s, int ix, int iy, int scan, int depth = kDepth) {
   const BrdfModel::Incident incident = s.brdf().incident(s.wo);
-  const double size = 2.0 / (1 << kDepth);
+  const double size = 2.0 / (1 << depth);
   double peak = 0;
   for (int j = 0; j <= scan; ++j)
     for (int i = 0; i <= scan; ++i) {
@@ -162,6 +162,25 @@ TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
     }
 }
 
+// A crest can run close beside a cell edge without crossing it: Ashikhmin–Shirley nu 0.03, nv 10⁶
+// at 41.5°, φ 45° (a slice of a 13-elevation bake, found by a random campaign) has its crest
+// h.y = 0 just above the edge y = −0.46875 near the rim, where g on that edge rose between its
+// vertices to 16.5 % over the bound of cell (240, 67) below it, which the crest does not cross.
+// The edges of every cell the crest crosses are searched too.
+TEST(EvaluationImage, BoundsACellBesideACrestItDoesNotCross) {
+  const Slice s = make_slice(R"({"name": "m", "model": "ashikhmin_shirley", "params": {"rd": 0.837, "rs": 0.98, "nu": 0.0297, "nv": 1000000}})",
+                             6 * 90.0 / 13, 45);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  ASSERT_EQ(image.resolution(), 256);
+  for (int j = 65; j <= 70; ++j)
+    for (int i = 237; i <= 243; ++i) {
+      const double bound = image.node_bound(8, i, j);
+      if (bound > 0) {
+        EXPECT_GE(bound, node_peak(s, i, j, 128, 8)) << "cell " << i << ", " << j;
+      }
+    }
+}
+
 // On the projected disk θ = asin r squeezes grazing directions against the rim: Ashikhmin–Shirley
 // with nu 10, nv 3000 at 86°, φ 90° has its lobe near (−0.125, −0.989), where a 256-grid cell
 // spans 5° of θ; the vertices and their subgrid alone bounded node (14, 0) by 128 where g
@@ -215,7 +234,7 @@ TEST(EvaluationImage, AnOlderImageOfTheThreadRefusesToBeRead) {
 // A slice at φ = 90° (wo.x = 0) of a model unchanged by the y mirror is symmetric about x = 0:
 // its image is built transposed from one half. Against the same slice with wo.x = 1e-300 (f the
 // same to the last bit, no symmetry used): the same node bounds and integrals within rounding
-// and fewer than 0.65× the evaluations. Every such model's f is first checked to be unchanged
+// and fewer than 0.65× the evaluations (0.8× with a crest on the mirror line). Every such model's f is first checked to be unchanged
 // by the x mirror of both directions (what BrdfModel::mirror_symmetric promises).
 TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
   const char* entries[] = {
@@ -243,7 +262,9 @@ TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
     };
     const Nodes half = image_of(wo), whole = image_of(nudged);
     ASSERT_EQ(half.resolution, whole.resolution) << entry;
-    EXPECT_LT(half.evaluations, 0.65 * whole.evaluations) << entry;
+    // Schlick's crest h.x = 0 lies on the mirror line x = 0 itself: its search (the edges of
+    // every cell it crosses) has no mirror half to skip, and is 2/3 of that image.
+    EXPECT_LT(half.evaluations, (s.brdf().has_ridge() ? 0.8 : 0.65) * whole.evaluations) << entry;
     for (std::size_t n = 0; n < half.bound.size(); ++n) {
       ASSERT_NEAR(half.bound[n], whole.bound[n], 1e-9 * whole.bound[n] + 1e-300) << entry << " node " << n;
       ASSERT_NEAR(half.integral[n], whole.integral[n], 1e-9 * whole.integral[n] + 1e-300) << entry << " node " << n;

@@ -70,7 +70,7 @@ double measured_disk_value(const models::Merl& table, const BrdfModel::Incident&
 struct Scratch {
   std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge, predicted;
   std::vector<int> shared_edge_row;
-  std::vector<unsigned char> known, vertex_known, refine;
+  std::vector<unsigned char> known, vertex_known, refine, crest_cell;
   std::vector<models::MerlBin> bins;  // per vertex, measured data only
 };
 thread_local Scratch scratch;
@@ -218,7 +218,7 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
 // 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
-// Golden-section steps along an edge a crest crosses (raise_along_ridge): the bracket shrinks
+// Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the bracket shrinks
 // to 0.618^32 ≈ 2e-7 of the edge.
 constexpr int kCrestSearchSteps = 32;
 
@@ -719,8 +719,11 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
 }
 
 // A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
-// ridge_side() of the model's crest axes changes sign along a cell edge, its crossing is found by bisection and g there
-// (on the ridge's crest) bounds the cells on both sides of that edge.
+// ridge_side() of the model's crest axes changes sign along a cell edge, the crest crosses it,
+// and the peak of g along that edge bounds the cells on both sides. So does the peak along
+// every other edge of the cells it crosses: a crest running close beside an edge without
+// crossing it lifts g there between its vertices (Ashikhmin–Shirley nu 0.03, nv 10⁶ at 41.5°:
+// 16.5 % above the neighbour cell's bound near the rim).
 void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label) {
   const Dir& wo = incident.wo();
@@ -741,12 +744,15 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
       vertex(i, j, &px, &py);
       side[std::size_t(j) * n + i] = ridge(px, py);
     }
-  // The crossing on the edge from vertex 0 to vertex 1, at fraction t: bisection on the sign.
-  // Where the lobe's tail falls steeply along the edge, g peaks off the crest's centre, towards
-  // the tail's rise (Ashikhmin–Shirley nu 98, nv 10⁶: 2.7 % above the crossing's g, at 1e-12):
-  // a golden-section search along the edge from the crossing, which always keeps the best point
-  // seen, finds that peak.
-  auto crest = [&](int i0, int j0, int i1, int j1) {
+  auto crosses = [&](int i0, int j0, int i1, int j1) {
+    return (side[std::size_t(j0) * n + i0] < 0) != (side[std::size_t(j1) * n + i1] < 0);
+  };
+  // The peak of g on the edge from vertex (i0, j0) to (i1, j1): a golden-section search that
+  // always keeps the best point seen, from the crossing (found by bisection on the sign) where
+  // the crest crosses, else from the middle. Where the lobe's tail falls steeply along the edge
+  // g peaks off the crest's centre (Ashikhmin–Shirley nu 98, nv 10⁶: 2.7 % above g at the
+  // crossing).
+  auto edge_peak = [&](int i0, int j0, int i1, int j1) {
     double ax, ay, bx, by;
     vertex(i0, j0, &ax, &ay);
     vertex(i1, j1, &bx, &by);
@@ -754,11 +760,13 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
       ++evaluations_;
       return disk_function(brdf, incident, map, ax + t * (bx - ax), ay + t * (by - ay), label);
     };
-    const double sa = side[std::size_t(j0) * n + i0];
     double lo = 0, hi = 1;
-    for (int k = 0; k < 40; ++k) {
-      const double t = 0.5 * (lo + hi);
-      if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == (sa < 0)) lo = t; else hi = t;
+    if (crosses(i0, j0, i1, j1)) {
+      const bool negative_at_0 = side[std::size_t(j0) * n + i0] < 0;
+      for (int k = 0; k < 40; ++k) {
+        const double t = 0.5 * (lo + hi);
+        if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == negative_at_0) lo = t; else hi = t;
+      }
     }
     double best_t = 0.5 * (lo + hi), best = g_at(best_t);
     lo = 0, hi = 1;
@@ -776,16 +784,40 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
     }
     return kRelativeMargin * best;
   };
+  // A slice symmetric about y = 0 (or x = 0) searches the edges of one half, and every raise
+  // is mirrored; the crossed cells are marked with their mirror images, so both halves agree.
+  const bool mirror_y = slice_mirrored(brdf, wo), mirror_x = slice_mirrored_x(brdf, wo);
+  auto for_cell_and_mirror = [&](int i, int j, auto&& fn) {
+    fn(i, j);
+    if (mirror_y) fn(i, res_ - 1 - j);
+    if (mirror_x) fn(res_ - 1 - i, j);
+  };
+  // The cells the crest crosses (one of their edges changes sign), then every edge of theirs.
+  std::vector<unsigned char>& crossed = scratch.crest_cell;
+  crossed.assign(std::size_t(res_) * res_, 0);
+  auto mark_one = [&](int i, int j) {
+    if (i >= 0 && j >= 0 && i < res_ && j < res_) crossed[std::size_t(j) * res_ + i] = 1;
+  };
+  auto mark = [&](int i, int j) { for_cell_and_mirror(i, j, mark_one); };
+  auto is_crossed = [&](int i, int j) { return i >= 0 && j >= 0 && i < res_ && j < res_ && crossed[std::size_t(j) * res_ + i]; };
+  auto raise = [&](int i, int j, double g) { for_cell_and_mirror(i, j, [&](int a, int b) { raise_cell(a, b, g); }); };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      const double s0 = side[std::size_t(j) * n + i];
-      if (i + 1 < n && (s0 < 0) != (side[std::size_t(j) * n + i + 1] < 0)) {  // horizontal edge
-        const double g = crest(i, j, i + 1, j);
-        raise_cell(i, j, g), raise_cell(i, j - 1, g);
+      if (i + 1 < n && crosses(i, j, i + 1, j)) mark(i, j), mark(i, j - 1);  // horizontal edge: cells above and below
+      if (j + 1 < n && crosses(i, j, i, j + 1)) mark(i, j), mark(i - 1, j);  // vertical edge: cells right and left
+    }
+  // Vertex rows (columns) up to the mirror line: horizontal edges on it are their own image,
+  // vertical ones end on it.
+  const int rows = mirror_y ? res_ / 2 + 1 : n, columns = mirror_x ? res_ / 2 + 1 : n;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
+      if (i + 1 < n && !(mirror_x && i + 1 >= columns) && (is_crossed(i, j) || is_crossed(i, j - 1))) {
+        const double g = edge_peak(i, j, i + 1, j);
+        raise(i, j, g), raise(i, j - 1, g);
       }
-      if (j + 1 < n && (s0 < 0) != (side[std::size_t(j + 1) * n + i] < 0)) {  // vertical edge
-        const double g = crest(i, j, i, j + 1);
-        raise_cell(i, j, g), raise_cell(i - 1, j, g);
+      if (j + 1 < n && !(mirror_y && j + 1 >= rows) && (is_crossed(i, j) || is_crossed(i - 1, j))) {
+        const double g = edge_peak(i, j, i, j + 1);
+        raise(i, j, g), raise(i - 1, j, g);
       }
     }
 }
