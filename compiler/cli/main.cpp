@@ -40,8 +40,11 @@ int main(int argc, char** argv) {
   s->add_option("--material", sample.material, "Material name")->required();
   s->add_option("--theta", sample.theta_deg, "Incident elevation in degrees, [0, 90)")->required();
   s->add_option("--phi", sample.phi_deg, "Incident azimuth in degrees");
-  s->add_option("--count", sample.count, "Number of samples")->required();
-  s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)");
+  // Unsigned options would otherwise take "-1" as 2^64 − 1.
+  const CLI::Validator not_negative([](std::string& v) { return v.rfind('-', 0) == 0 ? std::string("must not be negative") : std::string(); },
+                                    "NON-NEGATIVE");
+  s->add_option("--count", sample.count, "Number of samples")->required()->check(not_negative);
+  s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)")->check(not_negative);
   s->add_flag("--blend", sample.blend, "Serve a direction between slices by the blend of its neighbours (default: the nearest slice)");
 
   auto* models = app.add_subcommand("models", "List the models, their parameters, defaults and valid ranges");
