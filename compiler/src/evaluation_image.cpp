@@ -218,9 +218,30 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
 // 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
-// Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the bracket shrinks
-// to 0.618^32 ≈ 2e-7 of the edge.
+// Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the
+// bracket shrinks to 0.618^32 ≈ 2e-7 of the edge.
 constexpr int kCrestSearchSteps = 32;
+
+// The largest value of g on [0, 1] a golden-section search finds from `start`: each step probes
+// the larger side of the best point so far and keeps whichever is better, so the result is
+// never below g(start) and converges on a peak near it.
+template <class G>
+double golden_peak(G&& g, double start, int steps) {
+  constexpr double kGolden = 0.3819660112501051;  // (3 − √5) / 2
+  double lo = 0, hi = 1, best_t = start, best = g(start);
+  for (int k = 0; k < steps; ++k) {
+    const bool left = best_t - lo > hi - best_t;
+    const double t = left ? best_t - kGolden * (best_t - lo) : best_t + kGolden * (hi - best_t);
+    const double v = g(t);
+    if (v > best) {
+      (left ? hi : lo) = best_t;
+      best_t = t, best = v;
+    } else {
+      (left ? lo : hi) = t;
+    }
+  }
+  return best;
+}
 
 // What depends on the grid alone, the same for every image of a resolution: computed once a
 // thread and resolution (a bake alternates between two), not again per slice.
@@ -681,8 +702,8 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
 
 // A lobe can live only along the horizon (Lafortune's with cz < 0: wi·c·wo > 0 where wi.z is
 // small), in a band a fraction of a rim cell thick whose peak g = 2 z f falls between the rim
-// cells' subgrid points: in the range-ends fuzzing, 10 % over a leaf bound, and a lobe of weight
-// 1810 at 68° from its... 4 200× (z 0.002). The model bounds f over a polar box
+// cells' subgrid points: in the range-ends fuzzing 10 % over a leaf bound, and a lobe of weight
+// 1810 4 200× over at cos θ 0.002. The model bounds f over a polar box
 // (BrdfModel::horizon_sup); every cell within two of the rim is raised to that bound over the
 // box around it, cut into layers of cos θ a factor kLayer apart so that g's factor z changes by
 // at most that within one, down to cos θ 1e-9.
@@ -768,21 +789,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
         if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == negative_at_0) lo = t; else hi = t;
       }
     }
-    double best_t = 0.5 * (lo + hi), best = g_at(best_t);
-    lo = 0, hi = 1;
-    for (int k = 0; k < kCrestSearchSteps; ++k) {
-      constexpr double kGolden = 0.3819660112501051;  // (3 − √5) / 2
-      const bool left = best_t - lo > hi - best_t;
-      const double t = left ? best_t - kGolden * (best_t - lo) : best_t + kGolden * (hi - best_t);
-      const double g = g_at(t);
-      if (g > best) {
-        (left ? hi : lo) = best_t;
-        best_t = t, best = g;
-      } else {
-        (left ? lo : hi) = t;
-      }
-    }
-    return kRelativeMargin * best;
+    return kRelativeMargin * golden_peak(g_at, 0.5 * (lo + hi), kCrestSearchSteps);
   };
   // A slice symmetric about y = 0 (or x = 0) searches the edges of one half, and every raise
   // is mirrored; the crossed cells are marked with their mirror images, so both halves agree.
