@@ -54,6 +54,23 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
   }
 }
 
+// A crest (Ward αx 0.001, αy 0.5: h.x = 0) makes the integrand of the ring pieces a spike at
+// the azimuth cut it sits on, here the mirror cut at φo = 90°: the adaptive pass crowds its
+// nodes there. Without, it was 2.7e-4 low at 40°, φ 90° (in an 18 × 5-slice bake up to 7.7e-4
+// below the thorough rule, which reruns had to catch); now within 1e-5 of the brute force.
+TEST(HalfVectorAlbedo, CrowdsItsNodesAtACrestOnACut) {
+  const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})");
+  const BrdfModel& brdf = material->brdf;
+  ASSERT_TRUE(brdf.has_ridge());
+  for (const auto& [theta, phi] : {std::pair{20.0, 90.0}, std::pair{40.0, 90.0}, std::pair{40.0, 0.0}}) {
+    const Dir wo = incident_dir(theta, phi);
+    std::uint64_t cost = 0;
+    const double albedo = compiler::half_vector_albedo(brdf, wo, false, &cost, nullptr);
+    const double reference = albedo_by_half_vector_midpoints(brdf, wo, 800);
+    EXPECT_NEAR(albedo, reference, 1e-5 * reference) << "θ " << theta << " φ " << phi << ": " << albedo / reference - 1;
+  }
+}
+
 // A slice at φ = 90° (wo.x = 0) of a model unchanged by the x mirror integrates the half of
 // every ring from φo on, doubled: against the same wo with wo.x = 1e-300 (no symmetry used),
 // within 2e-6 and under 0.6× the evaluations (Schlick's crest; a brushed Ashikhmin–Shirley at

@@ -64,7 +64,18 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   //   of the distance) or turn within a thin band: there the piece is integrated in s with
   //   φ = end ∓ L s² (crowd −1 at a, +1 at b), which crowds nodes at the end and turns a root
   //   smooth (Cook–Torrance m 0.2 at 89.9°: 1.9e-4 without).
+  // - a crest's azimuth (h·a = 0 for a crest axis a; the crests here lie on the frame's axes,
+  //   which are cut) makes a piece's integrand a spike at its end: crowded there as at the
+  //   horizon (Ward αx 0.001, αy 0.5 at 40°, φ 90° was 2.7e-4 low without; over an 18 × 5-slice
+  //   bake the first pass fell up to 7.7e-4 below the thorough rule, now 1.8e-7).
   const double axis_step = brdf.anisotropic() ? kPi / 2 : brdf.has_ridge() ? kPi : 0.0;
+  double ridge_axes[models::kMaxRidgeAxes][2];
+  const int ridges = brdf.ridge_axes(ridge_axes);
+  auto on_crest = [&](double phi) {  // h at azimuth φ lies on a crest: h·a = 0
+    for (int r = 0; r < ridges; ++r)
+      if (std::fabs(std::cos(phi) * ridge_axes[r][0] + std::sin(phi) * ridge_axes[r][1]) < 1e-12) return true;
+    return false;
+  };
   // Every piece starts as kFirstPanels panels, a floor on the resolution: Cook–Torrance's
   // shadowing min(1, 2 ch co/cd, 2 ch ci/cd) kinks where no cut is, and a kink within a
   // panel's outermost nodes escapes its estimate (m 1 at 89.5°: 4.8e-5 with one panel).
@@ -95,9 +106,16 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
     if (n == 1 && horizon_lo && horizon_hi) cuts[n++] = 0.5 * (lo + hi);  // one end each
     cuts[n] = hi;
     double sum = 0;
-    for (int i = 0; i < n; ++i)
-      if (cuts[i + 1] > cuts[i])
-        sum += piece(cuts[i], cuts[i + 1], i == 0 && horizon_lo ? -1 : i == n - 1 && horizon_hi ? 1 : 0);
+    for (int i = 0; i < n; ++i) {
+      if (!(cuts[i + 1] > cuts[i])) continue;
+      const bool at_lo = (i == 0 && horizon_lo) || on_crest(cuts[i]), at_hi = (i == n - 1 && horizon_hi) || on_crest(cuts[i + 1]);
+      if (at_lo && at_hi) {  // crowded at both ends: two halves
+        const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
+        sum += piece(cuts[i], mid, -1) + piece(mid, cuts[i + 1], 1);
+      } else {
+        sum += piece(cuts[i], cuts[i + 1], at_lo ? -1 : at_hi ? 1 : 0);
+      }
+    }
     return mirrored || mirrored_x ? 2 * sum : sum;
   };
   // ∫_a^b of the ring θ's integrand in the variable of `crowd` (see ring), by `rule(g, from, to)`.
