@@ -115,6 +115,24 @@ TEST(QuadtreeBuilder, AShallowTreesBoundsComeFromTheDefaultImage) {
   }
 }
 
+// A crest thinner than the image's cells (Ward αx 0.001, αy 0.5) leaves the image's integral no
+// check on the half-vector rule: the slice keeps that rule's first pass, within 2e-5 of the
+// thorough one, and never pays for the thorough pass (which the image's disagreement had
+// triggered on 21 of 54 slices of an 18 × 5 bake).
+TEST(QuadtreeBuilder, ACrestSliceKeepsTheHalfVectorFirstPass) {
+  const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})");
+  ASSERT_TRUE(material->brdf.has_ridge());
+  compiler::BakeSettings settings;
+  for (const int t : {4, 8, 12}) {
+    const float theta = compiler::slice_theta(t, 18), phi = float(kPi / 2);
+    const compiler::BuiltSlice slice = compiler::build_slice(material->brdf, theta, phi, material->spec.disk_map, settings, 9, "m");
+    std::uint64_t thorough_cost = 0;
+    const double thorough = compiler::directional_albedo(material->brdf, fb::slice_incident(theta, phi).wo, true, &thorough_cost);
+    EXPECT_NEAR(slice.integral, thorough, 2e-5 * thorough) << "θ " << theta;
+    EXPECT_LT(slice.evaluations, thorough_cost) << "θ " << theta;
+  }
+}
+
 // A lobe whose g stays below 1e-30 (Lafortune |c·wo| ≤ 0.5 to the power 50: albedo 5e-57 at
 // 11.25°) is stored black, no leaf picked and albedo 0, and flagged so the bake says so; with
 // bounds kept it had 1e26 mean trials (floats near their smallest normal keep no 8 significant
