@@ -106,8 +106,9 @@ TEST(CommandLine, ErrorsAreOneLineOnStderrWithANonZeroExitAndNoOutput) {
   const CliRun below = brdfbake(dir, "sample \"" + dir.path("ok.brdfbake") + "\" --material chalk --theta 95 --count 5");
   EXPECT_NE(below.status, 0);
   EXPECT_NE(below.err.find("--theta"), std::string::npos) << below.err;
-  // An unsigned option would read "-1" as 2^64 − 1 samples.
-  const CliRun negative = brdfbake(dir, "sample \"" + dir.path("ok.brdfbake") + "\" --material chalk --theta 10 --count -1");
+  // An unsigned option would read "-1" as 2^64 − 1 samples (the material named here does not
+  // exist, so that code without the check fails fast on it instead of sampling for ever).
+  const CliRun negative = brdfbake(dir, "sample \"" + dir.path("ok.brdfbake") + "\" --material nope --theta 10 --count -1");
   EXPECT_NE(negative.status, 0);
   EXPECT_NE(negative.err.find("--count: must not be negative"), std::string::npos) << negative.err;
   EXPECT_EQ(negative.out, "");
