@@ -234,8 +234,9 @@ TEST(EvaluationImage, AnOlderImageOfTheThreadRefusesToBeRead) {
 // A slice at φ = 90° (wo.x = 0) of a model unchanged by the y mirror is symmetric about x = 0:
 // its image is built transposed from one half. Against the same slice with wo.x = 1e-300 (f the
 // same to the last bit, no symmetry used): the same node bounds and integrals within rounding
-// and fewer than 0.65× the evaluations (0.8× with a crest on the mirror line). Every such model's f is first checked to be unchanged
-// by the x mirror of both directions (what BrdfModel::mirror_symmetric promises).
+// and fewer than 0.65× the evaluations (0.8× with a crest on the mirror line). Every such
+// model's f is first checked to be unchanged by the x mirror of both directions (what
+// BrdfModel::mirror_symmetric promises).
 TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
   const char* entries[] = {
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 50, "spacing": 0.5, "height": 0}})",

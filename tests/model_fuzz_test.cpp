@@ -128,8 +128,9 @@ std::string entry_named(const std::vector<std::string>& entries, std::string_vie
 
 // Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
-// leaf of a coarse bake (4 elevations, 2 azimuths; probe_fraction). Crests thinner than the evaluation image's
-// spacing were found this way (Ward αx 0.001: probes 2 600× over a leaf bound).
+// leaf of a coarse bake (4 elevations, 2 azimuths; every fourth near the leaf's sides,
+// probe_fraction). Crests thinner than the evaluation image's spacing were found this way (Ward
+// αx 0.001: probes 2 600× over a leaf bound), and a lobe confined to the horizon (Lafortune).
 TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));

@@ -26,7 +26,7 @@ constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this
 // A slice whose g stays below this everywhere is stored black (no leaf is picked, sample()
 // reports a zero albedo): its bounds would be floats within a few powers of two of the smallest
 // normal one (1.2e-38), where 8 significant bits are no longer kept and a Lafortune lobe of
-// albedo 1e-57 baked with 1e26 mean trials.
+// albedo 5e-57 baked with 1e26 mean trials.
 constexpr double kLeastPeak = 1e-30;
 
 struct PendingNode {
