@@ -196,6 +196,23 @@ TEST(EvaluationImage, BoundsAGrazingLobeOnTheProjectedDisk) {
   }
 }
 
+// Strauss's Fresnel term rises to 1 and its shadowing falls to 0 within the last degree of the
+// light's angle: g peaks within ~0.15° of the horizon, between the rim cells' subgrid points
+// (smoothness 0.95, metalness 0.89 at 85.5°, a campaign material: 4.4 % over a leaf's bound
+// by the mirror azimuth). The rim cells take the model's bound over polar boxes (horizon_sup).
+TEST(EvaluationImage, BoundsStraussPeakAgainstTheHorizon) {
+  const Slice s = make_slice(R"({"name": "m", "model": "strauss", "params": {"color": 0, "smoothness": 0.945, "metalness": 0.887}})", 85.5, 0);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  const int res = image.resolution(), depth = res == 256 ? 8 : 7;
+  for (int j = res / 2 - 4; j < res / 2 + 4; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const double bound = image.node_bound(depth, i, j);
+      if (bound > 0) {
+        EXPECT_GE(bound, node_peak(s, i, j, 256, depth)) << "cell " << i << ", " << j;
+      }
+    }
+}
+
 // The projected disk's rim sits at cos θ ≈ 2e-7 (radius 1 − 2e-14), as the equal-area one's: at
 // radius 1 − 1e-7 (cos θ 4.5e-4) the last 0.026° went unseen, where a Poulin–Fournier surface's
 // shadows still change. At 83.1° (a slice of a 13-elevation bake) g at radius 1 − 5e-9 (cos θ

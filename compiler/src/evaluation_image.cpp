@@ -704,9 +704,10 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
 // small), in a band a fraction of a rim cell thick whose peak g = 2 z f falls between the rim
 // cells' subgrid points: in the range-ends fuzzing 10 % over a leaf bound, and a lobe of weight
 // 1810 4 200× over at cos θ 0.002. The model bounds f over a polar box
-// (BrdfModel::horizon_sup); every cell within two of the rim is raised to that bound over the
-// box around it, cut into layers of cos θ a factor kLayer apart so that g's factor z changes by
-// at most that within one, down to cos θ 1e-9.
+// (BrdfModel::horizon_sup, of f cos θ on the equal-area disk, where g = 2 cos θ f); every cell
+// within two of the rim is raised to that bound over the box around it, cut into layers of cos θ
+// a factor kLayer apart (so that a factor of cos θ alone changes by at most that within one),
+// down to cos θ 1e-9. Strauss's Fresnel and shadowing peak there too (4.4 % over at 85.5°).
 void EvaluationImage::raise_near_horizon(const BrdfModel& brdf, const Dir& wo) {
   constexpr double kLayer = 1.25, kLowest = 1e-9;
   const double h = 2.0 / res_, band = 1 - 2 * h;
@@ -722,14 +723,23 @@ void EvaluationImage::raise_near_horizon(const BrdfModel& brdf, const Dir& wo) {
       if (*std::max_element(phi, phi + 4) - *std::min_element(phi, phi + 4) > kPi)
         for (double& p : phi) p += p < 0 ? 2 * kPi : 0;  // the cell straddles φ = ±π
       const double phi0 = *std::min_element(phi, phi + 4), phi1 = *std::max_element(phi, phi + 4);
-      const double z_lo = cos_theta(std::min(1.0, far2));
-      double bound = 0;
-      for (double hi = cos_theta(near2);; hi /= kLayer) {
+      auto box_bound = [&](double lo, double hi) {
+        return kRelativeMargin * (map_ == DiskMap::projected ? brdf.horizon_sup(wo, phi0, phi1, lo, hi, false)
+                                                             : 2 * brdf.horizon_sup(wo, phi0, phi1, lo, hi, true));
+      };
+      // Layer by layer from the top; a box's bound is above those of the layers it holds, so
+      // once the rest of the box's is below the bound so far (the cell's own included), no
+      // layer left can raise it (most cells away from a lobe's azimuth stop at once).
+      const double z_lo = cos_theta(std::min(1.0, far2)), z_hi = cos_theta(near2);
+      double bound = bound_[std::size_t(j) * res_ + i];
+      if (!(bound > 0)) continue;
+      for (double hi = z_hi;; hi /= kLayer) {
+        if (box_bound(z_lo, hi) <= bound) break;
         const double lo = hi < kLowest ? z_lo : std::max(z_lo, hi / kLayer);
-        bound = std::max(bound, disk_function_value(map_, Dir{0, 0, hi}, brdf.horizon_sup(wo, phi0, phi1, lo, hi)));
+        bound = std::max(bound, box_bound(lo, hi));
         if (lo <= z_lo) break;
       }
-      raise_cell(i, j, kRelativeMargin * bound);
+      raise_cell(i, j, bound);
     }
 }
 

@@ -81,13 +81,14 @@ template <class M>
 struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis(nullptr))>> : std::true_type {};
 
 // Models whose lobe can be confined to a band along the horizon thinner than any grid declare
-// hugs_horizon() (whether it can, for these coefficients) and horizon_sup(wo, φ0, φ1, z0, z1):
-// an upper bound of f over the wi of azimuth in [φ0, φ1] and cos θ in [z0, z1]. The bake
-// bounds the cells along the disk's rim with it (Lafortune lobes with cz < 0).
+// hugs_horizon() (whether it can, for these coefficients) and horizon_sup(wo, φ0, φ1, z0, z1,
+// times_cos): an upper bound of f, or of f cos θi, over the wi of azimuth in [φ0, φ1] and cos θ
+// in [z0, z1]. The bake bounds the cells along the disk's rim with it (Lafortune lobes with
+// cz < 0; Strauss, whose Fresnel and shadowing terms make a peak within a degree of the horizon).
 template <class M, class = void>
 struct HasHorizonBand : std::false_type {};
 template <class M>
-struct HasHorizonBand<M, std::void_t<decltype(std::declval<const M&>().horizon_sup(Dir{}, 0.0, 0.0, 0.0, 0.0))>> : std::true_type {};
+struct HasHorizonBand<M, std::void_t<decltype(std::declval<const M&>().horizon_sup(Dir{}, 0.0, 0.0, 0.0, 0.0, true))>> : std::true_type {};
 
 // The crests of a material: up to one axis a channel (ridge_axes), and a function of (wi, wo)
 // whose zero set is all of them: wi + wo = 2 (h·wi) h, so (wi + wo)·a has the sign of h·a, and
@@ -228,9 +229,9 @@ struct Channels {
     return false;
   }
   // The luminance's bound from the channels' (its weights are positive).
-  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1) const {
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
     if constexpr (HasHorizonBand<M>::value) {
-      auto sup = [&](const M& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1); };
+      auto sup = [&](const M& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1, times_cos); };
       if (count == 1) return sup(channel[0]);
       if (single_luminance) return sup(grey);
       return brdfbake::luminance(sup(channel[0]), sup(channel[1]), sup(channel[2]));
@@ -297,7 +298,7 @@ struct MerlChannels {
   int ridge_axes(double (*)[2]) const { return 0; }
   bool cross_section_axis(double*) const { return false; }
   bool hugs_horizon() const { return false; }
-  double horizon_sup(const Dir&, double, double, double, double) const { return 0.0; }
+  double horizon_sup(const Dir&, double, double, double, double, bool) const { return 0.0; }
 };
 
 }  // namespace models
@@ -364,12 +365,13 @@ class BrdfModel {
     return visit(*this, [&](const auto& m) { return m.ridge_axes(axes); });
   }
   // For the bake: whether a lobe can hug the horizon more tightly than any grid, and then an
-  // upper bound of the luminance f over the wi of azimuth in [phi0, phi1], cos θ in [z0, z1].
+  // upper bound of the luminance f (times cos θi if times_cos) over the wi of azimuth in
+  // [phi0, phi1] and cos θ in [z0, z1].
   bool hugs_horizon() const {
     return visit(*this, [](const auto& m) { return m.hugs_horizon(); });
   }
-  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1) const {
-    return visit(*this, [&](const auto& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1); });
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
+    return visit(*this, [&](const auto& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1, times_cos); });
   }
   bool has_ridge() const {
     double axes[models::kMaxRidgeAxes][2];

@@ -3,10 +3,10 @@
 // Coefficients: [rho_d, lobe count L, then per lobe cx, cy, cz, n, rho_s]; the lobes are
 // read in place (borrowed from the coefficient array, like merl's table).
 #pragma once
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include "brdfbake/models/elementary.h"
+#include "brdfbake/models/polar_box.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -46,16 +46,16 @@ struct Lafortune {
     }
     return false;
   }
-  // An upper bound of f over the wi of azimuth in [phi0, phi1] (phi1 − phi0 ≤ π) and cos θ in
-  // [z0, z1] ⊂ [0, 1]: the diffuse term plus every lobe's exact sup there (below).
-  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1) const {
+  // An upper bound of f (times cos θi if times_cos) over the wi of azimuth in [phi0, phi1] and
+  // cos θ in [z0, z1] (polar_box.h): the diffuse term plus every lobe's exact sup there.
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
     double f = rho_d * kInvPi;
     for (std::size_t i = 0; i < lobe_count; ++i) {
       const double* l = lobes + i * kLobeCoefficients;
-      const double d = lobe_sup(l[0] * wo.x, l[1] * wo.y, l[2] * wo.z, phi0, phi1, z0, z1);
+      const double d = linear_sup_over_polar_box(l[0] * wo.x, l[1] * wo.y, l[2] * wo.z, phi0, phi1, z0, z1);
       if (d > 0) f += l[4] * lobe_power(d, l[3]);
     }
-    return f;
+    return times_cos ? f * z1 : f;
   }
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
@@ -69,25 +69,6 @@ struct Lafortune {
     return f;
   }
 
- private:
-  // The sup of v·wi over the box: with wi = (s cos φ, s sin φ, z), s = √(1 − z²), and the
-  // horizontal part of v of length R at azimuth ψ, v·wi = s R cos(φ − ψ) + vz z. For each z the
-  // φ part peaks at the same φ (s, R ≥ 0): cos is 1 if ψ lies in the arc, else its larger end.
-  // Then K s(z) + vz z with K = R max cos: concave in z for K ≥ 0 (s is), so its max is at the
-  // circle's stationary point z = vz / √(K² + vz²) clamped to [z0, z1]; convex for K < 0, so at
-  // an end.
-  static double lobe_sup(double vx, double vy, double vz, double phi0, double phi1, double z0, double z1) {
-    const double r = std::hypot(vx, vy), psi = std::atan2(vy, vx);
-    const double into_arc = std::remainder(psi - phi0, 2 * kPi);  // ψ − φ0 in (−π, π]
-    const double arc = phi1 - phi0;
-    double c = 1.0;
-    if (!(into_arc >= 0 && into_arc <= arc)) c = std::max(std::cos(into_arc), std::cos(into_arc - arc));
-    const double k = r * c;
-    auto at = [&](double z) { return k * std::sqrt(std::max(0.0, 1 - z * z)) + vz * z; };
-    if (k < 0) return std::max(at(z0), at(z1));
-    const double norm = std::hypot(k, vz);
-    return at(norm > 0 ? std::clamp(vz / norm, z0, z1) : z0);
-  }
 };
 
 }  // namespace brdfbake::models

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include "brdfbake/models/polar_box.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -35,6 +36,27 @@ struct Strauss {
     constexpr double kg = 1.01;
     auto q = [](double v) { return 1 / (v * v); };
     return (q(1 - kg) - q(x - kg)) / (q(1 - kg) - q(kg));
+  }
+  // F rises to 1 and G falls to 0 within the last degree of α, so the specular term times
+  // cos θi peaks within ~0.2° of the horizon, between any grid's points (g 4.4 % over a leaf's
+  // bound at 85.5°, smoothness 0.95): the bake bounds the rim cells with horizon_sup.
+  bool hugs_horizon() const { return true; }
+  // An upper bound of f (times cos θi if times_cos) over the wi of azimuth in [phi0, phi1] and
+  // cos θi in [z0, z1]: the lobe's exact sup over the box (polar_box.h), times the sups of its
+  // factors of α alone — F increases with α, G decreases, C_s increases with F — and 1/ci's
+  // (unbounded at z0 = 0 without the cos θi; Strauss is only baked on the equal-area disk).
+  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
+    const double diffuse = (1 - m * s) * rd * color * kInvPi;
+    const Dir r = reflect_about_normal(wo);
+    const double c = linear_sup_over_polar_box(r.x, r.y, r.z, phi0, phi1, z0, z1);
+    double specular = 0;
+    if (c > 0) {
+      const double a_lo = std::acos(std::min(z1, 1.0)) / (kPi / 2), a_hi = std::acos(std::min(z0, 1.0)) / (kPi / 2);
+      const double g = std::acos(std::min(wo.z, 1.0)) / (kPi / 2), fa = fresnel(a_hi);
+      const double rj = std::min(1.0, rn + (rn + 0.1) * fa * shadow(a_lo) * shadow(g));
+      specular = std::pow(c, h) * rj * (1 + m * (1 - fa) * (color - 1));
+    }
+    return times_cos ? diffuse * z1 + specular : diffuse + specular / z0;
   }
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
