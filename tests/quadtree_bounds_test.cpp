@@ -80,7 +80,8 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
         EXPECT_EQ(leaf_depth[i], max_depth) << c.name << " θ=" << s->theta() << " leaf " << i << ": above the depth limit it accepts less than 1/n_max";
       }
       if (volume > 0 && n_max * integral < volume * 1.05 && leaf_depth[i] == max_depth) depth_limited = true;
-      if (volume == 0) continue;  // an empty leaf is never picked
+      // An empty leaf is never picked, so g must be 0 wherever it lies inside the disk: it is
+      // probed like the others.
       // Stored at bfloat16 precision (rounded up), so that zstd drops the low half of every bound.
       std::uint32_t bits;
       const float bound = leaf->bound();
