@@ -87,6 +87,17 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 
+// A crest thinner than the image's cells (BrdfModel::has_ridge) leaves the image's integral no
+// check on the half-vector rule, which follows the crest: over 24 random crest materials (Ward,
+// Ashikhmin–Shirley, Schlick; 481 slices of 10 × 4) its first pass was within 1.4e-5 of the
+// thorough rule, to which the image's disagreement had sent 44 of 54 slices of
+// Ashikhmin–Shirley nu 1, nv 10⁶ (half its bake's evaluations). Poulin–Fournier's streak, on the
+// axial rule, keeps the check: that rule's first pass was 8e-5 off.
+bool image_checks_albedo(const BrdfModel& brdf) {
+  const bool crest_over_half_vectors = brdf.has_ridge() && !brdf.cross_section_axis(nullptr);
+  return !brdf.piecewise_constant() && !crest_over_half_vectors;
+}
+
 namespace {
 
 // The rings of one slice: azimuth nodes crowded at the mirror azimuth (in the thread's `nodes`:

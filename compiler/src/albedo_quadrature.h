@@ -29,4 +29,9 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image = nullptr);
 
+// Whether a slice image's integral is a check on directional_albedo's first pass: not for
+// measured data (its fixed fine rule is the thorough one) nor for a crest the half-vector rule
+// follows, which the image cannot integrate (see the .cpp).
+bool image_checks_albedo(const BrdfModel& brdf);
+
 }  // namespace brdfbake::compiler

@@ -447,6 +447,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
   double left_edge[kSubgrid + 1] = {};
   int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
+  const double rim2 = rim_radius(map) * rim_radius(map);
   auto subgrid_bound = [&](int i, int j, double curv) {
     // A cell cut by the rim sees continued values at its outer corners, which say nothing of
     // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
@@ -461,7 +462,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     for (int b2 = 0; b2 <= kSubgrid; ++b2)
       for (int a2 = 0; a2 <= kSubgrid; ++a2) {
         const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
-        if (px * px + py * py >= rim_radius(map) * rim_radius(map)) continue;
+        if (px * px + py * py >= rim2) continue;
         const std::size_t column = std::size_t(kSubgrid) * i + a2;
         double g;
         if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid) && known_vertex(i + a2 / kSubgrid, j + b2 / kSubgrid)) {

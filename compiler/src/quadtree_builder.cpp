@@ -213,15 +213,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     auto disagrees = [&](double estimate) {
       return std::fabs(out.integral - estimate) > kAlbedoCrossCheck * std::max(out.integral, estimate);
     };
-    // Measured data gets its fixed fine rule already. A crest thinner than the image's cells
-    // (BrdfModel::has_ridge) leaves the image's integral no check on the half-vector rule,
-    // which follows the crest: over 24 random crest materials (Ward, Ashikhmin–Shirley,
-    // Schlick; 481 slices of 10 × 4) its first pass was within 1.4e-5 of the thorough rule,
-    // to which the image's disagreement had sent 44 of 54 slices of Ashikhmin–Shirley nu 1,
-    // nv 10⁶ (half its bake's evaluations). Poulin–Fournier's streak keeps the check: its axial
-    // rule's first pass was 8e-5 off.
-    const bool crest_over_half_vectors = brdf.has_ridge() && !brdf.cross_section_axis(nullptr);
-    if (!brdf.piecewise_constant() && !crest_over_half_vectors && disagrees(image.integral()) &&
+    if (image_checks_albedo(brdf) && disagrees(image.integral()) &&
         disagrees(image.checked_integral(brdf, wo, label, &out.evaluations)))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations, &image);
   }

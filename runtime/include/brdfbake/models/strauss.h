@@ -27,6 +27,8 @@ struct Strauss {
     rn = 1 - rd;
     return c[1] >= 0;
   }
+  double diffuse_term() const { return (1 - m * s) * rd * color * kInvPi; }
+  static double angle_fraction(double cos_angle) { return std::acos(std::min(cos_angle, 1.0)) / (kPi / 2); }  // of π/2
   static double fresnel(double x) {
     constexpr double kf = 1.12;
     auto q = [](double v) { return 1 / (v * v); };
@@ -46,13 +48,12 @@ struct Strauss {
   // factors of α alone — F increases with α, G decreases, C_s increases with F — and 1/ci's
   // (unbounded at z0 = 0 without the cos θi; Strauss is only baked on the equal-area disk).
   double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
-    const double diffuse = (1 - m * s) * rd * color * kInvPi;
+    const double diffuse = diffuse_term();
     const Dir r = reflect_about_normal(wo);
     const double c = linear_sup_over_polar_box(r.x, r.y, r.z, phi0, phi1, z0, z1);
     double specular = 0;
     if (c > 0) {
-      const double a_lo = std::acos(std::min(z1, 1.0)) / (kPi / 2), a_hi = std::acos(std::min(z0, 1.0)) / (kPi / 2);
-      const double g = std::acos(std::min(wo.z, 1.0)) / (kPi / 2), fa = fresnel(a_hi);
+      const double a_lo = angle_fraction(z1), a_hi = angle_fraction(z0), g = angle_fraction(wo.z), fa = fresnel(a_hi);
       const double rj = std::min(1.0, rn + (rn + 0.1) * fa * shadow(a_lo) * shadow(g));
       specular = std::pow(c, h) * rj * (1 + m * (1 - fa) * (color - 1));
     }
@@ -61,10 +62,10 @@ struct Strauss {
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
-    const double diffuse = (1 - m * s) * rd * color * kInvPi;
+    const double diffuse = diffuse_term();
     const double c = dot(reflect_about_normal(wo), wi);
     if (c <= 0) return diffuse;
-    const double a = std::acos(std::min(ci, 1.0)) / (kPi / 2), g = std::acos(std::min(co, 1.0)) / (kPi / 2);
+    const double a = angle_fraction(ci), g = angle_fraction(co);
     const double fa = fresnel(a);
     const double rj = std::min(1.0, rn + (rn + 0.1) * fa * shadow(a) * shadow(g));
     const double cs = 1 + m * (1 - fa) * (color - 1);
