@@ -7,6 +7,7 @@ add_library(brdfbake_compiler
   src/evaluation_image.cpp
   src/half_vector_albedo.cpp
   src/axial_albedo.cpp
+  src/cross_section_kinks.cpp
   src/material_library.cpp
   src/merl_file.cpp
   src/model_parameters.cpp

@@ -235,6 +235,29 @@ TEST(EvaluationImage, BoundsTheProjectedDisksLastHundredthOfADegree) {
     }
 }
 
+// Poulin–Fournier kinks along planes through the cylinders' axis, and where two rising slopes
+// meet there it peaks in a tent: here 12 % above the sparse grid, whose rows at y = 0 and
+// 0.031 both lie beside it, so the coarse and fine vertices interpolated from them flattened
+// it (2 % over a leaf bound). Every cell along the tent must bound it.
+TEST(EvaluationImage, BoundsATentAlongAKinkBetweenTheSparseGridsRows) {
+  const Slice s = make_slice(
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 222, "spacing": 0.014, "height": 0.88}})",
+      1, 90);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+  const int side = 1 << kDepth;
+  double top = 0;
+  for (int a = 0; a <= 64; ++a)
+    for (int b = 0; b <= 240; ++b) {
+      const double px = -0.25 + 0.5 * a / 64, py = 0.03 * b / 240;
+      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
+      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
+      top = std::max(top, g);
+      ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "at " << px << ", " << py << " node " << ix << ", " << iy;
+    }
+  EXPECT_GT(top, 1.9);  // the tent is there: 1.73 on either side
+}
+
 // Two images of one thread share its scratch: the older one refuses to be read rather than
 // answer with the newer one's tables (which once made two comparisons here compare an image
 // with itself).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "cross_section_kinks.h"
 #include "evaluation_image.h"
 #include "gauss_kronrod.h"
 
@@ -22,38 +23,12 @@ namespace {
 constexpr int kFirstInnerPanels = 2;
 constexpr int kFirstOuterPanels = 1;
 constexpr double kTolerance = 3e-4, kThoroughTolerance = 1e-7;
-// Regime changes are looked for at this many steps over ψ, then bisected: a regime narrower
-// than a step (0.35°) may be missed, and is left to the adaptive rule.
-constexpr int kRegimeSteps = 512;
 // Cuts closer than this are one: rounding puts a kink of Poulin–Fournier 2e-8 from ψ = 0, and
 // the sliver between took a whole outer panel (15 inner integrals). A kink that far inside a
 // piece is invisible to its error, and a piece that narrow holds nothing: the paper's shape's
 // albedo took 0.93× the evaluations (its bake 0.967×), every result over 8 shapes × 55 wo within
 // 1.2e-13 of before.
 constexpr double kMinPiece = 1e-6;
-
-// Where the model's regime changes along ψ in (from, to), appended to `cuts`: every change seen
-// between two scan points, bisected to 1e-13.
-void append_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to,
-                  std::vector<double>* cuts) {
-  auto regime = [&](double psi) { return brdf.cross_section_regime(psi, incident); };
-  double at = from;
-  unsigned code = regime(at);
-  for (int k = 1; k <= kRegimeSteps; ++k) {
-    const double next = from + (to - from) * k / kRegimeSteps;
-    const unsigned next_code = regime(next);
-    while (next_code != code) {  // several changes within a step: one by one, left to right
-      double a = at, b = next;
-      while (b - a > 1e-13) {
-        const double mid = 0.5 * (a + b);
-        (regime(mid) == code ? a : b) = mid;
-      }
-      cuts->push_back(0.5 * (a + b));
-      at = b, code = regime(b);
-    }
-    at = next;
-  }
-}
 
 }  // namespace
 
@@ -100,7 +75,8 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   // Cut at 0, at ±ψo and wherever the model's expression changes along ψ (its kinks).
   const double first = mirrored ? 0.0 : -kPi / 2, inset = 1e-12;
   std::vector<double> candidates = {-std::fabs(psi_o), 0.0, std::fabs(psi_o)};
-  append_kinks(brdf, incident, first + inset, kPi / 2 - inset, &candidates);
+  const std::vector<double> kinks = cross_section_kinks(brdf, incident, first + inset, kPi / 2 - inset);
+  candidates.insert(candidates.end(), kinks.begin(), kinks.end());
   std::sort(candidates.begin(), candidates.end());
   std::vector<double> cuts = {first};
   for (double c : candidates)

@@ -7,6 +7,7 @@
 
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/disk_map.h"
+#include "cross_section_kinks.h"
 #include "disk_geometry.h"
 
 namespace brdfbake::compiler {
@@ -70,6 +71,7 @@ double measured_disk_value(const models::Merl& table, const BrdfModel::Incident&
 struct Scratch {
   std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge, predicted;
   std::vector<int> shared_edge_row;
+  std::vector<std::uint64_t> kink_sides;
   std::vector<unsigned char> known, vertex_known, refine, crest_cell;
   std::vector<models::MerlBin> bins;  // per vertex, measured data only
 };
@@ -211,6 +213,98 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
   return (1 - ty) * ((1 - tx) * at(i0, j0) + tx * at(i1, j0)) + ty * ((1 - tx) * at(i0, j1) + tx * at(i1, j1));
 }
 
+// A model of parallel cylinders kinks across the planes ψ = ψ_k through its axis
+// (cross_section_kinks.h), and a kink between two rising slopes is a tent whose top lies on
+// the plane: vertices either side show the slopes, neither bends by much, and the grid
+// interpolated from them flattens it (Poulin–Fournier n 222, spacing 0.014, height 0.88 at 1°,
+// φ 90°: a tent 12 % above the sparse grid, between two of its rows, left a leaf bound 2 %
+// under g). So every edge of the grid a kink crosses has g evaluated where it crosses (found
+// by bisection on the side of the plane, no evaluation), and where that exceeds the edge's
+// linear interpolation by kInterpolationMiss of the largest of the three values, the cells
+// around both ends get their finer vertices, as for an interpolation miss. Only edges inside
+// the disk: rim cells take subgrids anyway. A valley (g below the interpolation) cannot lower a
+// bound and is left alone. On the sparse grid only: a tent's miss shrinks with the edge, so
+// one the sparse edges show within 1 % the coarse ones show within ~1 % too (the same test
+// on the coarse grid refined cells for 204 more evaluations of the paper's shape's 8.7 M,
+// at 0.7 % of its bake's time).
+struct KinkPlanes {
+  double tx = 1, ty = 0;          // the axis
+  std::vector<double> cos_k, sin_k;  // of each kink's ψ_k
+};
+// (u, z) of a direction: its components across the axis in the surface and along the normal.
+void cross_section_components(const KinkPlanes& k, const Dir& w, double* u, double* z) {
+  *u = -w.x * k.ty + w.y * k.tx, *z = w.z;
+}
+// Bisection steps for where a kink crosses an edge: to 2^-16 of it, far finer than a tent
+// (whose top moves g by its slope times that).
+constexpr int kKinkCrossingSteps = 16;
+template <class At, class Direction, class G>
+void mark_kink_misses(const At& at, int side, int last_row, double h, const KinkPlanes& planes, Direction&& direction,
+                      G&& g_at, std::vector<std::uint64_t>* scratch_sides, std::vector<unsigned char>* refine) {
+  const int kinks = static_cast<int>(planes.cos_k.size()), words = (kinks + 63) / 64, n = side + 1;
+  if (kinks == 0) return;
+  auto inside = [&](int i, int j) {
+    const double px = -1 + i * h, py = -1 + j * h;
+    return px * px + py * py < 1.0;
+  };
+  auto side_of = [&](const Dir& w, int k) {
+    double u, z;
+    cross_section_components(planes, w, &u, &z);
+    return kink_side(u, z, planes.cos_k[std::size_t(k)], planes.sin_k[std::size_t(k)]);
+  };
+  // Per vertex inside the disk, bit k of its words: whether it lies on the positive side of kink k.
+  std::vector<std::uint64_t>& sides = *scratch_sides;
+  sides.assign(std::size_t(words) * n * n, 0);
+  for (int j = 0; j <= last_row; ++j)
+    for (int i = 0; i <= side; ++i) {
+      if (!inside(i, j)) continue;
+      const Dir w = direction(-1 + i * h, -1 + j * h);
+      std::uint64_t* bits = &sides[std::size_t(words) * (std::size_t(j) * n + i)];
+      for (int k = 0; k < kinks; ++k)
+        if (side_of(w, k) > 0) bits[k / 64] |= std::uint64_t(1) << (k % 64);
+    }
+  auto refined = [&](int ci, int cj) { return ci < 0 || cj < 0 || ci >= side || cj >= side || (*refine)[std::size_t(cj) * side + ci]; };
+  auto mark_around = [&](int i, int j) {
+    for (int cj = std::max(0, j - 1); cj <= std::min(side - 1, j); ++cj)
+      for (int ci = std::max(0, i - 1); ci <= std::min(side - 1, i); ++ci) (*refine)[std::size_t(cj) * side + ci] = 1;
+  };
+  // Whether g where kink k crosses edge (i0, j0)–(i1, j1) rises above the edge's interpolation.
+  auto tent_on_edge = [&](int i0, int j0, int i1, int j1, int k, bool positive_at_0) {
+    const double x0 = -1 + i0 * h, y0 = -1 + j0 * h, dx = (i1 - i0) * h, dy = (j1 - j0) * h;
+    double lo = 0, hi = 1;  // the side changes between lo and hi
+    for (int step = 0; step < kKinkCrossingSteps; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      ((side_of(direction(x0 + mid * dx, y0 + mid * dy), k) > 0) == positive_at_0 ? lo : hi) = mid;
+    }
+    const double t = 0.5 * (lo + hi), g = g_at(x0 + t * dx, y0 + t * dy);
+    const double v0 = at(i0, j0), v1 = at(i1, j1);
+    return g - ((1 - t) * v0 + t * v1) > kInterpolationMiss * std::max({v0, v1, g});
+  };
+  auto check_edge = [&](int i0, int j0, int i1, int j1) {
+    if (!inside(i0, j0) || !inside(i1, j1)) return;
+    const std::uint64_t* a = &sides[std::size_t(words) * (std::size_t(j0) * n + i0)];
+    const std::uint64_t* b = &sides[std::size_t(words) * (std::size_t(j1) * n + i1)];
+    bool crossed = false;
+    for (int w = 0; w < words; ++w) crossed |= a[w] != b[w];
+    // Not where the cells either side already get their finer vertices.
+    const bool along_x = j0 == j1;
+    if (!crossed || (along_x ? refined(i0, j0 - 1) && refined(i0, j0) : refined(i0 - 1, j0) && refined(i0, j0))) return;
+    for (int k = 0; k < kinks; ++k) {
+      const std::uint64_t bit = std::uint64_t(1) << (k % 64);
+      if (((a[k / 64] ^ b[k / 64]) & bit) && tent_on_edge(i0, j0, i1, j1, k, (a[k / 64] & bit) != 0)) {
+        mark_around(i0, j0);
+        mark_around(i1, j1);
+        return;
+      }
+    }
+  };
+  for (int j = 0; j <= last_row; ++j)
+    for (int i = 0; i <= side; ++i) {
+      if (i < side) check_edge(i, j, i + 1, j);
+      if (j < last_row) check_edge(i, j, i, j + 1);
+    }
+}
+
 // Subgrid steps across a cell. With 4 (a 5×5 subgrid) the stress catalogue's 59 materials saw
 // no rim cell raised by it above its corners and margin, yet it was ~40 % of every image's
 // evaluations; with 2 their 90-slice bakes took 0.92× the evaluations (the paper models 0.84×,
@@ -342,11 +436,26 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   };
   std::vector<unsigned char>& vertex_known = scratch.vertex_known;  // per vertex of the kept grid
   if (try_coarse) {
+    KinkPlanes planes;
+    double axis[2];
+    if (brdf.cross_section_axis(axis)) {
+      planes.tx = axis[0], planes.ty = axis[1];
+      for (double psi : cross_section_kinks(brdf, incident, -kPi / 2 + 1e-12, kPi / 2 - 1e-12)) {
+        planes.cos_k.push_back(std::cos(psi));
+        planes.sin_k.push_back(std::sin(psi));
+      }
+    }
+    auto direction = [&](double px, double py) { return transposed_ ? disk_to_direction(map, py, px) : disk_to_direction(map, px, py); };
+    auto kink_g = [&](double px, double py) {
+      ++evaluations_;
+      return grid_value(brdf, incident, map, px, py, label);
+    };
     const int coarse = fine / 2, sparse = fine / 4;
     evaluate(4);
     const auto sparse_at = every(4);
     std::vector<unsigned char>& refine = scratch.refine;
     mark_unresolved(sparse_at, sparse, &refine);
+    mark_kink_misses(sparse_at, sparse, mirrored ? sparse / 2 : sparse, 4 * h, planes, direction, kink_g, &scratch.kink_sides, &refine);
     for (int cj = 0; cj < sparse; ++cj)
       for (int ci = 0; ci < sparse; ++ci)
         if (refine[std::size_t(cj) * sparse + ci])
