@@ -28,7 +28,7 @@ double adaptive_simpson(const F& f, double a, double b, double fa, double fm, do
 // ∫_a^b f with the interval cut into kPieces, each refined where its estimate is unsettled:
 // a lobe far narrower than a cell (exponents of 10⁴) is integrated as well as a smooth pdf.
 template <class F>
-double integrate(const F& f, double a, double b, double eps) {
+double integrate_pieces(const F& f, double a, double b, double eps) {
   double sum = 0;
   const double h = (b - a) / kPieces;
   double fa = f(a);
@@ -39,6 +39,53 @@ double integrate(const F& f, double a, double b, double eps) {
     fa = fb;
   }
   return sum;
+}
+
+// The same over [a, b] cut first at `cuts` (any order, those outside ignored).
+template <class F>
+double integrate(const F& f, double a, double b, double eps, std::vector<double> cuts = {}) {
+  cuts.erase(std::remove_if(cuts.begin(), cuts.end(), [&](double c) { return !(c > a && c < b); }), cuts.end());
+  std::sort(cuts.begin(), cuts.end());
+  cuts.insert(cuts.begin(), a);
+  cuts.push_back(b);
+  double sum = 0;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) sum += integrate_pieces(f, cuts[k], cuts[k + 1], eps * (cuts[k + 1] - cuts[k]) / (b - a));
+  return sum;
+}
+
+// Where crest k meets the azimuth φ: the cos θ of the direction there (wi·a = ρ cos(φ − φa) = c
+// with ρ = sin θ), or −1 where it does not.
+double crest_z(const Crest& k, double phi) {
+  const double d = k.ax * std::cos(phi) + k.ay * std::sin(phi);
+  if (!(std::fabs(d) > 1e-12)) return -1;
+  if (k.c == 0) return -1;  // the crest is the azimuths φa ± π/2 (crest_azimuths), every θ
+  const double rho = k.c / d;
+  return rho >= 0 && rho <= 1 ? std::sqrt(1 - rho * rho) : -1;
+}
+// Whether crest k crosses the cell [z0, z1] × [p0, p1] or passes within kCrestMargin of it
+// (wi·a − c, at 33 azimuths across it, on its upper and lower edges): its band is that wide,
+// and where it passes the pole it crosses every azimuth of the top row without meeting most.
+constexpr double kCrestMargin = 0.02;
+bool near_crest(const Crest& k, double z0, double z1, double p0, double p1) {
+  const double rho_top = std::sqrt(std::max(0.0, 1 - z1 * z1)), rho_bottom = std::sqrt(std::max(0.0, 1 - z0 * z0));
+  double lowest = HUGE_VAL, highest = -HUGE_VAL;
+  for (int a = 0; a <= 32; ++a) {
+    const double phi = p0 + (p1 - p0) * a / 32, d = k.ax * std::cos(phi) + k.ay * std::sin(phi);
+    for (const double rho : {rho_top, rho_bottom}) {
+      const double s = rho * d - k.c;
+      lowest = std::min(lowest, s), highest = std::max(highest, s);
+    }
+  }
+  return (lowest <= 0 && highest >= 0) || std::min(std::fabs(lowest), std::fabs(highest)) < kCrestMargin;
+}
+// The azimuths where the crest is flattest in φ: its extremum of cos θ (φ = φa or φa + π) and
+// where it meets the horizon (cos(φ − φa) = c): there the inner integrals change fastest.
+std::vector<double> crest_azimuths(const Crest& k) {
+  const double pa = std::atan2(k.ay, k.ax);
+  std::vector<double> out = {pa, pa + kPi};
+  if (std::fabs(k.c) <= 1) out.insert(out.end(), {pa + std::acos(k.c), pa - std::acos(k.c)});
+  for (double& p : out) p = std::fmod(std::fmod(p, 2 * kPi) + 2 * kPi, 2 * kPi);
+  return out;
 }
 
 // Regularised lower incomplete gamma P(a, x): series for x < a + 1, continued fraction above.
@@ -86,7 +133,11 @@ double chi_square_upper_tail(double x, int dof) { return 1 - regularized_gamma_p
 
 double sidak(double alpha, int tests) { return 1 - std::pow(1 - alpha, 1.0 / tests); }
 
-ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf) {
+ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf,
+                           const std::vector<Crest>& crests) {
+  std::vector<double> azimuth_cuts;
+  for (const Crest& k : crests)
+    for (double p : crest_azimuths(k)) azimuth_cuts.push_back(p);
   const int cells = kCosBins * kPhiBins;
   std::vector<double> observed(cells, 0), expected(cells, 0);
   for (const Vec3& w : directions) observed[cell_of(w)] += 1;
@@ -115,10 +166,17 @@ ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::funct
       // missed something (a lobe between its points): a real mismatch survives refinement.
       const double n = double(directions.size()), seen = observed[iz * kPhiBins + ip];
       const bool surprising = std::fabs(seen - fine * n) > 5 * std::sqrt(fine * n) + 5;
+      bool crested = false;
+      for (double p : azimuth_cuts) crested = crested || (p >= p0 - 0.25 * dphi && p <= p1 + 0.25 * dphi);
+      for (const Crest& k : crests) crested = crested || near_crest(k, z0, z1, p0, p1);
       double integral = fine;
-      if (std::fabs(fine - coarse) > eps || surprising) {
-        auto over_z = [&](double phi) { return integrate([&](double z) { return at(z, phi); }, z0, z1, eps / dphi); };
-        integral = integrate(over_z, p0, p1, eps);
+      if (std::fabs(fine - coarse) > eps || surprising || crested) {
+        auto over_z = [&](double phi) {
+          std::vector<double> cuts;
+          for (const Crest& k : crests) cuts.push_back(crest_z(k, phi));
+          return integrate([&](double z) { return at(z, phi); }, z0, z1, eps / dphi, cuts);
+        };
+        integral = integrate(over_z, p0, p1, eps, azimuth_cuts);
       }
       expected[iz * kPhiBins + ip] = integral * double(directions.size());
       r.pdf_integral += integral;

@@ -21,8 +21,17 @@ struct ChiSquareResult {
   std::string detail;
 };
 
-// Histograms `directions` and compares with `pdf` integrated per cell.
-ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf);
+// A crest of the pdf thinner than any fixed rule's spacing: the directions with
+// wi · (ax, ay, 0) = c (a half-vector crest h·a = 0 is wi·a = −wo·a).
+struct Crest {
+  double ax = 1, ay = 0, c = 0;
+};
+
+// Histograms `directions` and compares with `pdf` integrated per cell. Cells a crest crosses
+// are integrated adaptively with their pieces cut where it crosses (its peak at a piece's end,
+// which every rule samples), in cos θ along each azimuth and, in φ, where it is flattest.
+ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf,
+                           const std::vector<Crest>& crests = {});
 
 // Šidák-corrected significance for `tests` tests at overall level alpha.
 double sidak(double alpha, int tests);

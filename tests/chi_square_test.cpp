@@ -15,11 +15,23 @@ namespace {
 constexpr int kSamples = 500000, kExpensiveSamples = 40000;
 constexpr double kAlpha = 0.01;
 constexpr int kEntryPoints = 3;
+constexpr int kCrestSlices = 3;  // CrestChiSquare: normal, middle and grazing slice directions
+
+// The crest catalogue without its Poulin–Fournier streak: n 10⁶ costs microseconds an
+// evaluation, and the cells along a crest take millions of pdf() calls (minutes; its bounds
+// are tested in Crests/Bounds, its albedo against the thorough rule).
+std::vector<CatalogueEntry> cheap_crests() {
+  std::vector<CatalogueEntry> out;
+  for (const CatalogueEntry& c : crest_catalogue())
+    if (!c.expensive) out.push_back(c);
+  return out;
+}
 
 // Every catalogue material × its directions × the entry points, plus the power check.
 int cases_in_suite() {
   int n = 0;
   for (const CatalogueEntry& c : analytic_catalogue()) n += (c.anisotropic ? 7 : 5) * kEntryPoints;
+  n += static_cast<int>(cheap_crests().size()) * kCrestSlices;
   return n + 1;  // the power check
 }
 
@@ -86,6 +98,41 @@ TEST_P(ChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, ChiSquare, ::testing::ValuesIn(analytic_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+
+// Crests thinner than the bake's grids (crest_catalogue): the samples of sample(wo, u) at three
+// of a material's slice directions, where the pdf's crests lie where wo's own do,
+// wi·a = −wo·a for each crest axis a, which the harness integrates along (chi_square's crests):
+// its fixed rules step over a crest 0.1° wide.
+class CrestChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
+
+TEST_P(CrestChiSquare, SamplesFollowThePdfAlongItsCrests) {
+  const CatalogueEntry& c = GetParam();
+  TempDir dir;
+  const auto lib = open_library(bake_json(dir, library_json({c.json})));
+  const Material& m = *lib->find(c.name);
+  double axes[models::kMaxRidgeAxes][2];
+  const int count = m.brdf().ridge_axes(axes);
+  ASSERT_GT(count, 0) << c.name;
+  const int nt = m.theta_slices(), np = m.phi_slices();
+  const int slices[kCrestSlices] = {0 * np + np / 2, (nt / 3) * np + np - 1, (nt - 2) * np + np / 3};
+  for (const int i : slices) {
+    const SliceInfo s = m.slice_info(std::size_t(i));
+    const double st = std::sin(double(s.theta));
+    const Vec3 wo{float(st * std::cos(double(s.phi))), float(st * std::sin(double(s.phi))), float(std::cos(double(s.theta)))};
+    std::vector<Crest> crests;
+    for (int k = 0; k < count; ++k) crests.push_back(Crest{axes[k][0], axes[k][1], -(wo.x * axes[k][0] + wo.y * axes[k][1])});
+    const std::string what = c.name + " slice " + std::to_string(i) + " θ=" + std::to_string(s.theta) + " φ=" + std::to_string(s.phi);
+    const std::vector<Vec3> dirs = draw(m, wo, Entry::fixed_dimension, 0xc4e57 + i, kSamples);
+    ASSERT_EQ(dirs.size(), std::size_t(kSamples)) << what << ": some samples failed";
+    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); }, crests);
+    EXPECT_NEAR(r.pdf_integral, 1.0, 1e-4) << what << ": " << r.detail;  // the crest's mass integrated too
+    EXPECT_EQ(r.outside, 0u) << what << ": " << r.detail;
+    EXPECT_GE(r.p_value, sidak(kAlpha, cases_in_suite())) << what << ": " << r.detail;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Crests, CrestChiSquare, ::testing::ValuesIn(cheap_crests()),
                          [](const auto& param_info) { return param_info.param.name; });
 
 // The test has power: samples of Blinn n = 100 are rejected against the pdf of n = 80.

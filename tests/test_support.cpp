@@ -141,6 +141,20 @@ const std::vector<CatalogueEntry>& stress_catalogue() {
   return all;
 }
 
+// Crests thinner than the evaluation image's spacing (ridge_axis): along h.x = 0, along h.y = 0,
+// both at once in different channels, Ashikhmin–Shirley's and Poulin–Fournier's streak along
+// the cylinders.
+const std::vector<CatalogueEntry>& crest_catalogue() {
+  static const std::vector<CatalogueEntry> all = {
+      {"ward_crest_x", R"({"name": "ward_crest_x", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})", true},
+      {"ward_duer_crest_y", R"({"name": "ward_duer_crest_y", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.5, "alpha_x": 0.4, "alpha_y": 0.002, "variant": "duer"}})", true},
+      {"ward_crests_rgb", R"({"name": "ward_crests_rgb", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.6, "alpha_x": [0.001, 0.3, 0.3], "alpha_y": [0.3, 0.3, 0.003]}})", true},
+      {"ashikhmin_crest_y", R"({"name": "ashikhmin_crest_y", "model": "ashikhmin_shirley", "params": {"rd": 0.2, "rs": 0.5, "nu": 1, "nv": 1000000}})", true},
+      {"poulin_fournier_streak", R"({"name": "poulin_fournier_streak", "model": "poulin_fournier", "slices": 8, "phi_slices": 4, "params": {"kd": 0.1, "ks": 0.9, "n": 1000000, "spacing": 0.5, "height": 0, "tangent_deg": 30}})", true, true},
+  };
+  return all;
+}
+
 std::vector<std::string> catalogue_entries() {
   std::vector<std::string> out;
   for (const auto& c : analytic_catalogue()) out.push_back(c.json);
