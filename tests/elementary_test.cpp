@@ -92,6 +92,7 @@ TEST(Elementary, ExpOfNonPositiveArgumentsMatchesExp) {
   EXPECT_EQ(exp_nonpositive(0.0), 1.0);
   EXPECT_NEAR(exp_nonpositive(-708.0), std::exp(-708.0), 1e-15 * std::exp(-708.0));
   EXPECT_EQ(exp_nonpositive(-709.0), 0.0);  // below the normal range
+  EXPECT_EQ(exp_nonpositive(-INFINITY), 0.0);
   EXPECT_TRUE(std::isnan(exp_nonpositive(std::nan(""))));
 }
 

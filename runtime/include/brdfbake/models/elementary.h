@@ -86,7 +86,7 @@ inline double exp_nonpositive(double x) {
     for (int j = 0; j < 64; ++j) t[std::size_t(j)] = std::exp2(j / 64.0);
     return t;
   }();
-  if (x < -708) return 0.0;
+  if (!(x >= -708)) return x != x ? x : 0.0;  // NaN stays NaN, and never reaches the integer conversion
   constexpr double kScale = 64 / 0.69314718055994530942;            // 64 / ln 2
   // ln 2 / 64 in two parts, the first with 32 bits so that n · kStepHi is exact (|n| < 2^21)
   constexpr double kStepHi = 0x1.62e42fee00000p-7, kStepLo = 0x1.a39ef35793c76p-39;
