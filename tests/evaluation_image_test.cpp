@@ -258,6 +258,29 @@ TEST(EvaluationImage, BoundsATentAlongAKinkBetweenTheSparseGridsRows) {
   EXPECT_GT(top, 1.9);  // the tent is there: 1.73 on either side
 }
 
+// A Poulin–Fournier lobe narrower than the grids (n 10⁴) steps where its centre crosses an end
+// of the lit arc, a line of constant ψ: at 20° one runs almost along the edge y = 0.9375 near
+// the rim and crosses it twice within a cell, where g rose to 0.0193 between vertices of
+// 0.0081 and 0.0094 (4.5 % over a leaf bound; a campaign finding). Every node must bound it.
+TEST(EvaluationImage, BoundsANarrowLobesStepAlongAnEndOfItsArc) {
+  const Slice s = make_slice(
+      R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 10000, "spacing": 10, "height": 0.29}})",
+      20, 0);
+  const compiler::EvaluationImage image = adaptive_image(s);
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+  const int side = 1 << kDepth;
+  double top = 0;
+  for (int a = 0; a <= 400; ++a)
+    for (int b = 0; b <= 40; ++b) {
+      const double px = -0.3125 + 0.0078 * a / 400, py = 0.9375 + 0.001 * b / 40;
+      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
+      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
+      top = std::max(top, g);
+      ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "at " << px << ", " << py << " node " << ix << ", " << iy;
+    }
+  EXPECT_GT(top, 0.019);  // the step's bump is there
+}
+
 // Two images of one thread share its scratch: the older one refuses to be read rather than
 // answer with the newer one's tables (which once made two comparisons here compare an image
 // with itself).

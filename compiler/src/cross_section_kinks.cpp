@@ -5,11 +5,11 @@ namespace {
 
 constexpr int kRegimeSteps = 512;
 
-}  // namespace
-
-std::vector<double> cross_section_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to) {
-  std::vector<double> kinks;
-  auto regime = [&](double psi) { return brdf.cross_section_regime(psi, incident); };
+// Where regime(ψ) changes in (from, to): every change seen between kRegimeSteps scan points,
+// bisected to 1e-13, ascending.
+template <class Regime>
+std::vector<double> regime_changes(Regime&& regime, double from, double to) {
+  std::vector<double> changes;
   double at = from;
   unsigned code = regime(at);
   for (int k = 1; k <= kRegimeSteps; ++k) {
@@ -21,12 +21,22 @@ std::vector<double> cross_section_kinks(const BrdfModel& brdf, const BrdfModel::
         const double mid = 0.5 * (a + b);
         (regime(mid) == code ? a : b) = mid;
       }
-      kinks.push_back(0.5 * (a + b));
+      changes.push_back(0.5 * (a + b));
       at = b, code = regime(b);
     }
     at = next;
   }
-  return kinks;
+  return changes;
+}
+
+}  // namespace
+
+std::vector<double> cross_section_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to) {
+  return regime_changes([&](double psi) { return brdf.cross_section_regime(psi, incident); }, from, to);
+}
+
+std::vector<double> cross_section_lobe_steps(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to) {
+  return regime_changes([&](double psi) { return brdf.cross_section_lobe_regime(psi, incident); }, from, to);
 }
 
 }  // namespace brdfbake::compiler

@@ -315,6 +315,8 @@ constexpr int kMirrorRing = 32;
 // Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the
 // bracket shrinks to 0.618^32 ≈ 2e-7 of the edge.
 constexpr int kCrestSearchSteps = 32;
+// The same for a narrow lobe's step: 0.618^16 ≈ 5e-4 of the edge, a tenth of its width.
+constexpr int kStepSearchSteps = 16;
 
 // The largest value of g on [0, 1] a golden-section search finds from `start`: each step probes
 // the larger side of the best point so far and keeps whichever is better, so the result is
@@ -656,7 +658,10 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   if (transposed_) transpose_level_zero();
   raise_around_mirror(brdf, incident, map, label);
   if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
-  if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label);
+  const std::vector<double> steps =
+      brdf.cross_section_axis(nullptr) ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + 1e-12, kPi / 2 - 1e-12) : std::vector<double>{};
+  if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label, true, {}, kCrestSearchSteps);
+  if (!steps.empty()) raise_along_ridge(brdf, incident, map, label, false, steps, kStepSearchSteps);
   if (brdf.hugs_horizon()) raise_near_horizon(brdf, incident.wo());
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
@@ -864,9 +869,13 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
 // and the peak of g along that edge bounds the cells on both sides. So does the peak along
 // every other edge of the cells it crosses: a crest running close beside an edge without
 // crossing it lifts g there between its vertices (Ashikhmin–Shirley nu 0.03, nv 10⁶ at 41.5°:
-// 16.5 % above the neighbour cell's bound near the rim).
+// 16.5 % above the neighbour cell's bound near the rim). A narrow lobe's step is treated the
+// same, its plane's side a factor of the product whose sign is watched: along the edge of a
+// rim cell it runs almost along, Poulin–Fournier n 10⁴, spacing 10, height 0.29 at 20° rose to
+// 0.0193 between vertices of 0.0081 and 0.0094, 4.5 % above the leaf's bound.
 void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
-                                        const std::string& label) {
+                                        const std::string& label, bool crests, const std::vector<double>& steps,
+                                        int search_steps) {
   const Dir& wo = incident.wo();
   const int n = res_ + 1;
   const double h = 2.0 / res_;
@@ -875,8 +884,19 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
     pull_inside_rim(map, px, py);
   };
   double axes[models::kMaxRidgeAxes][2];
-  const int axis_count = brdf.ridge_axes(axes);
-  auto ridge = [&](double px, double py) { return models::ridge_side(axes, axis_count, disk_to_direction(map, px, py), wo); };
+  const int axis_count = crests ? brdf.ridge_axes(axes) : 0;
+  KinkPlanes planes;  // the step planes, whose sides multiply the crests' as theirs do
+  double axis[2] = {1, 0};
+  brdf.cross_section_axis(axis);
+  planes.tx = axis[0], planes.ty = axis[1];
+  for (double psi : steps) planes.cos_k.push_back(std::cos(psi)), planes.sin_k.push_back(std::sin(psi));
+  auto ridge = [&](double px, double py) {
+    const Dir w = disk_to_direction(map, px, py);
+    double r = models::ridge_side(axes, axis_count, w, wo), u, z;
+    cross_section_components(planes, w, &u, &z);
+    for (std::size_t k = 0; k < planes.cos_k.size(); ++k) r *= kink_side(u, z, planes.cos_k[k], planes.sin_k[k]);
+    return r;
+  };
   std::vector<double>& side = scratch.ridge_side;
   side.resize(std::size_t(n) * n);
   for (int j = 0; j < n; ++j)
@@ -909,7 +929,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
         if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == negative_at_0) lo = t; else hi = t;
       }
     }
-    return kRelativeMargin * golden_peak(g_at, 0.5 * (lo + hi), kCrestSearchSteps);
+    return kRelativeMargin * golden_peak(g_at, 0.5 * (lo + hi), search_steps);
   };
   // A slice symmetric about y = 0 (or x = 0) searches the edges of one half, and every raise
   // is mirrored; the crossed cells are marked with their mirror images, so both halves agree.

@@ -57,7 +57,11 @@ class EvaluationImage {
   void evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
                          bool mirrored, bool try_coarse);
   void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
-  void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
+  // The crests (BrdfModel::ridge_axes, with `crests`) or the planes ψ = steps[k] about the
+  // cross-section axis where a narrow lobe steps (cross_section_lobe_steps): the cells they
+  // cross are bounded by the peaks of g along their edges, found in `search_steps` steps.
+  void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
+                         bool crests, const std::vector<double>& steps, int search_steps);
   void raise_grazing_band(const BrdfModel& brdf, const BrdfModel::Incident& incident, const std::string& label);
   void raise_near_horizon(const BrdfModel& brdf, const Dir& wo);
   double bin_bound(const models::Merl& table, int i, int j) const;  // measured data: cell (i, j) by its bins

@@ -285,6 +285,14 @@ struct Channels {
     }
     return code;
   }
+  // The same for where the channels' narrow lobes step (M::section_lobe_regime).
+  unsigned cross_section_lobe_regime(double psi, const Incident& in) const {
+    unsigned code = 0;
+    if constexpr (HasCrossSectionAxis<M>::value) {
+      for (int k = 0; k < count; ++k) code = code * 0x9E3779B1u ^ channel[k].section_lobe_regime(psi, in.channel[k]);
+    }
+    return code;
+  }
 };
 
 // The measured table is RGB by itself.
@@ -420,6 +428,9 @@ class BrdfModel {
   // For the bake, with a cross-section axis: a code for the expression f(·, in.wo()) follows
   // along the line of wi at angle psi about the axis; where it changes, f kinks along that line.
   unsigned cross_section_regime(double psi, const Incident& in) const;
+  // The same for where a lobe narrower than any grid steps as its centre crosses an end of the
+  // lit and seen cylinder arc (constant 0 for broader lobes): f steps along those lines of ψ.
+  unsigned cross_section_lobe_regime(double psi, const Incident& in) const;
   // `in` for wi at angle psi about the axis only (what f takes from psi, computed once): the
   // same values as `in` for those wi, to rounding. Without an axis, `in` itself.
   Incident cross_section_incident(const Incident& in, double psi) const;
@@ -453,6 +464,16 @@ inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) 
     using C = std::decay_t<decltype(m)>;
     if constexpr (C::kHasIncident) {
       if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.cross_section_regime(psi, *data);
+    }
+    return 0;
+  });
+}
+
+inline unsigned BrdfModel::cross_section_lobe_regime(double psi, const Incident& in) const {
+  return visit(*this, [&](const auto& m) -> unsigned {
+    using C = std::decay_t<decltype(m)>;
+    if constexpr (C::kHasIncident) {
+      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.cross_section_lobe_regime(psi, *data);
     }
     return 0;
   });

@@ -143,6 +143,19 @@ struct PoulinFournier {
     };
     return code(li, o.arc, arc) + 32 * code(fi, o.floor, floor);
   }
+  // Where the lobe's centre ψ* = (ψ + ψo)/2 lies against the lit-and-seen arc, as a code, for
+  // a lobe narrower than the bake's grids (n > kNarrowLobeExponent, width ~1/√(4n) ≤ 0.5°;
+  // 0 otherwise): along the lines of wi's ψ where ψ* crosses an end of the arc, f steps by much
+  // of the lobe within a few of its widths (n 10⁴, spacing 10, height 0.29 at 20°: ×3 within
+  // 0.06° of ψ = 88.5°), with no change of section_regime() there.
+  static constexpr double kNarrowLobeExponent = 3000;
+  unsigned section_lobe_regime(double psi, const Incident& o) const {
+    if (!(ks > 0 && n > kNarrowLobeExponent)) return 0;
+    const Interval li = arc_lit(psi, std::cos(psi));
+    const double a = std::max(li.lo, o.arc.lo), b = std::min(li.hi, o.arc.hi), centre = 0.5 * (psi + o.psi);
+    if (!(b > a)) return 0;
+    return 1 + (centre < a ? 1u : 0u) + (centre > b ? 2u : 0u);
+  }
   // The Section of cross-section angle psi for wo's Incident o, from psi's cosine and sine
   // times `length` (wi's cross-section components and their length ri, or 1).
   Section section(double psi, double cos_psi, double sin_psi, double length, const Incident& o) const {
