@@ -315,7 +315,9 @@ constexpr int kMirrorRing = 32;
 // Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the
 // bracket shrinks to 0.618^32 ≈ 2e-7 of the edge.
 constexpr int kCrestSearchSteps = 32;
-// The same for a narrow lobe's step: 0.618^16 ≈ 5e-4 of the edge, a tenth of its width.
+// The same for a narrow lobe's step: 0.618^16 ≈ 5e-4 of the edge (4e-6 of the disk on the 256
+// grid), well inside the 3e-3 wide rise of the step raise_along_ridge describes; 32 steps
+// took that material's bake to 74.6 M evaluations against 57.2 M.
 constexpr int kStepSearchSteps = 16;
 
 // The largest value of g on [0, 1] a golden-section search finds from `start`: each step probes
