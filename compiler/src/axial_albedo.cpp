@@ -73,9 +73,13 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
     return crowded_at(-kPi / 2, -lambda_o, kPi / 2, g, in_q);
   };
   // Cut at 0, at ±ψo and wherever the model's expression changes along ψ (its kinks).
-  const double first = mirrored ? 0.0 : -kPi / 2, inset = 1e-12;
+  // The image found those of the whole half turn already (the same scan), unless mirrored,
+  // when only ψ ≥ 0 is scanned (twice as finely).
+  const double first = mirrored ? 0.0 : -kPi / 2;
   std::vector<double> candidates = {-std::fabs(psi_o), 0.0, std::fabs(psi_o)};
-  const std::vector<double> kinks = cross_section_kinks(brdf, incident, first + inset, kPi / 2 - inset);
+  const bool image_kinks = !mirrored && image != nullptr && !image->cross_section_kinks().empty();
+  const std::vector<double> kinks =
+      image_kinks ? image->cross_section_kinks() : cross_section_kinks(brdf, incident, first + kKinkInset, kPi / 2 - kKinkInset);
   candidates.insert(candidates.end(), kinks.begin(), kinks.end());
   std::sort(candidates.begin(), candidates.end());
   std::vector<double> cuts = {first};

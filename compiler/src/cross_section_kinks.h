@@ -16,6 +16,9 @@ namespace brdfbake::compiler {
 // between 512 scan points, bisected to 1e-13 (a regime narrower than a scan step, 0.35° over
 // the half turn, may be missed).
 std::vector<double> cross_section_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to);
+// How far inside ±π/2 the scans of the whole half turn start: the same range, the same kinks
+// (the evaluation image's serve the axial albedo).
+constexpr double kKinkInset = 1e-12;
 // The ψ in (from, to) where a lobe narrower than any grid steps (brdf.cross_section_lobe_regime
 // changes), found the same way; none for broader lobes.
 std::vector<double> cross_section_lobe_steps(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to);

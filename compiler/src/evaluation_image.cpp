@@ -444,7 +444,8 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
     double axis[2];
     if (brdf.cross_section_axis(axis)) {
       planes.tx = axis[0], planes.ty = axis[1];
-      for (double psi : cross_section_kinks(brdf, incident, -kPi / 2 + 1e-12, kPi / 2 - 1e-12)) {
+      kinks_ = compiler::cross_section_kinks(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset);
+      for (double psi : kinks_) {
         planes.cos_k.push_back(std::cos(psi));
         planes.sin_k.push_back(std::sin(psi));
       }

@@ -47,6 +47,9 @@ class EvaluationImage {
   // cells whose integral is least certain integrated on a fine grid (see the .cpp). Adds its
   // evaluations to *evaluations.
   double checked_integral(const BrdfModel& brdf, const Dir& wo, const std::string& label, std::uint64_t* evaluations) const;
+  // For a model of parallel cylinders whose image was interpolated from a sparse grid: its
+  // kinks ψ over the whole half turn (cross_section_kinks), which it looked along; else empty.
+  const std::vector<double>& cross_section_kinks() const { return kinks_; }
   // The largest g the image shows on the ring of directions with cos θ = z (bilinear between
   // the vertices inside the disk, every half cell along the circle). When no vertex of the
   // cells it crosses exceeds `below`, returns that cheaper bound (≤ below) instead. Anisotropic
@@ -88,6 +91,7 @@ class EvaluationImage {
   std::vector<double>& bound_;
   std::vector<double>& integral_;
   std::vector<double> radial_peak_;  // max vertex g per half-cell band of radius
+  std::vector<double> kinks_;        // see cross_section_kinks()
   std::vector<std::size_t> level_offset_;
 };
 
