@@ -14,7 +14,7 @@ bool same(const fb::Leaf& a, const fb::Leaf& b) {
 }
 
 // Each column returns its own leaf or its alias's, with the table's probability and the
-// reciprocal that rescales the other side's remainder (0 where that side is never taken).
+// reciprocal that rescales the own side's remainder (0 where that side is never taken).
 TEST(LeafColumns, HoldTheirAliasSlotsLeavesInline) {
   const std::vector<double> w = {0.0, 1.0, 5.0, 0.25, 3.0, 0.0, 10.0, 2.0};
   const auto n = static_cast<std::uint32_t>(w.size());
@@ -30,8 +30,8 @@ TEST(LeafColumns, HoldTheirAliasSlotsLeavesInline) {
     EXPECT_EQ(q, table[i].probability) << i;
     EXPECT_TRUE(same(columns[i].own, leaves[i])) << i;
     EXPECT_TRUE(same(columns[i].other, leaves[table[i].alias])) << i;
-    if (q < 1) EXPECT_NEAR(columns[i].inv_other * (1 - q), 1.0, 1e-7) << i;
-    else EXPECT_EQ(columns[i].inv_other, 0.0f) << i;
+    if (q > 0) EXPECT_NEAR(columns[i].inv_probability * q, 1.0, 1e-7) << i;
+    else EXPECT_EQ(columns[i].inv_probability, 0.0f) << i;
     split += q > 0 && q < 1;
   }
   EXPECT_GE(split, 3);  // the case exercises both sides

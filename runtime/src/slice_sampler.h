@@ -19,8 +19,9 @@
 namespace brdfbake::detail {
 
 // Alias-table pick (Walker/Vose) from one uniform: returns the leaf and a fresh uniform in
-// [0, 1) recovered from the part of u the choice did not use. The own side's rescale divides
-// (its reciprocal would not fit the 32-byte column): it is the rarer side (leaf_columns.h).
+// [0, 1) recovered from the part of u the choice did not use. The other side's rescale
+// divides: its reciprocal would not fit the 32-byte column, and a division costs less than
+// the cache miss a second record would.
 inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) {
   const double scaled = u * s.leaf_count;
   const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
@@ -28,10 +29,10 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const LeafColumn& column = s.columns[i];
   const double q = column.probability;
   if (frac < q) {
-    *u_rest = std::min(frac / q, 0x1.fffffffffffffp-1);
+    *u_rest = std::min(frac * column.inv_probability, 0x1.fffffffffffffp-1);
     return column.own;
   }
-  *u_rest = std::min((frac - q) * column.inv_other, 0x1.fffffffffffffp-1);
+  *u_rest = std::min((frac - q) / (1 - q), 0x1.fffffffffffffp-1);
   return column.other;
 }
 
