@@ -5,7 +5,6 @@ add_executable(brdfbake_tests
   gauss_kronrod_test.cpp
   half_vector_albedo_test.cpp
   alias_table_test.cpp
-  leaf_columns_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp
   chi_square_test.cpp

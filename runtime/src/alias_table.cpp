@@ -1,11 +1,20 @@
 #include "alias_table.h"
 
 namespace brdfbake::detail {
+namespace {
+
+// A slot keeping its own index with probability q (else taking `alias`), with the reciprocals
+// of both sides (0 for a side never taken).
+AliasSlot make_slot(float q, std::uint32_t alias) {
+  return {q, alias, q > 0 ? static_cast<float>(1 / double(q)) : 0.0f, q < 1 ? static_cast<float>(1 / (1 - double(q))) : 0.0f};
+}
+
+}  // namespace
 
 void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot* table) {
   double total = 0;
   for (std::uint32_t i = 0; i < n; ++i) total += weights[i];
-  for (std::uint32_t i = 0; i < n; ++i) table[i] = AliasSlot{1.0f, i};
+  for (std::uint32_t i = 0; i < n; ++i) table[i] = make_slot(1.0f, i);
   if (!(total > 0)) return;
 
   // Scaled so that the mean is 1; indices below 1 borrow the rest of their column from one
@@ -22,7 +31,7 @@ void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot*
   while (!small.empty() && !large.empty()) {
     const std::uint32_t s = small.back(), l = large.back();
     small.pop_back();
-    table[s] = AliasSlot{static_cast<float>(scaled[s]), l};
+    table[s] = make_slot(static_cast<float>(scaled[s]), l);
     scaled[l] = (scaled[l] + scaled[s]) - 1.0;
     if (scaled[l] < 1.0) {
       large.pop_back();
@@ -30,8 +39,8 @@ void AliasTableBuilder::build(const double* weights, std::uint32_t n, AliasSlot*
     }
   }
   // Whatever remains is 1 up to rounding: it keeps its own column.
-  for (std::uint32_t i : small) table[i] = AliasSlot{1.0f, i};
-  for (std::uint32_t i : large) table[i] = AliasSlot{1.0f, i};
+  for (std::uint32_t i : small) table[i] = make_slot(1.0f, i);
+  for (std::uint32_t i : large) table[i] = make_slot(1.0f, i);
 }
 
 }  // namespace brdfbake::detail

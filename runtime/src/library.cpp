@@ -73,9 +73,8 @@ std::string verify_slice(const fb::Slice& s) {
 std::string build_alias_tables(Material::State* st) {
   std::size_t total = 0;
   for (const detail::SliceState& ss : st->slices) total += ss.leaf_count;
-  st->columns.resize(total);
+  st->alias.resize(total);
   std::vector<double> volume;
-  std::vector<detail::AliasSlot> table;
   detail::AliasTableBuilder builder;
   std::size_t at = 0;
   for (std::size_t i = 0; i < st->slices.size(); ++i) {
@@ -84,10 +83,8 @@ std::string build_alias_tables(Material::State* st) {
     double sum = 0;
     for (std::uint32_t k = 0; k < ss.leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.leaves[k]);
     if (!(std::fabs(sum - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
-    table.resize(ss.leaf_count);
-    builder.build(volume.data(), ss.leaf_count, table.data());
-    detail::build_leaf_columns(table.data(), ss.leaves, ss.leaf_count, &st->columns[at]);
-    ss.columns = &st->columns[at];
+    builder.build(volume.data(), ss.leaf_count, &st->alias[at]);
+    ss.alias = &st->alias[at];
     at += ss.leaf_count;
   }
   return {};

@@ -8,7 +8,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/runtime.h"
-#include "leaf_columns.h"
+#include "alias_table.h"
 #include "nearest_elevation.h"
 
 namespace brdfbake {
@@ -21,7 +21,7 @@ struct SliceState {
   double cos_phi = 1, sin_phi = 0;
   double integral = 0, inv_integral = 0, envelope = 0;
   const fb::Leaf* leaves = nullptr;
-  const LeafColumn* columns = nullptr;  // one a leaf, in Material::State::columns
+  const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
   std::uint32_t leaf_count = 0;
   DiskMap map = DiskMap::projected;
 };
@@ -55,7 +55,7 @@ struct Material::State {
   double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;
   double inv_phi_period = 0, inv_phi_step = 0;
   std::vector<detail::SliceState> slices;
-  std::vector<detail::LeafColumn> columns;  // every slice's alias table with its leaves, back to back
+  std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;
   std::size_t section_size = 0;

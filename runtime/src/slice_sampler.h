@@ -19,21 +19,25 @@
 namespace brdfbake::detail {
 
 // Alias-table pick (Walker/Vose) from one uniform: returns the leaf and a fresh uniform in
-// [0, 1) recovered from the part of u the choice did not use. The other side's rescale
-// divides: its reciprocal would not fit the 32-byte column, and a division costs less than
-// the cache miss a second record would.
+// [0, 1) recovered from the part of u the choice did not use.
 inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) {
   const double scaled = u * s.leaf_count;
   const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
-  const LeafColumn& column = s.columns[i];
-  const double q = column.probability;
+  // Leaf i is the likelier pick: fetching it alongside slot i turns two dependent cache misses
+  // into one where they are out of cache (5 MB of slots and leaves for a brushed Ward–Dür:
+  // −8 % a sample, interleaved runs; no change for an isotropic Ward).
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(&s.leaves[i]);
+#endif
+  const AliasSlot& slot = s.alias[i];
+  const double q = slot.probability;
   if (frac < q) {
-    *u_rest = std::min(frac * column.inv_probability, 0x1.fffffffffffffp-1);
-    return column.own;
+    *u_rest = std::min(frac * slot.inv_own, 0x1.fffffffffffffp-1);
+    return s.leaves[i];
   }
-  *u_rest = std::min((frac - q) / (1 - q), 0x1.fffffffffffffp-1);
-  return column.other;
+  *u_rest = std::min((frac - q) * slot.inv_alias, 0x1.fffffffffffffp-1);
+  return s.leaves[slot.alias];
 }
 
 // The proposal of one trial from the uniforms (u_leaf, u_y): a point uniform in a leaf picked
