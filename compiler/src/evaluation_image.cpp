@@ -228,7 +228,7 @@ double bilinear_from(const At& at, int i, int j, int step, int last) {
 // on the coarse grid refined cells for 204 more evaluations of the paper's shape's 8.7 M,
 // at 0.7 % of its bake's time).
 struct KinkPlanes {
-  double tx = 1, ty = 0;          // the axis
+  double tx = 1, ty = 0;             // the axis
   std::vector<double> cos_k, sin_k;  // of each kink's ψ_k
 };
 // (u, z) of a direction: its components across the axis in the surface and along the normal.
@@ -661,8 +661,9 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   if (transposed_) transpose_level_zero();
   raise_around_mirror(brdf, incident, map, label);
   if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
-  const std::vector<double> steps =
-      brdf.cross_section_axis(nullptr) ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + 1e-12, kPi / 2 - 1e-12) : std::vector<double>{};
+  const std::vector<double> steps = brdf.cross_section_axis(nullptr)
+                                        ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset)
+                                        : std::vector<double>{};
   if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label, true, {}, kCrestSearchSteps);
   if (!steps.empty()) raise_along_ridge(brdf, incident, map, label, false, steps, kStepSearchSteps);
   if (brdf.hugs_horizon()) raise_near_horizon(brdf, incident.wo());
