@@ -4,6 +4,7 @@ add_executable(brdfbake_tests
   axial_albedo_test.cpp
   gauss_kronrod_test.cpp
   half_vector_albedo_test.cpp
+  library_open_test.cpp
   alias_table_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp

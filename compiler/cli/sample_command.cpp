@@ -16,6 +16,7 @@ int run_sample(const SampleArgs& args) {
   std::string error;
   OpenOptions options;
   options.slice_choice = args.blend ? SliceChoice::blend : SliceChoice::nearest;
+  options.materials = {args.material};  // the others are not inflated
   if (!lib.open(args.file, &error, options)) throw std::runtime_error(error);
   const Material* m = lib.find(args.material);
   if (!m) throw std::runtime_error(args.file + ": no material named '" + args.material + "'");

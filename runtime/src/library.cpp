@@ -183,12 +183,20 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
                   std::to_string(kFormatVersion));
     if (lib->materials() == nullptr) return fail("has no material directory");
     const auto& entries = *lib->materials();
-    impl->states.reserve(entries.size());
+    std::vector<std::string> wanted = options.materials;  // sorted, to look each entry up
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    std::size_t found = 0;
+    impl->states.reserve(wanted.empty() ? entries.size() : wanted.size());
     for (flatbuffers::uoffset_t i = 0; i < entries.size(); ++i) {
       const fb::MaterialEntry* e = entries.Get(i);
       const std::string label = "material " + std::to_string(i) + (e->name() ? " '" + e->name()->str() + "'" : std::string());
       if (e->name() == nullptr || e->section() == nullptr) return fail(label + ": entry without name or section");
       if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
+      if (!wanted.empty()) {
+        if (!std::binary_search(wanted.begin(), wanted.end(), e->name()->str())) continue;  // not needed: left as stored
+        ++found;
+      }
       const std::uint8_t* section = e->section()->data();
       std::size_t section_size = e->section()->size();
       impl->stored_sizes.push_back(section_size);
@@ -222,6 +230,12 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       st->section = section;
       st->section_size = section_size;
       impl->states.push_back(std::move(st));
+    }
+    if (found < wanted.size()) {  // the first name asked for that the directory lacks
+      std::vector<std::string> opened;
+      for (const auto& st : impl->states) opened.push_back(st->name);
+      for (const std::string& name : wanted)
+        if (!std::binary_search(opened.begin(), opened.end(), name)) return fail("no material '" + name + "'");
     }
     impl->materials.reserve(impl->states.size());
     for (const auto& st : impl->states) impl->materials.emplace_back(st.get());

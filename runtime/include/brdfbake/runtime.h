@@ -66,6 +66,10 @@ enum class SliceChoice : std::uint8_t {
 
 struct OpenOptions {
   SliceChoice slice_choice = SliceChoice::nearest;
+  // The materials a scene needs, by name: only these are inflated, verified and listed (the
+  // others cost nothing beyond the file's directory); a name the file lacks fails the open.
+  // Empty: every material.
+  std::vector<std::string> materials;
 };
 
 // Per-slice figures, for inspection and tests.

@@ -1,0 +1,93 @@
+// Library::open with OpenOptions::materials: only the materials a scene names are inflated,
+// verified and listed; the others are left as stored.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "brdfbake/baked_library_generated.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+const char* kThree[] = {
+    R"({"name": "a-chalk", "model": "lambert", "params": {"albedo": 0.8}})",
+    R"({"name": "b-ward", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1}})",
+    R"({"name": "c-blinn", "model": "blinn", "params": {"kd": 0.5, "ks": 0.4, "n": 60}})",
+};
+
+std::string bake_three(const TempDir& dir) {
+  return bake_json(dir, library_json({kThree[0], kThree[1], kThree[2]}, R"({"slices": 12})"));
+}
+
+// The named materials are there, the others are not, and a named one samples exactly as it does
+// from a library opened whole.
+TEST(LibraryOpen, OpensOnlyTheMaterialsNamed) {
+  TempDir dir;
+  const std::string path = bake_three(dir);
+  Library whole, part;
+  std::string error;
+  ASSERT_TRUE(whole.open(path, &error)) << error;
+  OpenOptions only;
+  only.materials = {"c-blinn", "b-ward", "b-ward"};
+  ASSERT_TRUE(part.open(path, &error, only)) << error;
+  ASSERT_EQ(part.size(), 2u);
+  EXPECT_EQ(part.find("a-chalk"), nullptr);
+  ASSERT_NE(part.find("b-ward"), nullptr);
+  ASSERT_NE(part.find("c-blinn"), nullptr);
+  EXPECT_EQ(part.material(0).name(), "b-ward");
+  EXPECT_EQ(part.stored_section_size(0), whole.stored_section_size(1));
+  const Vec3 wo = incident(35, 20);
+  for (int k = 0; k < 200; ++k) {
+    const float u0 = (k + 0.5f) / 200, u1 = float((k * 37) % 200) / 200;
+    const BsdfSample a = whole.find("b-ward")->sample(wo, u0, u1), b = part.find("b-ward")->sample(wo, u0, u1);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.wi.x, b.wi.x);
+    EXPECT_EQ(a.wi.y, b.wi.y);
+    EXPECT_EQ(a.pdf, b.pdf);
+  }
+}
+
+// A material the scene does not name is not even inflated: its damaged section fails a whole
+// open (naming it) and not one that leaves it out.
+TEST(LibraryOpen, LeavesADamagedMaterialItWasNotAskedForAlone) {
+  TempDir dir;
+  const std::string path = bake_three(dir);
+  std::string bytes = read_bytes(path);
+  const auto* lib = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data());
+  const fb::MaterialEntry* chalk = lib->materials()->LookupByKey("a-chalk");
+  ASSERT_NE(chalk, nullptr);
+  const auto at = static_cast<std::size_t>(chalk->section()->data() - reinterpret_cast<const std::uint8_t*>(bytes.data()));
+  const std::size_t size = chalk->section()->size();
+  ASSERT_GT(size, 64u);
+  for (std::size_t k = size / 2 - 32; k < size / 2 + 32; ++k) bytes[at + k] = char(0xff);
+  const std::string damaged = dir.path("damaged.brdfbake");
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  Library library;
+  std::string error;
+  EXPECT_FALSE(library.open(damaged, &error));
+  EXPECT_NE(error.find("a-chalk"), std::string::npos) << error;
+  OpenOptions only;
+  only.materials = {"b-ward"};
+  EXPECT_TRUE(library.open(damaged, &error, only)) << error;
+  EXPECT_EQ(library.size(), 1u);
+}
+
+// A name the file lacks fails the open with one line naming the file and the name.
+TEST(LibraryOpen, ANameTheFileLacksFailsTheOpen) {
+  TempDir dir;
+  const std::string path = bake_three(dir);
+  OpenOptions only;
+  only.materials = {"b-ward", "teflon"};
+  Library library;
+  std::string error;
+  EXPECT_FALSE(library.open(path, &error, only));
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("'teflon'"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_EQ(library.size(), 0u);
+  EXPECT_EQ(library.find("b-ward"), nullptr);
+}
+
+}  // namespace
+}  // namespace brdfbake::test
