@@ -58,10 +58,7 @@ double albedo_over_half_vectors(const BrdfModel& brdf, const Dir& wo, int n_t, i
     const double t = (k + 0.5) / n_t, theta = kPi / 2 * t * t * t, dtheta = kPi / 2 * 3 * t * t / n_t;
     for (int p = 0; p < n_phi; ++p) {
       const double phi = (p + 0.5) * 2 * kPi / n_phi;
-      const Dir h{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-      const double oh = dot(wo, h);
-      const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
-      if (oh > 0 && wi.z > 0) sum += brdf.eval_luminance(wi, wo) * wi.z * 4 * oh * std::sin(theta) * dtheta;
+      sum += half_vector_integrand(brdf, wo, theta, phi) * std::sin(theta) * dtheta;
     }
   }
   return sum * 2 * kPi / n_phi;

@@ -26,10 +26,7 @@ double albedo_by_half_vector_midpoints(const BrdfModel& brdf, const Dir& wo, int
         const double s = -1 + 2 * (j + 0.5) / n;
         const double phi = (side ? -0.5 : 0.5) * kPi + 0.5 * kPi * std::sinh(k * s) / std::sinh(k);
         const double dphi = 0.5 * kPi * k * std::cosh(k * s) / std::sinh(k) * 2.0 / n;
-        const Dir h{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-        const double oh = dot(wo, h);
-        const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
-        if (oh > 0 && wi.z > 0) sum += brdf.eval_luminance(wi, wo) * wi.z * 4 * oh * std::sin(theta) * dphi * dtheta;
+        sum += half_vector_integrand(brdf, wo, theta, phi) * std::sin(theta) * dphi * dtheta;
       }
   }
   return sum;

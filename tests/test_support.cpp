@@ -64,6 +64,13 @@ Dir random_upper_direction(detail::Pcg32& rng, double min_cos) {
   return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
+double half_vector_integrand(const BrdfModel& brdf, const Dir& wo, double theta_h, double phi_h) {
+  const Dir h{std::sin(theta_h) * std::cos(phi_h), std::sin(theta_h) * std::sin(phi_h), std::cos(theta_h)};
+  const double oh = dot(wo, h);
+  const Dir wi{2 * oh * h.x - wo.x, 2 * oh * h.y - wo.y, 2 * oh * h.z - wo.z};
+  return oh > 0 && wi.z > 0 ? brdf.eval_luminance(wi, wo) * wi.z * 4 * oh : 0.0;
+}
+
 std::unique_ptr<const ParsedMaterial> parse_material(const std::string& entry) {
   TempDir dir;
   write_text(dir.path("lib.json"), library_json({entry}));

@@ -40,6 +40,11 @@ Dir incident_dir(double theta_deg, double phi_deg = 0);
 // A random direction above the surface, cos θ uniform in [min_cos, 1), azimuth uniform.
 Dir random_upper_direction(detail::Pcg32& rng, double min_cos);
 
+// The integrand of an albedo over half vectors h (polar angle θh, azimuth φh): f cos θi times
+// dωi/dωh = 4 (wo·h) at the mirror wi = 2 (wo·h) h − wo, 0 where wi or h·wo falls below 0. The
+// brute-force references sum it times sin θh dθh dφh on grids of their own.
+double half_vector_integrand(const BrdfModel& brdf, const Dir& wo, double theta_h, double phi_h);
+
 // One library entry (JSON) parsed as the compiler parses it, with its evaluator. The evaluator
 // borrows the spec's measured table, so the two are kept together, behind a pointer.
 struct ParsedMaterial {
