@@ -235,6 +235,25 @@ TEST(EvaluationImage, BoundsTheProjectedDisksLastHundredthOfADegree) {
     }
 }
 
+// Asserts that g never exceeds the bound of the depth-kDepth node holding it over the grid of
+// (na + 1) × (nb + 1) points on [x0, x1] × [y0, y1]; returns the largest g seen.
+double expect_nodes_bound(const Slice& s, const compiler::EvaluationImage& image, double x0, double x1, int na, double y0,
+                          double y1, int nb) {
+  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
+  const int side = 1 << kDepth;
+  double top = 0;
+  for (int a = 0; a <= na; ++a)
+    for (int b = 0; b <= nb; ++b) {
+      const double px = x0 + (x1 - x0) * a / na, py = y0 + (y1 - y0) * b / nb;
+      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
+      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
+      top = std::max(top, g);
+      EXPECT_LE(g, image.node_bound(kDepth, ix, iy)) << "at " << px << ", " << py << " node " << ix << ", " << iy;
+      if (g > image.node_bound(kDepth, ix, iy)) return top;  // one report is enough
+    }
+  return top;
+}
+
 // Poulin–Fournier kinks along planes through the cylinders' axis, and where two rising slopes
 // meet there it peaks in a tent: here 12 % above the sparse grid, whose rows at y = 0 and
 // 0.031 both lie beside it, so the coarse and fine vertices interpolated from them flattened
@@ -244,18 +263,7 @@ TEST(EvaluationImage, BoundsATentAlongAKinkBetweenTheSparseGridsRows) {
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 222, "spacing": 0.014, "height": 0.88}})",
       1, 90);
   const compiler::EvaluationImage image = adaptive_image(s);
-  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
-  const int side = 1 << kDepth;
-  double top = 0;
-  for (int a = 0; a <= 64; ++a)
-    for (int b = 0; b <= 240; ++b) {
-      const double px = -0.25 + 0.5 * a / 64, py = 0.03 * b / 240;
-      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
-      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
-      top = std::max(top, g);
-      ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "at " << px << ", " << py << " node " << ix << ", " << iy;
-    }
-  EXPECT_GT(top, 1.9);  // the tent is there: 1.73 on either side
+  EXPECT_GT(expect_nodes_bound(s, image, -0.25, 0.25, 64, 0, 0.03, 240), 1.9);  // the tent is there: 1.73 on either side
 }
 
 // A Poulin–Fournier lobe narrower than the grids (n 10⁴) steps where its centre crosses an end
@@ -267,18 +275,7 @@ TEST(EvaluationImage, BoundsANarrowLobesStepAlongAnEndOfItsArc) {
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.5, "ks": 0.5, "n": 10000, "spacing": 10, "height": 0.29}})",
       20, 0);
   const compiler::EvaluationImage image = adaptive_image(s);
-  const BrdfModel::Incident incident = s.brdf().incident(s.wo);
-  const int side = 1 << kDepth;
-  double top = 0;
-  for (int a = 0; a <= 400; ++a)
-    for (int b = 0; b <= 40; ++b) {
-      const double px = -0.3125 + 0.0078 * a / 400, py = 0.9375 + 0.001 * b / 40;
-      const int ix = std::min(side - 1, static_cast<int>((px + 1) / 2 * side)), iy = std::min(side - 1, static_cast<int>((py + 1) / 2 * side));
-      const double g = compiler::disk_function(s.brdf(), incident, s.map(), px, py, "m");
-      top = std::max(top, g);
-      ASSERT_LE(g, image.node_bound(kDepth, ix, iy)) << "at " << px << ", " << py << " node " << ix << ", " << iy;
-    }
-  EXPECT_GT(top, 0.019);  // the step's bump is there
+  EXPECT_GT(expect_nodes_bound(s, image, -0.3125, -0.3047, 400, 0.9375, 0.9385, 40), 0.019);  // the step's bump is there
 }
 
 // Two images of one thread share its scratch: the older one refuses to be read rather than

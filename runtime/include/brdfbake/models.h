@@ -436,6 +436,10 @@ class BrdfModel {
   Incident cross_section_incident(const Incident& in, double psi) const;
 
  private:
+  // code(channels, their Incident) for the model `in` was made for; 0 where it has none.
+  template <class Code>
+  unsigned incident_code(const Incident& in, Code&& code) const;
+
   ModelId id_ = ModelId::lambert;
   // One member per model (only the one named by id_ is meaningful): a few kilobytes,
   // trivially copyable, and no dispatch beyond the switch above.
@@ -459,24 +463,23 @@ class BrdfModel {
   models::Channels<models::Strauss> strauss_;
 };
 
-inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) const {
+template <class Code>
+unsigned BrdfModel::incident_code(const Incident& in, Code&& code) const {
   return visit(*this, [&](const auto& m) -> unsigned {
     using C = std::decay_t<decltype(m)>;
     if constexpr (C::kHasIncident) {
-      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.cross_section_regime(psi, *data);
+      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return code(m, *data);
     }
     return 0;
   });
 }
 
+inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) const {
+  return incident_code(in, [psi](const auto& m, const auto& data) { return m.cross_section_regime(psi, data); });
+}
+
 inline unsigned BrdfModel::cross_section_lobe_regime(double psi, const Incident& in) const {
-  return visit(*this, [&](const auto& m) -> unsigned {
-    using C = std::decay_t<decltype(m)>;
-    if constexpr (C::kHasIncident) {
-      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.cross_section_lobe_regime(psi, *data);
-    }
-    return 0;
-  });
+  return incident_code(in, [psi](const auto& m, const auto& data) { return m.cross_section_lobe_regime(psi, data); });
 }
 
 inline BrdfModel::Incident BrdfModel::cross_section_incident(const Incident& in, double psi) const {
