@@ -16,10 +16,9 @@ int run_sample(const SampleArgs& args) {
   std::string error;
   OpenOptions options;
   options.slice_choice = args.blend ? SliceChoice::blend : SliceChoice::nearest;
-  options.materials = {args.material};  // the others are not inflated
+  options.materials = {args.material};  // the others are not inflated; a missing one fails the open
   if (!lib.open(args.file, &error, options)) throw std::runtime_error(error);
-  const Material* m = lib.find(args.material);
-  if (!m) throw std::runtime_error(args.file + ": no material named '" + args.material + "'");
+  const Material* m = &lib.material(0);  // the only one opened
 
   const double t = args.theta_deg * kPi / 180, p = args.phi_deg * kPi / 180;
   const Vec3 wo{static_cast<float>(std::sin(t) * std::cos(p)), static_cast<float>(std::sin(t) * std::sin(p)),

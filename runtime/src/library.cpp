@@ -186,7 +186,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
     std::vector<std::string> wanted = options.materials;  // sorted, to look each entry up
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-    std::size_t found = 0;
+    std::vector<bool> wanted_found(wanted.size(), false);
     impl->states.reserve(wanted.empty() ? entries.size() : wanted.size());
     for (flatbuffers::uoffset_t i = 0; i < entries.size(); ++i) {
       const fb::MaterialEntry* e = entries.Get(i);
@@ -194,8 +194,9 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       if (e->name() == nullptr || e->section() == nullptr) return fail(label + ": entry without name or section");
       if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
       if (!wanted.empty()) {
-        if (!std::binary_search(wanted.begin(), wanted.end(), e->name()->str())) continue;  // not needed: left as stored
-        ++found;
+        const auto it = std::lower_bound(wanted.begin(), wanted.end(), e->name()->str());
+        if (it == wanted.end() || *it != e->name()->str()) continue;  // not needed: left as stored
+        wanted_found[std::size_t(it - wanted.begin())] = true;
       }
       const std::uint8_t* section = e->section()->data();
       std::size_t section_size = e->section()->size();
@@ -231,12 +232,8 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       st->section_size = section_size;
       impl->states.push_back(std::move(st));
     }
-    if (found < wanted.size()) {  // the first name asked for that the directory lacks
-      std::vector<std::string> opened;
-      for (const auto& st : impl->states) opened.push_back(st->name);
-      for (const std::string& name : wanted)
-        if (!std::binary_search(opened.begin(), opened.end(), name)) return fail("no material '" + name + "'");
-    }
+    for (std::size_t k = 0; k < wanted.size(); ++k)  // the first name asked for that the directory lacks
+      if (!wanted_found[k]) return fail("no material '" + wanted[k] + "'");
     impl->materials.reserve(impl->states.size());
     for (const auto& st : impl->states) impl->materials.emplace_back(st.get());
     impl_ = std::move(impl);
