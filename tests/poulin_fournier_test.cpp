@@ -156,6 +156,38 @@ TEST(PoulinFournier, ArcsThatExcludeTheLobesPeakMatchTheDefinition) {
   }
 }
 
+// Where a shadow's or the floor's edge cuts the arc within 4 widths on one side of the lobe's
+// peak and the other side is whole, that side is half a Gauss–Hermite sum and the cut side one
+// Gauss–Legendre piece. Random pairs are kept when the model's Section puts them there (the width as lobe_integral forms it: w² = peak / (4 n A)); against the
+// definition summed at 10⁶ points, within 1e-4 — a half taken twice or a piece left out is off
+// by tens of per cent.
+TEST(PoulinFournier, ALobeCutOnOneSideNearItsPeakMatchesTheDefinition) {
+  Cylinders lobe{0.0, 1.0, 50, 0.5, 0.0, 0.0};
+  detail::Pcg32 rng(2026);
+  for (const double n : {50.0, 1000.0}) {
+    lobe.n = n;
+    models::PoulinFournier model;
+    const double c[6] = {lobe.kd, lobe.ks, lobe.n, lobe.spacing, lobe.height, lobe.tangent};
+    ASSERT_TRUE(model.load(c));
+    int found = 0;
+    for (int tries = 0; tries < 200000 && found < 4; ++tries) {
+      const Dir wo = random_upper_direction(rng, 0.05), wi = random_upper_direction(rng, 0.05);
+      const models::PoulinFournier::Incident o = model.incident(wo);
+      const double ri = std::hypot(wi.y, wi.z);
+      const models::PoulinFournier::Section sc = model.section(std::atan2(wi.y, wi.z), wi.z, wi.y, ri, o);
+      const double big_a = ri * o.r, peak = big_a * (1 + sc.cos_io) - dot(wi, wo);
+      if (!(sc.b > sc.a) || !(peak > 0.5)) continue;  // a highlight, not a lobe e^-60 down
+      const double width = std::sqrt(peak / (4 * n * big_a)), centre = 0.5 * (sc.psi + o.psi);
+      const double left = (centre - sc.a) / width, right = (sc.b - centre) / width;
+      if (!((left >= 7 && right >= 0.5 && right < 3.5) || (right >= 7 && left >= 0.5 && left < 3.5))) continue;
+      ++found;
+      const double expected = brute_force(lobe, wi, wo, 1000000), got = model.eval(wi, wo);
+      EXPECT_NEAR(got, expected, 1e-4 * expected) << "n " << n << " sides " << left << ", " << right << " widths";
+    }
+    EXPECT_EQ(found, 4) << "n " << n;
+  }
+}
+
 // Half-cylinders spaced 0.5 apart (period P 2.5) seen from the normal: along ψ > 0 the lit
 // arc runs from the terminator to the floor contact, past where the neighbour's shadow starts
 // (cos ψ = 2/P, beyond the contact: no change), until that shadow reaches the contact at

@@ -11,9 +11,9 @@
 // height + cos ψ) with normal (sin ψ, cos ψ). For a direction with cross-section angle ψ_w
 // (tan ψ_w = w_u / w_z), the point is lit when δ = ψ − ψ_w ∈ (−π/2, π/2) and the ray misses
 // the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
-// The Lambert part of the arc integral is closed-form; a lobe whole inside the arc by 10-point
-// Gauss–Hermite (it is near Gaussian); one the arc cuts into by Gauss–Legendre on pieces split
-// at its peak and at ±4 widths (8 points within), and beyond by a rule that follows its decay
+// The Lambert part of the arc integral is closed-form; each side of a lobe the arc leaves whole
+// by half a 10-point Gauss–Hermite rule (it is near Gaussian and even about its peak); a side
+// the arc cuts into by Gauss–Legendre on pieces split at its peak and at ±4 widths (8 points within), and beyond by a rule that follows its decay
 // (Gauss–Laguerre in its decay length where it falls by more than e^16).
 // Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
 #pragma once
@@ -295,23 +295,32 @@ struct PoulinFournier {
     };
     // The lobe's support, r > 0, is |δ| < half with cos 2·half = −B/A; whether it reaches
     // kWholeLobe widths is asked of that cosine (no arccosine for the common whole lobe).
-    const double whole = 2 * kWholeLobe * width;
-    if (a - centre <= -kWholeLobe * width && b - centre >= kWholeLobe * width && whole <= kPi &&
-        -big_b <= big_a * cos_within_pi(whole) && n * big_a >= kHermiteExponent * peak) {
-      // The whole lobe lies inside the arc and the support: Gauss–Hermite over δ = √2 w t,
-      // even in δ, so 5 cosines for 10 points (against 8 + 3 + 3 for the pieces). In t the lobe
-      // is e^{−t²} times ≈ e^{−t⁴/(2 n κ)}, κ = A / (A + B) (n κ is the exponent seen near the
-      // peak); for cosⁿ 2δ the rule is within 3.3e-8 of the integral at n 20, 3.9e-10 at 50, and
-      // over 10 parameter sets f moved at most 5.3e-8 from the pieces' value.
+    // Where it does and the lobe is Gaussian enough (n κ ≥ kHermiteExponent), each side of the
+    // peak the arc leaves whole is half a Gauss–Hermite sum over δ = √2 w t: the integrand is
+    // even in δ, so 5 cosines for 10 points (against 8 + 3 for that side's pieces). In t the
+    // lobe is e^{−t²} times ≈ e^{−t⁴/(2 n κ)}, κ = A / (A + B) (n κ is the exponent seen near the
+    // peak); for cosⁿ 2δ the rule is within 3.3e-8 of the integral at n 20, 3.9e-10 at 50, and
+    // over 10 parameter sets f moved at most 5.3e-8 from the pieces' value.
+    const double whole = 2 * kWholeLobe * width, w4 = 4 * width;
+    const bool gaussian = whole <= kPi && -big_b <= big_a * cos_within_pi(whole) && n * big_a >= kHermiteExponent * peak;
+    const bool left_whole = gaussian && a - centre <= -kWholeLobe * width;
+    const bool right_whole = gaussian && b - centre >= kWholeLobe * width;
+    auto half_hermite = [&] {
       double at[5];
       for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
-      return 2 * nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
-    }
+      return nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
+    };
+    if (left_whole && right_whole) return 2 * half_hermite();
+    // One side whole and the other cut within its inner piece (a shadow's edge near the
+    // highlight: 7.5 % of the paper shape's evaluations): the cut side by its piece alone.
+    // Cut further out, the pieces below cost no more than this would.
+    if (left_whole && b - centre >= 0 && b - centre < w4) return half_hermite() + legendre(0, b - centre);
+    if (right_whole && a - centre <= 0 && a - centre > -w4) return half_hermite() + legendre(a - centre, 0);
     const double support = std::clamp(-big_b / big_a, -1.0, 1.0);  // half = acos(support) / 2
     const double half = 0.5 * std::acos(support);
     const double lo = std::max(a, centre - half), hi = std::min(b, centre + half);
     if (!(hi > lo)) return 0.0;
-    const double dlo = lo - centre, dhi = hi - centre, w4 = 4 * width;
+    const double dlo = lo - centre, dhi = hi - centre;
     auto clip = [&](double d) { return std::clamp(d, dlo, dhi); };
     double sum = decaying(clip(-w4), dlo, dlo <= -w4) + decaying(clip(w4), dhi, dhi >= w4);
     if (dlo <= -w4 && dhi >= w4) sum += 2 * legendre(0, w4);
