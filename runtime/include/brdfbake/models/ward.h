@@ -17,6 +17,9 @@ enum class WardVariant { ward = 0, duer = 1, balanced = 2 };
 struct Ward {
   double rho_d = 0.2, rho_s = 0.3, alpha_x = 0.15, alpha_y = 0.15;
   WardVariant variant = WardVariant::ward;
+  // 1/αx, 1/αy and S's constant factor (1/(4π αx αy), or 1/(π αx αy) balanced), set by load():
+  // multipliers where eval divided (a bake evaluates f ~10⁷ times; a sample 2.8 times).
+  double inv_alpha_x = 1 / 0.15, inv_alpha_y = 1 / 0.15, norm = 1 / (4 * kPi * 0.15 * 0.15);
   static constexpr std::size_t kCoefficients = 5;
   // f is affine in these coefficients taken together (rho_d, rho_s): see Channels in models.h.
   static constexpr unsigned kLinearCoefficients = 0b11;
@@ -24,6 +27,8 @@ struct Ward {
     rho_d = c[0], rho_s = c[1], alpha_x = c[2], alpha_y = c[3];
     if (!(c[2] > 0) || !(c[3] > 0) || !(c[4] == 0 || c[4] == 1 || c[4] == 2)) return false;
     variant = static_cast<WardVariant>(static_cast<int>(c[4]));
+    inv_alpha_x = 1 / alpha_x, inv_alpha_y = 1 / alpha_y;
+    norm = 1 / ((variant == WardVariant::balanced ? 1 : 4) * kPi * alpha_x * alpha_y);
     return true;
   }
   bool anisotropic() const { return alpha_x != alpha_y; }
@@ -44,15 +49,15 @@ struct Ward {
     const double ci = wi.z, co = wo.z;
     if (ci <= 0 || co <= 0) return 0.0;
     const Dir h = wi + wo;  // hz >= ci + co > 0: no division by zero below
-    const double ex = h.x / alpha_x, ey = h.y / alpha_y;
+    const double ex = h.x * inv_alpha_x, ey = h.y * inv_alpha_y;
     const double lobe = exp_or_zero(-(ex * ex + ey * ey) / (h.z * h.z));
     double s = 0;
     switch (variant) {
-      case WardVariant::ward: s = 1.0 / (4 * kPi * alpha_x * alpha_y * std::sqrt(ci * co)); break;
-      case WardVariant::duer: s = 1.0 / (4 * kPi * alpha_x * alpha_y * ci * co); break;
+      case WardVariant::ward: s = norm / std::sqrt(ci * co); break;
+      case WardVariant::duer: s = norm / (ci * co); break;
       case WardVariant::balanced: {
         const double hz2 = h.z * h.z;
-        s = dot(h, h) / (kPi * alpha_x * alpha_y * hz2 * hz2);
+        s = norm * dot(h, h) / (hz2 * hz2);
         break;
       }
     }
