@@ -54,6 +54,15 @@ struct AzimuthNodes {
   double cos_phi[kMaxAzimuths], sin_phi[kMaxAzimuths], jacobian[kMaxAzimuths];
 };
 thread_local AzimuthNodes nodes;
+// tan(u_j / 2) for j ≥ 1, the same for every slice (u_0 = −π: infinite, handled apart).
+const std::vector<double>& half_angle_tangents() {
+  static const std::vector<double> t = [] {
+    std::vector<double> v(kMaxAzimuths, 0.0);
+    for (int j = 1; j < kMaxAzimuths; ++j) v[j] = std::tan(0.5 * (-kPi + j * 2 * kPi / kMaxAzimuths));
+    return v;
+  }();
+  return t;
+}
 // One ring (a radius of either rule): its azimuth sum so far, value, last change and current stride.
 struct Ring {
   double r, z, weight, sum, value, change, seen;  // seen: the largest f at its nodes
@@ -114,18 +123,17 @@ class Rings {
     // φ = φc + 2 atan(crowd · tan(u/2)), u uniform, is smooth and periodic, so the trapezoid rule in u
     // keeps its spectral accuracy; it is 1/crowd times denser at φc. Each node carries dφ/du.
     const double crowd = std::clamp(2 * wo.z, kMinCrowd, 1.0);
-    const double centre = std::atan2(wo.y, wo.x) + kPi;
-    for (int j = 0; j < kMaxAzimuths; ++j) {
-      const double u = -kPi + j * 2 * kPi / kMaxAzimuths;
-      double phi, jac;
-      if (j == 0) {  // u = −π: tan(u/2) is infinite; the map's limit
-        phi = centre - kPi, jac = 1 / crowd;
-      } else {
-        const double tu = std::tan(0.5 * u);
-        phi = centre + 2 * std::atan(crowd * tu);
-        jac = crowd * (1 + tu * tu) / (1 + crowd * crowd * tu * tu);
-      }
-      nodes.cos_phi[j] = std::cos(phi), nodes.sin_phi[j] = std::sin(phi), nodes.jacobian[j] = jac;
+    const double centre = std::atan2(wo.y, wo.x) + kPi, cos_c = std::cos(centre), sin_c = std::sin(centre);
+    // With x = crowd · tan(u/2), φ − φc = 2 atan x has cosine (1 − x²)/(1 + x²) and sine
+    // 2x/(1 + x²): the nodes' directions without an arctangent, sine or cosine each (those were
+    // 5 % of a brushed Ward–Dür bake's instructions).
+    const std::vector<double>& tangents = half_angle_tangents();
+    nodes.cos_phi[0] = -cos_c, nodes.sin_phi[0] = -sin_c, nodes.jacobian[0] = 1 / crowd;  // the map's limit at u = −π
+    for (int j = 1; j < kMaxAzimuths; ++j) {
+      const double tu = tangents[j], x = crowd * tu, inv = 1 / (1 + x * x);
+      const double c = (1 - x * x) * inv, sn = 2 * x * inv;
+      nodes.cos_phi[j] = cos_c * c - sin_c * sn, nodes.sin_phi[j] = sin_c * c + cos_c * sn;
+      nodes.jacobian[j] = crowd * (1 + tu * tu) * inv;
     }
   }
 
