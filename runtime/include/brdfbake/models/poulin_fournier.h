@@ -210,7 +210,9 @@ struct PoulinFournier {
   // ∫_a^b max(0, r(ψ)·wi)^n (n·wi)(n·wo) dψ, with r(ψ)·wi = A cos 2(ψ − ψ*) + B, where
   // A = ri ro and A cos(ψi − ψo) = a_cos_io (ri, ro: the lengths of the cross-section
   // components of wi and wo), B = A cos(ψi − ψo) − wi·wo.
-  double lobe_integral(double a, double b, double psi_i, double psi_o, double big_a, double a_cos_io, double cosio) const {
+  // Inlined into eval by request: left out of line (GCC 12 stops inlining it at this size) an
+  // evaluation took 8 % more instructions and ~4 % more time (scratch loop over 1.9 M points).
+  [[gnu::always_inline]] inline double lobe_integral(double a, double b, double psi_i, double psi_o, double big_a, double a_cos_io, double cosio) const {
     // (n·wi)(n·wo) = (ri ro / 2)[cos(2ψ − ψi − ψo) + cos(ψi − ψo)], r = 2 (n·wi)(n·wo) − wi·wo.
     const double big_b = a_cos_io - cosio;
     const double peak = big_a + big_b;
@@ -305,17 +307,18 @@ struct PoulinFournier {
     const bool gaussian = whole <= kPi && -big_b <= big_a * cos_within_pi(whole) && n * big_a >= kHermiteExponent * peak;
     const bool left_whole = gaussian && a - centre <= -kWholeLobe * width;
     const bool right_whole = gaussian && b - centre >= kWholeLobe * width;
-    auto half_hermite = [&] {
-      double at[5];
-      for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
-      return nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);
-    };
-    if (left_whole && right_whole) return 2 * half_hermite();
     // One side whole and the other cut within its inner piece (a shadow's edge near the
     // highlight: 7.5 % of the paper shape's evaluations): the cut side by its piece alone.
     // Cut further out, the pieces below cost no more than this would.
-    if (left_whole && b - centre >= 0 && b - centre < w4) return half_hermite() + legendre(0, b - centre);
-    if (right_whole && a - centre <= 0 && a - centre > -w4) return half_hermite() + legendre(a - centre, 0);
+    const bool cut_left = right_whole && a - centre <= 0 && a - centre > -w4;
+    const bool cut_right = left_whole && b - centre >= 0 && b - centre < w4;
+    if ((left_whole && right_whole) || cut_left || cut_right) {
+      double at[5];
+      for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
+      const double side = nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);  // one whole side
+      if (left_whole && right_whole) return 2 * side;
+      return side + (cut_right ? legendre(0, b - centre) : legendre(a - centre, 0));
+    }
     const double support = std::clamp(-big_b / big_a, -1.0, 1.0);  // half = acos(support) / 2
     const double half = 0.5 * std::acos(support);
     const double lo = std::max(a, centre - half), hi = std::min(b, centre + half);
