@@ -13,8 +13,9 @@
 // the neighbour on the ψ_w side, i.e. sin δ < P cos ψ_w − 1 (for ψ_w > 0): one interval in ψ.
 // The Lambert part of the arc integral is closed-form; each side of a lobe the arc leaves whole
 // by half a 10-point Gauss–Hermite rule (it is near Gaussian and even about its peak); a side
-// the arc cuts into by Gauss–Legendre on pieces split at its peak and at ±4 widths (8 points within), and beyond by a rule that follows its decay
-// (Gauss–Laguerre in its decay length where it falls by more than e^16).
+// the arc cuts into by Gauss–Legendre on pieces split at its peak and at ±4 widths (8 points
+// within), and beyond by a rule that follows its decay (Gauss–Laguerre in its decay length
+// where it falls by more than e^16).
 // Coefficients: [kd, ks, n, spacing, height, tangent (radians)].
 #pragma once
 #include <algorithm>
