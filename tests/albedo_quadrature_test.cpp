@@ -88,15 +88,17 @@ TEST(AlbedoQuadrature, ALobeNarrowerThanACellIsIntegratedOverTheHalfVector) {
 
 TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
   // Ward–Dür αx 0.01, αy 0.3 at θ 60°, φ 45°: the thin lobe crosses the rings obliquely and
-  // without the image the quadrature returned 0.5025175, 3.9e-3 below the integral.
+  // without the image the rings returned 0.5025175, 3.9e-3 below the integral. (A bake now
+  // takes the half-vector rule for this crest, αx < Ward::kRidgeAlpha; the rings still serve
+  // other narrow anisotropic lobes, and this is the case that shows their guidance.)
   const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})");
   const BrdfModel& brdf = material->brdf;
   const double theta = kPi / 3, phi = kPi / 4;
   const Dir wo{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
   const compiler::EvaluationImage image(brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
   std::uint64_t cost = 0;
-  const double unguided = compiler::directional_albedo(brdf, wo, false, &cost);
-  const double guided = compiler::directional_albedo(brdf, wo, false, &cost, &image);
+  const double unguided = compiler::ring_albedo(brdf, wo, false, &cost);
+  const double guided = compiler::ring_albedo(brdf, wo, false, &cost, &image);
   const double reference = albedo_by_midpoints(brdf, wo, 1000);  // 0.50448486 (2e-8 from 3000 and 6000)
   EXPECT_GT(std::fabs(unguided - reference), 1e-4 * reference) << "the case no longer needs the image";
   EXPECT_NEAR(guided, reference, 1e-5 * reference);
@@ -104,14 +106,15 @@ TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazi
 
 TEST(AlbedoQuadrature, AnAnisotropicLobeBetweenTheFirstNodesIsNotMissedByChance) {
   // Ward–Dür αx 0.01, αy 0.3 at θ 30° in the plane y = 0: started at 32 azimuths a ring, the
-  // 32- and 64-node sums of some rings agreed by chance and the quadrature stopped 2.0e-4 low.
+  // 32- and 64-node sums of some rings agreed by chance and the rings stopped 2.0e-4 low (the
+  // rings themselves: a bake takes the half-vector rule for this crest, as above).
   const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})");
   const BrdfModel& brdf = material->brdf;
   const Dir wo{std::sin(kPi / 6), 0, std::cos(kPi / 6)};
   const compiler::EvaluationImage image(brdf, wo, material->spec.disk_map, compiler::EvaluationImage::resolution_for(5), "m");
   std::uint64_t cost = 0;
-  const double albedo = compiler::directional_albedo(brdf, wo, false, &cost, &image);
-  const double thorough = compiler::directional_albedo(brdf, wo, true, &cost, &image);  // 512 azimuths to start
+  const double albedo = compiler::ring_albedo(brdf, wo, false, &cost, &image);
+  const double thorough = compiler::ring_albedo(brdf, wo, true, &cost, &image);  // 512 azimuths to start
   EXPECT_NEAR(albedo, thorough, 1e-5 * thorough);
 }
 

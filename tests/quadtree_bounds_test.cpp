@@ -125,11 +125,24 @@ const std::vector<CatalogueEntry>& horizon_catalogue() {
   return all;
 }
 
+// Ward crests a little wider than Ward::kRidgeAlpha's first value (0.01), found by a random
+// campaign (48 probes a leaf): αy 0.0105 left g 6–13 % over leaf bounds at 13°, αy 0.020 2.8 %
+// (its own slices, depth and n_max, as the campaign drew them).
+const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
+  static const std::vector<CatalogueEntry> all = {
+      {"ward_balanced_alpha_y_0_0105", R"({"name": "ward_balanced_alpha_y_0_0105", "model": "ward", "slices": 7, "max_depth": 3, "n_max": 2.0528806035462415, "params": {"rho_d": 0.8596943191875801, "rho_s": 0.005139618763112999, "alpha_x": 0.6877024239828496, "alpha_y": 0.010524987931242506, "variant": "balanced"}})", true},
+      {"ward_balanced_alpha_y_0_020", R"({"name": "ward_balanced_alpha_y_0_020", "model": "ward", "slices": 11, "max_depth": 4, "n_max": 1.7378994531734895, "params": {"rho_d": 0.9122719979391031, "rho_s": 0.05235966244881338, "alpha_x": 0.3513713023845841, "alpha_y": 0.020081841409176057, "variant": "balanced"}})", true},
+  };
+  return all;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllModels, Bounds, ::testing::ValuesIn(analytic_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Stress, Bounds, ::testing::ValuesIn(stress_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Crests, Bounds, ::testing::ValuesIn(crest_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(NarrowCrests, Bounds, ::testing::ValuesIn(narrow_crest_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Horizon, Bounds, ::testing::ValuesIn(horizon_catalogue()),
                          [](const auto& param_info) { return param_info.param.name; });
