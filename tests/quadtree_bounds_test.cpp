@@ -127,13 +127,52 @@ const std::vector<CatalogueEntry>& horizon_catalogue() {
 
 // Ward crests a little wider than Ward::kRidgeAlpha's first value (0.01), found by a random
 // campaign (48 probes a leaf): αy 0.0105 left g 6–13 % over leaf bounds at 13°, αy 0.020 2.8 %
-// (its own slices, depth and n_max, as the campaign drew them).
+// (each at its own slices, depth and n_max, as the campaign drew them).
 const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
   static const std::vector<CatalogueEntry> all = {
       {"ward_balanced_alpha_y_0_0105", R"({"name": "ward_balanced_alpha_y_0_0105", "model": "ward", "slices": 7, "max_depth": 3, "n_max": 2.0528806035462415, "params": {"rho_d": 0.8596943191875801, "rho_s": 0.005139618763112999, "alpha_x": 0.6877024239828496, "alpha_y": 0.010524987931242506, "variant": "balanced"}})", true},
       {"ward_balanced_alpha_y_0_020", R"({"name": "ward_balanced_alpha_y_0_020", "model": "ward", "slices": 11, "max_depth": 4, "n_max": 1.7378994531734895, "params": {"rho_d": 0.9122719979391031, "rho_s": 0.05235966244881338, "alpha_x": 0.3513713023845841, "alpha_y": 0.020081841409176057, "variant": "balanced"}})", true},
   };
   return all;
+}
+
+// Ashikhmin–Shirley crests below its first crest threshold (an exponent of 2·10⁴), where a
+// campaign's probes found g over the bound of the leaf holding a point (each material at its
+// own slices, depth and n_max): the bound of every leaf whose rectangle holds that point must
+// now cover g there. Before: 82.53 against 73.5 and 0.08207 against 0.07861.
+TEST(Bounds, AshikhminShirleyCrestsBelowTheFirstThresholdAreBoundedWhereAProbeFoundThemOver) {
+  struct Found {
+    const char* entry;
+    float theta, phi;
+    double px, py;
+  };
+  const Found found[] = {
+      {R"({"name": "m", "model": "ashikhmin_shirley", "slices": 12, "max_depth": 6, "n_max": 3.9941199015272826, "params": {"rd": 0.07082686969127316, "rs": 0.7858859029747912, "nu": 11110.207419761331, "nv": 2353.8911221069807}})",
+       1.4399f, 1.1781f, -0.373050426, -0.906250000},
+      {R"({"name": "m", "model": "ashikhmin_shirley", "slices": 9, "max_depth": 4, "n_max": 2.6887058102407564, "params": {"rd": 0.9529913883664872, "rs": 0.02130425872974341, "nu": 14.374281806870497, "nv": 11245.141241785197}})",
+       0.1745f, 0.7854f, -0.875000109, -0.108916863},
+  };
+  for (const Found& f : found) {
+    TempDir dir;
+    auto lib = open_library(bake_json(dir, library_json({f.entry})));
+    const Material& m = lib->material(0);
+    const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
+    const auto map = static_cast<DiskMap>(data->settings()->disk_map());
+    int holding = 0;
+    for (const fb::Slice* s : *data->slices()) {
+      if (std::fabs(s->theta() - f.theta) > 1e-4f || std::fabs(s->phi() - f.phi) > 1e-4f) continue;
+      const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
+      const Dir d = disk_to_direction(map, f.px, f.py);
+      const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+      for (const fb::Leaf* leaf : *s->leaves()) {
+        const double x0 = fb::leaf_x0(*leaf), y0 = fb::leaf_y0(*leaf);
+        if (f.px < x0 || f.px > x0 + fb::leaf_width(*leaf) || f.py < y0 || f.py > y0 + fb::leaf_height(*leaf)) continue;
+        ++holding;
+        EXPECT_LE(g, double(leaf->bound())) << f.entry << " at (" << f.px << ", " << f.py << ")";
+      }
+    }
+    EXPECT_GE(holding, 1) << f.entry;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, Bounds, ::testing::ValuesIn(analytic_catalogue()),
