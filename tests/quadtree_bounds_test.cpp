@@ -140,7 +140,7 @@ const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
 // campaign's probes found g over the bound of the leaf holding a point (each material at its
 // own slices, depth and n_max): the bound of every leaf whose rectangle holds that point must
 // now cover g there. Before: 82.53 against 73.5 and 0.08207 against 0.07861.
-TEST(Bounds, AshikhminShirleyCrestsBelowTheFirstThresholdAreBoundedWhereAProbeFoundThemOver) {
+TEST(CrestBounds, AshikhminShirleyCrestsBelowTheFirstThresholdAreBoundedWhereAProbeFoundThemOver) {
   struct Found {
     const char* entry;
     float theta, phi;
