@@ -136,11 +136,14 @@ const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
   return all;
 }
 
-// Ashikhmin–Shirley crests below its first crest threshold (an exponent of 2·10⁴), where a
-// campaign's probes found g over the bound of the leaf holding a point (each material at its
-// own slices, depth and n_max): the bound of every leaf whose rectangle holds that point must
-// now cover g there. Before: 82.53 against 73.5 and 0.08207 against 0.07861.
-TEST(CrestBounds, AshikhminShirleyCrestsBelowTheFirstThresholdAreBoundedWhereAProbeFoundThemOver) {
+// Crests below the first crest thresholds (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's
+// n 2·10⁴), where a campaign's probes found g over the bound of the leaf holding a point (each
+// material at its own slices, depth and n_max): the bound of every leaf whose rectangle holds
+// that point must now cover g there. Before: 82.53 against 73.5, 0.08207 against 0.07861,
+// 0.4925 and 0.4921 against 0.4883.
+TEST(CrestBounds, CrestsBelowTheFirstThresholdsAreBoundedWhereAProbeFoundThemOver) {
+  static constexpr const char* kPoulinFournierN2022 =
+      R"({"name": "m", "model": "poulin_fournier", "slices": 7, "max_depth": 5, "n_max": 2.736317927162518, "phi_slices": 12, "params": {"kd": 0.9645828680261349, "ks": 0.01680454797000353, "n": 2022.377692150676, "spacing": 0.009355181155008448, "height": -0.18338360523091868, "tangent_deg": 174.77631107191942}})";
   struct Found {
     const char* entry;
     float theta, phi;
@@ -151,6 +154,8 @@ TEST(CrestBounds, AshikhminShirleyCrestsBelowTheFirstThresholdAreBoundedWhereAPr
        1.4399f, 1.1781f, -0.373050426, -0.906250000},
       {R"({"name": "m", "model": "ashikhmin_shirley", "slices": 9, "max_depth": 4, "n_max": 2.6887058102407564, "params": {"rd": 0.9529913883664872, "rs": 0.02130425872974341, "nu": 14.374281806870497, "nv": 11245.141241785197}})",
        0.1745f, 0.7854f, -0.875000109, -0.108916863},
+      {kPoulinFournierN2022, 0.0f, 3.0504f, -0.047767075, -0.506314490},
+      {kPoulinFournierN2022, 0.0f, 4.0976f, -0.049826534, -0.500652651},
   };
   for (const Found& f : found) {
     TempDir dir;

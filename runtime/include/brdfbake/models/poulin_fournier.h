@@ -57,8 +57,12 @@ struct PoulinFournier {
   }
   // Every cylinder normal is across the axis, so each point's lobe peaks where wi·t = −wo·t:
   // the highlight is a streak along h·t = 0, as thin as the lobe. Beyond kRidgeExponent it is
-  // thinner than the bake's grids (n 10⁶: probes 7 900× over a leaf bound at 81°).
-  static constexpr double kRidgeExponent = 2e4;
+  // thinner than the bake's grids (n 10⁶: probes 7 900× over a leaf bound at 81°). With 2·10⁴
+  // here, a campaign with n in [2·10³, 3·10⁴] (48 probes a leaf) found n 2 022 with g 0.8 % over
+  // a bound at normal incidence; 500 is about Ward::kRidgeAlpha's width for a Phong lobe
+  // (n ≈ 1/(2α²)): none of 100 with n in [500, 3·10⁴] over since; an n 1 000 shape's 90 × 5
+  // bake 5.1 → 6.8 s (one thread), its bytes unchanged.
+  static constexpr double kRidgeExponent = 500;
   bool ridge_axis(double* axis) const { return ks > 0 && n > kRidgeExponent && cross_section_axis(axis); }
 
   struct Interval {
