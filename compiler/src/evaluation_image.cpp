@@ -896,7 +896,9 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
   for (double psi : steps) planes.cos_k.push_back(std::cos(psi)), planes.sin_k.push_back(std::sin(psi));
   auto ridge = [&](double px, double py) {
     const Dir w = disk_to_direction(map, px, py);
-    double r = models::ridge_side(axes, axis_count, w, wo), u, z;
+    double r = models::ridge_side(axes, axis_count, w, wo);
+    if (planes.cos_k.empty()) return r;  // the crests' pass
+    double u, z;
     cross_section_components(planes, w, &u, &z);
     for (std::size_t k = 0; k < planes.cos_k.size(); ++k) r *= kink_side(u, z, planes.cos_k[k], planes.sin_k[k]);
     return r;

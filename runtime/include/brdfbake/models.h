@@ -279,19 +279,22 @@ struct Channels {
   }
   // The channels' regimes (M::section_regime) mixed into one code that changes where any does.
   unsigned cross_section_regime(double psi, const Incident& in) const {
-    unsigned code = 0;
-    if constexpr (HasCrossSectionAxis<M>::value) {
-      for (int k = 0; k < count; ++k) code = code * 0x9E3779B1u ^ channel[k].section_regime(psi, in.channel[k]);
-    }
-    return code;
+    return mixed_code(in, [psi](const auto& m, const auto& data) { return m.section_regime(psi, data); });
   }
   // The same for where the channels' narrow lobes step (M::section_lobe_regime).
   unsigned cross_section_lobe_regime(double psi, const Incident& in) const {
-    unsigned code = 0;
+    return mixed_code(in, [psi](const auto& m, const auto& data) { return m.section_lobe_regime(psi, data); });
+  }
+
+ private:
+  // code(channel, its incident) of every channel, mixed into one that changes where any does.
+  template <class Code>
+  unsigned mixed_code(const Incident& in, Code&& code) const {
+    unsigned mixed = 0;
     if constexpr (HasCrossSectionAxis<M>::value) {
-      for (int k = 0; k < count; ++k) code = code * 0x9E3779B1u ^ channel[k].section_lobe_regime(psi, in.channel[k]);
+      for (int k = 0; k < count; ++k) mixed = mixed * 0x9E3779B1u ^ code(channel[k], in.channel[k]);
     }
-    return code;
+    return mixed;
   }
 };
 
