@@ -31,6 +31,15 @@ bool above_horizon(const Vec3& w) { return std::isfinite(w.x) && std::isfinite(w
 bool finite(float v) { return std::isfinite(v); }
 bool finite(const Rgb& c) { return finite(c.r) && finite(c.g) && finite(c.b); }
 
+// wo at unit length for f (sample, batch and eval take it the same way, so that a sample's
+// weight is eval · cos / pdf): one division and three products, where normalize() divides
+// three times. above_horizon() has checked wo, so its length is positive.
+Dir unit_incident(const Vec3& wo) {
+  const Dir d = to_dir(wo);
+  const double k = 1 / std::sqrt(dot(d, d));
+  return {d.x * k, d.y * k, d.z * k};
+}
+
 // Mirror across the material's symmetry axis (an involution).
 Dir mirror(const Material::State& m, const Dir& w) {
   return {m.mirror_cos2 * w.x + m.mirror_sin2 * w.y, m.mirror_sin2 * w.x - m.mirror_cos2 * w.y, w.z};
@@ -141,27 +150,28 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
   return mix.count - 1;
 }
 
-// A direction the caller sees, in the frame the mixture's slices share (mirrored back when the
-// mixture serves wo's mirror image).
-[[gnu::noinline]] Dir mixture_frame(const Material::State& m, const SliceMixture& mix, const Vec3& wi) {
-  return mix.mirrored ? mirror(m, to_dir(wi)) : to_dir(wi);
+// f (luminance) of component c's slice at the caller's direction wi: mirrored into the frame
+// the mixture's slices share (when the mixture serves wo's mirror image), then turned into the
+// slice's frame.
+[[gnu::noinline]] double component_f(const Material::State& m, const SliceMixture& mix, int c, const Vec3& wi) {
+  const Dir frame = mix.mirrored ? mirror(m, to_dir(wi)) : to_dir(wi);
+  return m.brdf.eval_luminance(detail::rotate_z(frame, mix.cos_rot[c], -mix.sin_rot[c]), m.slices[mix.slice[c]].wo);
 }
 
-// f (luminance) of component c's slice at wi (in the mixture frame) turned into that slice's frame.
-[[gnu::noinline]] double component_f(const Material::State& m, const SliceMixture& mix, int c, const Dir& wi) {
-  return m.brdf.eval_luminance(detail::rotate_z(wi, mix.cos_rot[c], -mix.sin_rot[c]), m.slices[mix.slice[c]].wo);
+// Component c's term w_c f_c cos θi / I_c of the mixture density (the mirror and the turns
+// about the normal keep cos θi = wi.z). Products only: inlined anywhere, the same doubles give
+// the same term (even fused, the sum it may join starts from 0), so only f stays out of line.
+double density_term(const Material::State& m, const SliceMixture& mix, int c, double f, const Vec3& wi) {
+  return mix.weight[c] * f * double(wi.z) * m.slices[mix.slice[c]].inv_integral;
 }
 
 // The mixture density Σ w_s f_s cos θi / I_s at wi; component `known` (if any) uses known_f,
-// which a sample's accepting trial computed with component_f at the same direction.
-[[gnu::noinline]] double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi_in, int known = -1,
+// which a sample's accepting trial computed with component_f at the same direction. A mixture
+// of one term is that term, bit for bit (0 + x = x), which a sample takes without the loop.
+[[gnu::noinline]] double mixture_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi, int known = -1,
                                      double known_f = 0) {
-  const Dir wi = mixture_frame(m, mix, wi_in);
   double pdf = 0;
-  for (int c = 0; c < mix.count; ++c) {
-    const double f = c == known ? known_f : component_f(m, mix, c, wi);
-    pdf += mix.weight[c] * f * wi.z * m.slices[mix.slice[c]].inv_integral;
-  }
+  for (int c = 0; c < mix.count; ++c) pdf += density_term(m, mix, c, c == known ? known_f : component_f(m, mix, c, wi), wi);
   return pdf;
 }
 
@@ -182,9 +192,8 @@ bool accept(const Material::State& m, const SliceMixture& mix, int c, const Dir&
   const Dir turned = detail::rotate_z(local, mix.cos_rot[c], mix.sin_rot[c]);
   out->wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
   if (!(out->wi.z > 0)) return false;  // rounded onto the horizon: the density vanishes there
-  const Dir frame = mixture_frame(m, mix, out->wi);
-  out->f = component_f(m, mix, c, frame);
-  return height < disk_function_value(m.slices[mix.slice[c]].map, frame, out->f);  // uses z only
+  out->f = component_f(m, mix, c, out->wi);
+  return height < disk_function_value(m.slices[mix.slice[c]].map, to_dir(out->wi), out->f);  // uses z only
 }
 
 // Completes a sample from its accepted candidate of component c: pdf, f, weight.
@@ -193,7 +202,7 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
   BsdfSample out;
   out.wi = cand.wi;
   const Dir wi_f = to_dir(out.wi);
-  const double pdf = mixture_pdf(m, mix, out.wi, component, cand.f);
+  const double pdf = mix.count == 1 ? density_term(m, mix, 0, cand.f, out.wi) : mixture_pdf(m, mix, out.wi, component, cand.f);
   const Rgb f = m.brdf.eval_rgb(wi_f, wo);
   out.trials = static_cast<std::uint16_t>(trials);
   const double k = wi_f.z / pdf;
@@ -242,7 +251,7 @@ BsdfSample sample_impl(const Material::State& m, const Vec3& wo_in, double u0, d
   // The slice choice depends on wo's direction only, not its length: it starts on the raw
   // input while the normalised wo (for f at the true wo) is computed alongside.
   const SliceMixture mix = mixture_for(m, to_dir(wo_in));
-  const Dir wo = normalize(to_dir(wo_in));
+  const Dir wo = unit_incident(wo_in);
   if (mix.count == 0) return failure(SampleStatus::no_energy);
   double u_leaf;
   const int c = pick_component(mix, u0, &u_leaf);
@@ -311,7 +320,7 @@ Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {
   // and a float wo's length error of 2e-8 moved f by 2e-4 (Cook–Torrance at 89.2°), so that a
   // sample's weight and eval · cos / pdf disagreed.
   if (!above_horizon(wo) || !above_horizon(wi)) return {};
-  return state_->brdf.eval_rgb(to_dir(wi), normalize(to_dir(wo)));
+  return state_->brdf.eval_rgb(to_dir(wi), unit_incident(wo));
 }
 
 // Batch (§3.6). Samples are first split over the mixture's slices (systematic sampling, so
@@ -326,7 +335,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
   if (count == 0) return 0;
   if (!above_horizon(wo_in)) return 0;
   const SliceMixture mix = mixture_for(m, to_dir(wo_in));
-  const Dir wo = normalize(to_dir(wo_in));
+  const Dir wo = unit_incident(wo_in);
   if (mix.count == 0) return 0;
   detail::Pcg32 rng(detail::mix64(seed));
 

@@ -30,12 +30,13 @@ struct SliceState {
 // rotation about the normal that carries the slice's incident azimuth onto wo's.
 // With `mirrored`, the slices serve the mirror image of wo across the material's symmetry
 // axis: directions cross that mirror on the way in and out.
+// Only the first `count` entries are set: filling all four cost 1 % of a sample (blue Ward).
 struct SliceMixture {
   int count = 0;
   bool mirrored = false;
-  int slice[4] = {};
-  double weight[4] = {};
-  double cos_rot[4] = {}, sin_rot[4] = {};
+  int slice[4];
+  double weight[4];
+  double cos_rot[4], sin_rot[4];
 };
 
 }  // namespace detail
