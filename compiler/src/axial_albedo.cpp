@@ -102,9 +102,23 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const double piece_tolerance = 0.125 * tolerance / span;
   auto adaptive = [&](auto&& g, double a, double b) { return adaptive_kronrod(g, a, b, piece_tolerance, kFirstInnerPanels); };
   auto outer = [&](double psi) { return inner(psi, adaptive); };
+  // The pieces that end at ψ = ±π/2 are integrated crowded towards that end (ψ = ±π/2 ∓ L s²).
+  // Near the ends the lobe's centre crosses the neighbour's shadow, a steep step: of the paper
+  // shape's 2 550 pieces (90 × 5 slices), the 515 that took 3–5 K15 panels were end pieces.
+  // Crowded, its albedo took 0.93× the evaluations (3.53 → 3.30 M), and 9 shapes × 55 wo
+  // 0.97×, with the same worst error against the thorough rule (2.0e-5, n 1 000; mean
+  // 1.9e-7 → 1.8e-7).
   double total = 0;
-  for (int p = 0; p < pieces; ++p)
-    total += adaptive_kronrod(outer, cuts[p], cuts[p + 1], 0.25 * tolerance * (cuts[p + 1] - cuts[p]) / span, kFirstOuterPanels);
+  for (int p = 0; p < pieces; ++p) {
+    const double a = cuts[p], b = cuts[p + 1], piece_share = 0.25 * tolerance * (b - a) / span;
+    const bool from_end = a <= -kPi / 2, to_end = b >= kPi / 2;
+    if (!from_end && !to_end) {
+      total += adaptive_kronrod(outer, a, b, piece_share, kFirstOuterPanels);
+      continue;
+    }
+    auto in_s = [&](auto& h, double) { return adaptive_kronrod(h, 0.0, 1.0, piece_share, kFirstOuterPanels); };
+    total += crowded_at(a, from_end ? a : b, b, outer, in_s);
+  }
   *evaluations += spent;
   return mirrored ? 2 * total : total;
 }
