@@ -8,6 +8,7 @@ add_executable(brdfbake_tests
   alias_table_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp
+  bake_test.cpp
   chi_square_test.cpp
   coupled_test.cpp
   command_line_test.cpp

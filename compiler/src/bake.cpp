@@ -15,9 +15,14 @@ namespace brdfbake::compiler {
 
 std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& materials, const std::string& out_path,
                                               const BakeOptions& options) {
+  // At normal incidence (θ = 0) wo is the normal whatever the azimuth, so an anisotropic
+  // material's slices there are one slice: built once (`copy_of` names the job that builds it),
+  // stored for each azimuth.
+  constexpr std::size_t kBuilt = ~std::size_t(0);
   struct Job {
     std::size_t material;
     int theta_index, phi_index;
+    std::size_t copy_of = kBuilt;
   };
   std::vector<Job> jobs;
   std::vector<BrdfModel> brdfs;
@@ -25,13 +30,19 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
   for (std::size_t m = 0; m < materials.size(); ++m) {
     brdfs.push_back(make_brdf(materials[m]));
     seeds.push_back(content_hash(materials[m]));
-    for (int t = 0; t < materials[m].settings.theta_slices; ++t)
-      for (int p = 0; p < materials[m].azimuths.count; ++p) jobs.push_back({m, t, p});
+    for (int t = 0; t < materials[m].settings.theta_slices; ++t) {
+      const std::size_t first = jobs.size();
+      for (int p = 0; p < materials[m].azimuths.count; ++p) jobs.push_back({m, t, p, t == 0 && p > 0 ? first : kBuilt});
+    }
   }
   std::vector<BuiltSlice> built(jobs.size());
   std::vector<double> seconds(jobs.size());
+  std::vector<std::size_t> to_build;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (jobs[i].copy_of == kBuilt) to_build.push_back(i);
   std::atomic<std::size_t> done{0};
-  parallel_for(jobs.size(), options.threads, [&](std::size_t i) {
+  parallel_for(to_build.size(), options.threads, [&](std::size_t k) {
+    const std::size_t i = to_build[k];
     const Job& job = jobs[i];
     const MaterialSpec& spec = materials[job.material];
     const auto start = std::chrono::steady_clock::now();
@@ -40,8 +51,16 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
                            static_cast<float>(spec.azimuths.azimuth(job.phi_index)), spec.disk_map, spec.settings, seed,
                            spec.label + " slice " + std::to_string(job.theta_index * spec.azimuths.count + job.phi_index));
     seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress) options.progress(++done, jobs.size());
+    if (options.progress) options.progress(++done, to_build.size());
   });
+
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].copy_of == kBuilt) continue;
+    const MaterialSpec& spec = materials[jobs[i].material];
+    built[i] = built[jobs[i].copy_of];
+    built[i].phi = static_cast<float>(spec.azimuths.azimuth(jobs[i].phi_index));
+    built[i].evaluations = 0;  // none of its own
+  }
 
   std::vector<MaterialSection> sections;
   std::vector<MaterialBakeSummary> summaries;
