@@ -1,7 +1,9 @@
 #include "axial_albedo.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "cross_section_kinks.h"
@@ -52,9 +54,20 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
 
   // f cos θi times dω's cos λ at (ψ, λ), ψ by its cosine and sine and by `at_psi`, the
   // incident restricted to that ψ (what f takes from ψ alone, computed once along the line).
+  // Every line of ψ takes the same λ nodes unless its inner rule bisects (1 % of them), so
+  // their cosines and sines are kept by the λ's bits, bit for bit what the call would give.
+  struct LambdaNode {
+    std::uint64_t bits = ~std::uint64_t(0);  // no finite λ has these
+    double cos = 0, sin = 0;
+  };
+  std::array<LambdaNode, 256> lambda_nodes;
   auto value = [&](double cos_psi, double sin_psi, const BrdfModel::Incident& at_psi, double lambda) {
     ++spent;
-    const double cl = std::cos(lambda), sl = std::sin(lambda);
+    std::uint64_t bits;
+    std::memcpy(&bits, &lambda, sizeof bits);
+    LambdaNode& node = lambda_nodes[(bits * 0x9e3779b97f4a7c15ull) >> 56];
+    if (node.bits != bits) node = {bits, std::cos(lambda), std::sin(lambda)};
+    const double cl = node.cos, sl = node.sin;
     const double across = cl * sin_psi, z = cl * cos_psi;
     if (!(z > 0)) return 0.0;
     const Dir wi{sl * tx - across * ty, sl * ty + across * tx, z};
