@@ -12,6 +12,7 @@ add_library(brdfbake_compiler
   src/merl_file.cpp
   src/model_parameters.cpp
   src/quadtree_builder.cpp
+  src/random_material.cpp
   src/thread_pool.cpp)
 add_library(brdfbake::compiler ALIAS brdfbake_compiler)
 target_include_directories(brdfbake_compiler

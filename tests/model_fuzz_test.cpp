@@ -11,6 +11,7 @@
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/compiler/model_catalogue.h"
+#include "brdfbake/compiler/random_material.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
@@ -30,63 +31,13 @@ int sets_for(const ModelTable& t) {
   return t.model == ModelId::htsg ? kHtsgSets : t.model == ModelId::poulin_fournier ? kPoulinFournierSets : kSets;
 }
 
-// How values are drawn: `typical` keeps exponents up to 10⁴ (sharper lobes need a deeper tree
-// than the default depth 5 to keep the rejection trials bounded, which sampling tests pay for);
-// `range_ends` takes each range's ends a third of the time and exponents up to the range's top.
-enum class Draw { typical, range_ends };
-
-double draw(const NumericParameter& p, detail::Pcg32& rng, Draw how = Draw::typical) {
-  const double u = rng.next_double();
-  if (how == Draw::range_ends) {
-    const double end = rng.next_double();
-    if (end < 1.0 / 6) return p.lo;
-    if (end < 2.0 / 6) return p.hi;
-  }
-  const double top = how == Draw::typical ? std::min(p.hi, 1e4) : p.hi;
-  if (p.hi >= 1000 && p.lo >= 0) return p.lo + std::expm1(u * std::log1p(top - p.lo));  // exponents: log-uniform
-  return p.lo + u * (p.hi - p.lo);
-}
-
-std::string value_json(const NumericParameter& p, detail::Pcg32& rng, bool rgb, Draw how) {
-  std::ostringstream s;
-  s.precision(17);
-  if (rgb) {
-    s << "[" << draw(p, rng, how) << ", " << draw(p, rng, how) << ", " << draw(p, rng, how) << "]";
-  } else {
-    s << draw(p, rng, how);
-  }
-  return s.str();
-}
-
-std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng, Draw how = Draw::typical) {
-  std::string params;
-  auto add = [&](const std::string& key, const std::string& value) { params += (params.empty() ? "" : ", ") + ("\"" + key + "\": " + value); };
-  const std::string skipped = rng.next_double() < 0.5 ? "n" : "f0";  // cook_torrance takes n or f0, not both
-  for (const NumericParameter& p : t.numeric) {
-    if (t.model == ModelId::cook_torrance && p.name == skipped) continue;
-    add(p.name, value_json(p, rng, p.name != "tangent_deg" && rng.next_double() < 0.3, how));
-  }
-  for (const auto& p : t.text)
-    if (!p.choices.empty()) add(p.name, "\"" + p.choices[rng.next_u32() % p.choices.size()] + "\"");
-  if (!t.lobe.empty()) {
-    std::string lobes;
-    const int count = 1 + int(rng.next_u32() % 3);
-    for (int l = 0; l < count; ++l) {
-      // Weights in [−1.5, 1.5], redrawn until the lobe's peak rho_s · max|c|^n is one the
-      // library accepts (≤ 1e12; larger ones are rejected, tested below).
-      double c[3], n = 0, rho = 0;
-      do {
-        for (double& w : c) w = -1.5 + 3 * rng.next_double();
-        n = draw(t.lobe[3], rng, how), rho = draw(t.lobe[4], rng, how);
-      } while (!(rho * std::pow(std::max({std::fabs(c[0]), std::fabs(c[1]), std::fabs(c[2])}), n) <= 1e12));
-      std::ostringstream lobe;
-      lobe.precision(17);
-      lobe << "{\"cx\": " << c[0] << ", \"cy\": " << c[1] << ", \"cz\": " << c[2] << ", \"n\": " << n << ", \"rho_s\": " << rho << "}";
-      lobes += (lobes.empty() ? "" : ", ") + lobe.str();
-    }
-    add("lobes", "[" + lobes + "]");
-  }
-  return R"({"name": ")" + t.id + "_" + std::to_string(index) + R"(", "model": ")" + t.id + R"(", "params": {)" + params + "}}";
+// Exponents up to 10⁴ (sharper lobes need a deeper tree than the default depth 5 to keep the
+// rejection trials bounded, which sampling tests pay for), or each range's ends a third of the
+// time and exponents up to the range's top.
+std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng, bool range_ends = false) {
+  compiler::RandomDraw how;
+  how.range_ends = range_ends;
+  return compiler::random_material_entry(t, t.id + "_" + std::to_string(index), rng, how);
 }
 
 class Fuzz : public ::testing::TestWithParam<std::string> {};
@@ -136,7 +87,7 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));
   const int sets = std::max(6, sets_for(t) / 4);
   std::vector<std::string> entries;
-  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, Draw::range_ends));
+  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, true));
   TempDir dir;
   auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 4, "phi_slices": 2})")));
   ASSERT_EQ(lib->size(), std::size_t(sets));
