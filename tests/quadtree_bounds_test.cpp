@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
@@ -157,10 +158,16 @@ TEST(CrestBounds, CrestsBelowTheFirstThresholdsAreBoundedWhereAProbeFoundThemOve
       {kPoulinFournierN2022, 0.0f, 3.0504f, -0.047767075, -0.506314490},
       {kPoulinFournierN2022, 0.0f, 4.0976f, -0.049826534, -0.500652651},
   };
-  for (const Found& f : found) {
+  // Each material baked once, for all its points.
+  struct Baked {
     TempDir dir;
-    auto lib = open_library(bake_json(dir, library_json({f.entry})));
-    const Material& m = lib->material(0);
+    std::unique_ptr<Library> library;
+  };
+  std::map<std::string, Baked> baked;
+  for (const Found& f : found) {
+    Baked& b = baked[f.entry];
+    if (!b.library) b.library = open_library(bake_json(b.dir, library_json({f.entry})));
+    const Material& m = b.library->material(0);
     const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
     const auto map = static_cast<DiskMap>(data->settings()->disk_map());
     int holding = 0;
