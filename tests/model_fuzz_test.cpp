@@ -87,7 +87,7 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));
   const int sets = std::max(6, sets_for(t) / 4);
   std::vector<std::string> entries;
-  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, true));
+  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, /*range_ends=*/true));
   TempDir dir;
   auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 4, "phi_slices": 2})")));
   ASSERT_EQ(lib->size(), std::size_t(sets));

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -51,7 +52,7 @@ struct Tally {
   double worst = 0;  // largest g / bound − 1
 };
 
-// Probes every leaf of material m (the i-th entry of `entries`); prints each probe over its bound.
+// Probes every leaf of material m (baked from `entry`); prints each probe over its bound.
 void probe_material(const Material& m, const std::string& entry, int probes, detail::Pcg32& rng, Tally* tally) {
   const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
   const DiskMap map = data->settings()->disk_map() == fb::DiskMap::equal_area ? DiskMap::equal_area : DiskMap::projected;
