@@ -138,10 +138,11 @@ const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
 }
 
 // Crests below the first crest thresholds (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's
-// n 2·10⁴), where a campaign's probes found g over the bound of the leaf holding a point (each
-// material at its own slices, depth and n_max): the bound of every leaf whose rectangle holds
-// that point must now cover g there. Before: 82.53 against 73.5, 0.08207 against 0.07861,
-// 0.4925 and 0.4921 against 0.4883.
+// n 2·10⁴) and Beard–Maxwell's retro-reflection cusp, where a campaign's probes found g over the
+// bound of the leaf holding a point (each material at its own slices, depth and n_max): the bound
+// of every leaf whose rectangle holds that point must now cover g there. Before: 82.53 against
+// 73.5, 0.08207 against 0.07861, 0.4925 and 0.4921 against 0.4883, 34.05 against 27.5 and 8.220
+// against 7.469.
 TEST(CrestBounds, CrestsBelowTheFirstThresholdsAreBoundedWhereAProbeFoundThemOver) {
   static constexpr const char* kPoulinFournierN2022 =
       R"({"name": "m", "model": "poulin_fournier", "slices": 7, "max_depth": 5, "n_max": 2.736317927162518, "phi_slices": 12, "params": {"kd": 0.9645828680261349, "ks": 0.01680454797000353, "n": 2022.377692150676, "spacing": 0.009355181155008448, "height": -0.18338360523091868, "tangent_deg": 174.77631107191942}})";
@@ -157,6 +158,11 @@ TEST(CrestBounds, CrestsBelowTheFirstThresholdsAreBoundedWhereAProbeFoundThemOve
        0.1745f, 0.7854f, -0.875000109, -0.108916863},
       {kPoulinFournierN2022, 0.0f, 3.0504f, -0.047767075, -0.506314490},
       {kPoulinFournierN2022, 0.0f, 4.0976f, -0.049826534, -0.500652651},
+      // Beard–Maxwell's retro-reflection cusp at wi = wo, about τ wide, on the incidence plane.
+      {R"({"name": "m", "model": "beard_maxwell", "slices": 6, "phi_slices": 4, "max_depth": 4, "n_max": 3.6024728468270046, "params": {"n": [4.8879916605795728, 11.398587974717374, 14.495716405136044], "k": 9.9811465013772249, "rho_fs": 85.762289678677917, "sigma_deg": 42.946896017971454, "tau_deg": 0.39681017166003585, "omega_deg": [23.13223968357779, 46.806545422873455, 86.437868870350073], "rho_d": 0.77401070715859532, "rho_v": 0.35248142760246992}})",
+       0.7854f, 0.0f, 0.538828729, 0.000000331},
+      {R"({"name": "m", "model": "beard_maxwell", "slices": 12, "phi_slices": 8, "max_depth": 4, "n_max": 1.5880947887199, "params": {"n": [5.2188130692462433, 11.620302937121595, 0.1610891868104227], "k": 3.203012952581048, "rho_fs": 16.721721645444632, "sigma_deg": 41.590026786271487, "tau_deg": [5.7993794605135918, 0.17287073889747262, 62.496621343307197], "omega_deg": 53.738564300376453, "rho_d": [0.69703806680627167, 0.076763640390709043, 0.44139988510869443], "rho_v": 0.74878153903409839}})",
+       0.7854f, 0.0f, 0.540183844, -0.000000109},
   };
   // Each material baked once, for all its points.
   struct Baked {

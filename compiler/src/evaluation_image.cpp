@@ -659,7 +659,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
     }
   }
   if (transposed_) transpose_level_zero();
-  raise_around_mirror(brdf, incident, map, label);
+  raise_around_points(brdf, incident, map, label);
   if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
   const std::vector<double> steps = brdf.cross_section_axis(nullptr)
                                         ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset)
@@ -687,27 +687,32 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
 // The mirror direction is where most lobes peak, and where a model may be discontinuous
 // (Schlick's anisotropy at h = n, where its convention gives the sup of the nearby values): the
 // largest value at and right around it bounds the cells around it, whatever the vertices show.
-void EvaluationImage::raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+void EvaluationImage::raise_around_points(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                           const std::string& label) {
-  const Dir mirror = reflect_about_normal(incident.wo());
-  double px, py;
-  direction_to_disk(map, mirror, &px, &py);
-  pull_inside_rim(map, &px, &py);
-  // The exact mirror direction (h = n exactly: a model's convention there holds) and a tiny
-  // ring around it: a point discontinuity takes its sup along some direction of approach.
-  double g = checked_disk_value(brdf, mirror, incident, map, label);
-  for (int k = 0; k < kMirrorRing; ++k) {
-    const double a = 2 * kPi * k / kMirrorRing;
-    double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
-    pull_inside_rim(map, &qx, &qy);
-    g = std::max(g, disk_function(brdf, incident, map, qx, qy, label));
+  // The mirror direction, where specular lobes peak, and wo itself, where retro-reflection
+  // does: Beard–Maxwell's shadowing term SO peaks at wi = wo as e^(−2β/τ), a cusp about τ wide
+  // (τ 0.17°–0.4° in a campaign: g up to 24 % over a leaf bound at 45°, on the incidence plane,
+  // a leaf side).
+  for (const Dir& at : {reflect_about_normal(incident.wo()), incident.wo()}) {
+    double px, py;
+    direction_to_disk(map, at, &px, &py);
+    pull_inside_rim(map, &px, &py);
+    // The exact direction (h = n exactly at the mirror: a model's convention there holds) and
+    // a tiny ring around it: a point discontinuity takes its sup along some direction of approach.
+    double g = checked_disk_value(brdf, at, incident, map, label);
+    for (int k = 0; k < kMirrorRing; ++k) {
+      const double a = 2 * kPi * k / kMirrorRing;
+      double qx = px + 1e-6 * std::cos(a), qy = py + 1e-6 * std::sin(a);
+      pull_inside_rim(map, &qx, &qy);
+      g = std::max(g, disk_function(brdf, incident, map, qx, qy, label));
+    }
+    g *= kRelativeMargin;
+    evaluations_ += 1 + kMirrorRing;
+    const double h = 2.0 / res_;
+    const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
+    for (int j = cj - 1; j <= cj + 1; ++j)
+      for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
   }
-  g *= kRelativeMargin;
-  evaluations_ += 1 + kMirrorRing;
-  const double h = 2.0 / res_;
-  const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
-  for (int j = cj - 1; j <= cj + 1; ++j)
-    for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
 }
 
 double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px,

@@ -59,7 +59,8 @@ class EvaluationImage {
  private:
   void evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
                          bool mirrored, bool try_coarse);
-  void raise_around_mirror(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
+  // The cells around the mirror direction and around wo (retro-reflection), by g there.
+  void raise_around_points(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   // The crests (BrdfModel::ridge_axes, with `crests`) or the planes ψ = steps[k] about the
   // cross-section axis where a narrow lobe steps (cross_section_lobe_steps): the cells they
   // cross are bounded by the peaks of g along their edges, found in `search_steps` steps.
