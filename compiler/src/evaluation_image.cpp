@@ -684,15 +684,14 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   }
 }
 
-// The mirror direction is where most lobes peak, and where a model may be discontinuous
-// (Schlick's anisotropy at h = n, where its convention gives the sup of the nearby values): the
-// largest value at and right around it bounds the cells around it, whatever the vertices show.
+// Two directions where f may peak more narrowly than any grid, whatever the vertices show: the
+// mirror direction, where most lobes peak and a model may be discontinuous (Schlick's anisotropy
+// at h = n, where its convention gives the sup of the nearby values), and wo itself, where
+// retro-reflection peaks (Beard–Maxwell's shadowing term SO as e^(−2β/τ), a cusp about τ wide:
+// τ 0.17°–0.4° left g up to 24 % over a leaf bound at 45°, on the incidence plane, a leaf side).
+// The largest value at and right around each bounds the cells around it.
 void EvaluationImage::raise_around_points(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                           const std::string& label) {
-  // The mirror direction, where specular lobes peak, and wo itself, where retro-reflection
-  // does: Beard–Maxwell's shadowing term SO peaks at wi = wo as e^(−2β/τ), a cusp about τ wide
-  // (τ 0.17°–0.4° in a campaign: g up to 24 % over a leaf bound at 45°, on the incidence plane,
-  // a leaf side).
   for (const Dir& at : {reflect_about_normal(incident.wo()), incident.wo()}) {
     double px, py;
     direction_to_disk(map, at, &px, &py);
