@@ -137,13 +137,13 @@ const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
   return all;
 }
 
-// Crests below the first crest thresholds (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's
-// n 2·10⁴) and Beard–Maxwell's retro-reflection cusp, where a campaign's probes found g over the
-// bound of the leaf holding a point (each material at its own slices, depth and n_max): the bound
-// of every leaf whose rectangle holds that point must now cover g there. Before: 82.53 against
-// 73.5, 0.08207 against 0.07861, 0.4925 and 0.4921 against 0.4883, 34.05 against 27.5 and 8.220
-// against 7.469.
-TEST(CrestBounds, CrestsBelowTheFirstThresholdsAreBoundedWhereAProbeFoundThemOver) {
+// Points where a campaign's probes found g over the bound of the leaf holding them (each
+// material at its own slices, depth and n_max): crests below the first crest thresholds
+// (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's n 2·10⁴) and Beard–Maxwell's
+// retro-reflection cusp. The bound of every leaf whose rectangle holds such a point must now
+// cover g there. Before: 82.53 against 73.5, 0.08207 against 0.07861, 0.4925 and 0.4921 against
+// 0.4883, 34.05 against 27.5 and 8.220 against 7.469.
+TEST(CampaignFindings, PointsAProbeFoundOverTheirLeafBoundAreBoundedNow) {
   static constexpr const char* kPoulinFournierN2022 =
       R"({"name": "m", "model": "poulin_fournier", "slices": 7, "max_depth": 5, "n_max": 2.736317927162518, "phi_slices": 12, "params": {"kd": 0.9645828680261349, "ks": 0.01680454797000353, "n": 2022.377692150676, "spacing": 0.009355181155008448, "height": -0.18338360523091868, "tangent_deg": 174.77631107191942}})";
   struct Found {
