@@ -111,7 +111,10 @@ bool run_model(const compiler::ModelTable& t, const Options& o, const std::strin
   }
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const Material* m = lib.find(t.id + "_" + std::to_string(i));
-    if (m == nullptr) return false;
+    if (m == nullptr) {
+      std::fprintf(stderr, "brdfbake_bound_campaign: %s: no material %s_%zu\n", baked.c_str(), t.id.c_str(), i);
+      return false;
+    }
     probe_material(*m, entries[i], o.probes, rng, tally);
     ++tally->materials;
   }
