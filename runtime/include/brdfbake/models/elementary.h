@@ -56,19 +56,20 @@ struct LobePower {
 };
 
 // cos x without libm for |x| ≤ 3.2 (a lobe's nodes, |x| ≤ π): the Taylor series through x¹⁴
-// for |x| ≤ 0.8 (remainder ≤ 0.8¹⁶/16! < 1.4e-15), and beyond, one or two doublings
+// of x/4 (|x/4| ≤ 0.8: remainder ≤ 0.8¹⁶/16! < 1.4e-15), then two doublings
 // cos x = 2 cos²(x/2) − 1, each of which at most quadruples an absolute error (< 3e-14 in
-// all); std::cos for larger |x| and NaN. Every coefficient is a constant multiplier: the last
+// all). Always both doublings: choosing by |x| mispredicted (the Lambert part's arguments
+// vary per evaluation), and a fixed sequence lets a quadrature's nodes run side by side
+// (cos_doubled_twice, vectorised). Every coefficient is a constant multiplier: the last
 // written y / 14! was a division a call, 7 % of Poulin–Fournier's evaluation time.
-inline double cos_within_pi(double x) {
-  const double a = std::fabs(x);
-  if (!(a <= 3.2)) return std::cos(x);
-  const int doublings = a <= 0.8 ? 0 : a <= 1.6 ? 1 : 2;
-  const double h = x * (doublings == 0 ? 1.0 : doublings == 1 ? 0.5 : 0.25), y = h * h;
-  double c = 1 + y * (-1.0 / 2 + y * (1.0 / 24 + y * (-1.0 / 720 + y * (1.0 / 40320 + y * (-1.0 / 3628800 + y * (1.0 / 479001600 - y * (1.0 / 87178291200.0)))))));
-  for (int k = 0; k < doublings; ++k) c = 2 * c * c - 1;
-  return c;
+inline double cos_doubled_twice(double x) {  // |x| ≤ 3.2, unchecked
+  const double h = 0.25 * x, y = h * h;
+  const double c = 1 + y * (-1.0 / 2 + y * (1.0 / 24 + y * (-1.0 / 720 + y * (1.0 / 40320 + y * (-1.0 / 3628800 + y * (1.0 / 479001600 - y * (1.0 / 87178291200.0)))))));
+  const double half = 2 * c * c - 1;
+  return 2 * half * half - 1;
 }
+// The same with std::cos for larger |x| and NaN.
+inline double cos_within_pi(double x) { return std::fabs(x) <= 3.2 ? cos_doubled_twice(x) : std::cos(x); }
 
 // std::exp(x) bit for bit, but 0 without a call below −746, where e^x rounds to 0 anyway and
 // libm takes its underflow path (errno, a second call): a glossy lobe's far tail, which is

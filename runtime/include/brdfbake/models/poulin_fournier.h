@@ -231,16 +231,20 @@ struct PoulinFournier {
     // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
     // A rule's nodes go through each step together (the powers' squarings side by side).
     auto nodes = [&](const double* at, const double* weight, int count, double scale) {
+      // Every node is within |2δ| ≤ π (inside the lobe's support) up to rounding, checked once
+      // for the rule so that the cosines and powers run side by side without a branch.
       double r[8], lobe[8];
-      for (int q = 0; q < count; ++q) {
-        r[q] = big_a * cos_within_pi(2 * at[q]) + big_b;
-        lobe[q] = std::max(r[q], 0.0);
-      }
+      bool within = true;
+      for (int q = 0; q < count; ++q) within &= std::fabs(at[q]) <= 1.6;
+      if (within)
+        for (int q = 0; q < count; ++q) r[q] = big_a * cos_doubled_twice(2 * at[q]) + big_b;
+      else
+        for (int q = 0; q < count; ++q) r[q] = big_a * cos_within_pi(2 * at[q]) + big_b;
+      for (int q = 0; q < count; ++q) lobe[q] = std::max(r[q], 0.0);
       power.apply(lobe, count);
       double part = 0;
-      for (int q = 0; q < count; ++q)
-        if (r[q] > 0) part += weight[q] * lobe[q] * 0.5 * (r[q] + cosio);
-      return scale * part;
+      for (int q = 0; q < count; ++q) part += (r[q] > 0 ? weight[q] : 0.0) * lobe[q] * (r[q] + cosio);
+      return 0.5 * scale * part;
     };
     auto legendre = [&](double from, double to) {
       if (!(to > from)) return 0.0;
