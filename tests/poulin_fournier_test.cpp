@@ -188,6 +188,53 @@ TEST(PoulinFournier, ALobeCutOnOneSideNearItsPeakMatchesTheDefinition) {
   }
 }
 
+// Where the arc cuts a side of the lobe beyond its inner piece (4 to 5 widths from the peak),
+// that side is half a Gauss–Hermite sum less a Laguerre tail beyond the cut. The tail is
+// 6e-5 … 6e-7 of the side, so against the definition summed at points it hides in their
+// error: the check is f rebuilt from the model's own Section with the lobe's integral by
+// Simpson's rule on 2·10⁵ intervals, within 1e-8 (measured: 3.4e-9 at n 50, 1.2e-9 at 1 000).
+// Without the tail subtracted the same pairs are up to 2.9e-6 and 2.3e-5 off. The other side
+// is anywhere from its inner piece to whole.
+TEST(PoulinFournier, ALobeCutBeyondItsInnerPieceMatchesADenseRuleOfItsIntegral) {
+  detail::Pcg32 rng(4242);
+  for (const double n : {50.0, 1000.0}) {
+    models::PoulinFournier model;
+    const double c[6] = {0.0, 1.0, n, 0.5, 0.0, 0.0};
+    ASSERT_TRUE(model.load(c));
+    int found = 0;
+    double worst = 0;
+    for (int tries = 0; tries < 2000000 && found < 12; ++tries) {
+      const Dir wo = random_upper_direction(rng, 0.05), wi = random_upper_direction(rng, 0.05);
+      const models::PoulinFournier::Incident o = model.incident(wo);
+      const double ri = std::hypot(wi.y, wi.z), cosio = dot(wi, wo);
+      const models::PoulinFournier::Section sc = model.section(std::atan2(wi.y, wi.z), wi.z, wi.y, ri, o);
+      const double big_a = ri * o.r, big_b = big_a * sc.cos_io - cosio, peak = big_a + big_b;
+      if (!(sc.b > sc.a) || !(peak > 0.5) || !(n * big_a >= 40 * peak)) continue;  // Gaussian enough
+      const double width = std::sqrt(peak / (4 * n * big_a)), centre = 0.5 * (sc.psi + o.psi);
+      const double left = (centre - sc.a) / width, right = (sc.b - centre) / width;
+      const bool cut_beyond = (left >= 4 && left < 5 && right >= 0) || (right >= 4 && right < 5 && left >= 0);
+      if (!cut_beyond) continue;
+      ++found;
+      auto integrand = [&](double psi) {
+        const double r = big_a * std::cos(2 * (psi - centre)) + big_b;
+        return r > 0 ? std::pow(r, n) * 0.5 * (r + cosio) : 0.0;
+      };
+      constexpr int kIntervals = 200000;
+      const double step = (sc.b - sc.a) / kIntervals;
+      double lobe = integrand(sc.a) + integrand(sc.b);
+      for (int k = 1; k < kIntervals; ++k) lobe += (k % 2 ? 4 : 2) * integrand(sc.a + k * step);
+      lobe *= step / 3;
+      const double lobe_norm = (n + 2) / (2 * kPi), mirror = dot(o.mirror, wi);
+      const double floor_part = sc.floor_seen > 0 && mirror > 0 ? sc.floor_seen * lobe_norm * std::pow(mirror, n) * wi.z * wo.z : 0.0;
+      const double expected = (lobe_norm * lobe + floor_part) / (model.period * wi.z * wo.z), got = model.eval(wi, wo);
+      worst = std::max(worst, std::fabs(got - expected) / expected);
+      EXPECT_NEAR(got, expected, 1e-8 * expected) << "n " << n << " sides " << left << ", " << right << " widths";
+    }
+    EXPECT_EQ(found, 12) << "n " << n;
+    RecordProperty("worst_relative_error_n_" + std::to_string(static_cast<int>(n)), std::to_string(worst));
+  }
+}
+
 // Half-cylinders spaced 0.5 apart (period P 2.5) seen from the normal: along ψ > 0 the lit
 // arc runs from the terminator to the floor contact, past where the neighbour's shadow starts
 // (cos ψ = 2/P, beyond the contact: no change), until that shadow reaches the contact at

@@ -314,19 +314,23 @@ struct PoulinFournier {
     // over 10 parameter sets f moved at most 5.3e-8 from the pieces' value.
     const double whole = 2 * kWholeLobe * width, w4 = 4 * width;
     const bool gaussian = whole <= kPi && -big_b <= big_a * cos_within_pi(whole) && n * big_a >= kHermiteExponent * peak;
-    const bool left_whole = gaussian && a - centre <= -kWholeLobe * width;
-    const bool right_whole = gaussian && b - centre >= kWholeLobe * width;
-    // One side whole and the other cut within its inner piece (a shadow's edge near the
-    // highlight: 7.5 % of the paper shape's evaluations): the cut side by its piece alone.
-    // Cut further out, the pieces below cost no more than this would.
-    const bool cut_left = right_whole && a - centre <= 0 && a - centre > -w4;
-    const bool cut_right = left_whole && b - centre >= 0 && b - centre < w4;
-    if ((left_whole && right_whole) || cut_left || cut_right) {
+    // With the peak inside the arc, each side is then one of: whole (the arc reaches kWholeLobe
+    // widths), the half sum; cut beyond the inner piece (4 to 6 widths), the half sum less the
+    // tail beyond the cut, by the 3-point Laguerre rule of a tail after the core (what the
+    // pieces below take there too, within 2e-9 of the lobe); cut within it, the piece alone.
+    // A shadow's edge near the highlight cuts one side (7.5 % of the paper shape's evaluations
+    // within 4 widths, 5 % beyond); the half sum is computed once for both sides.
+    const double left = centre - a, right = b - centre;  // how far the arc reaches either side
+    if (gaussian && left >= 0 && right >= 0 && std::max(left, right) >= w4) {
       double at[5];
       for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
-      const double side = nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);  // one whole side
-      if (left_whole && right_whole) return 2 * side;
-      return side + (cut_right ? legendre(0, b - centre) : legendre(a - centre, 0));
+      const double half_sum = nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);  // one whole side
+      auto side = [&](double reach) {  // the integrand is even in δ: either side as δ ∈ [0, reach]
+        if (reach >= kWholeLobe * width) return half_sum;
+        if (reach >= w4) return half_sum - laguerre(reach, 1.0, decay_at(reach), true);
+        return legendre(0, reach);
+      };
+      return side(left) + side(right);
     }
     const double support = std::clamp(-big_b / big_a, -1.0, 1.0);  // half = acos(support) / 2
     const double half = 0.5 * std::acos(support);
