@@ -235,6 +235,35 @@ TEST(PoulinFournier, ALobeCutBeyondItsInnerPieceMatchesADenseRuleOfItsIntegral) 
   }
 }
 
+// eval's lit-and-seen arc skips the neighbour's shadow (an arcsine) where its edge cannot fall
+// inside wo's arc. Against arc_lit cut by wo's arc, which always takes it: the same interval to
+// the bit wherever it is not empty, over shapes with the floor contact above, at and below the
+// horizon's ψ (height 0.6, 0, −0.5) and a turned axis. A wrong side or sign in the test moves
+// an end by up to π/2.
+TEST(PoulinFournier, TheLitAndSeenArcTakesTheShadowWhereverItCuts) {
+  const double shapes[4][6] = {{0.5, 0.5, 50, 0.5, 0, 0}, {0.2, 0.8, 200, 0.3, 0.6, 0.7}, {0.1, 0.9, 10, 3, -0.5, 0}, {0, 1, 5, 0.05, 0.9, 1.2}};
+  detail::Pcg32 rng(808);
+  for (const auto& c : shapes) {
+    models::PoulinFournier model;
+    ASSERT_TRUE(model.load(c));
+    int cut = 0;
+    for (int k = 0; k < 50000; ++k) {
+      const Dir wo = random_upper_direction(rng, 0.01), wi = random_upper_direction(rng, 0.01);
+      const models::PoulinFournier::Incident o = model.incident(wo);
+      const double iu = -wi.x * model.ty + wi.y * model.tx, ri = std::hypot(iu, wi.z), psi = std::atan2(iu, wi.z);
+      const models::PoulinFournier::Interval lit = model.arc_lit(psi, wi.z / ri);
+      const double a = std::max(lit.lo, o.arc.lo), b = std::min(lit.hi, o.arc.hi);
+      const models::PoulinFournier::Interval seen = model.lit_and_seen(psi, wi.z, iu, ri, o);
+      if (!(b > a) && !(seen.hi > seen.lo)) continue;
+      ASSERT_EQ(seen.lo, a) << "height " << c[4] << " psi " << psi;
+      ASSERT_EQ(seen.hi, b) << "height " << c[4] << " psi " << psi;
+      // Where the shadow ends the arc, not ψ ± π/2, the floor contact or wo's arc.
+      cut += (b != std::min(std::min(psi + kPi / 2, model.psi_max), o.arc.hi)) || (a != std::max(std::max(psi - kPi / 2, -model.psi_max), o.arc.lo));
+    }
+    EXPECT_GT(cut, 1000) << "height " << c[4];  // the shadow did cut, often
+  }
+}
+
 // Half-cylinders spaced 0.5 apart (period P 2.5) seen from the normal: along ψ > 0 the lit
 // arc runs from the terminator to the floor contact, past where the neighbour's shadow starts
 // (cos ψ = 2/P, beyond the contact: no change), until that shadow reaches the contact at

@@ -145,6 +145,11 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.leaf_count = s->leaves()->size();
     ss.map = static_cast<DiskMap>(set->disk_map());
   }
+  if (st->brdf.has_incident()) {  // filled before any pointer into it is taken
+    st->incidents.reserve(st->slices.size());
+    for (const detail::SliceState& ss : st->slices) st->incidents.push_back(st->brdf.incident(ss.wo));
+    for (std::size_t i = 0; i < st->slices.size(); ++i) st->slices[i].incident = &st->incidents[i];
+  }
   return build_alias_tables(st);
 }
 

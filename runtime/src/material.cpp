@@ -155,7 +155,9 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
 // slice's frame.
 [[gnu::noinline]] double component_f(const Material::State& m, const SliceMixture& mix, int c, const Vec3& wi) {
   const Dir frame = mix.mirrored ? mirror(m, to_dir(wi)) : to_dir(wi);
-  return m.brdf.eval_luminance(detail::rotate_z(frame, mix.cos_rot[c], -mix.sin_rot[c]), m.slices[mix.slice[c]].wo);
+  const Dir local = detail::rotate_z(frame, mix.cos_rot[c], -mix.sin_rot[c]);
+  const SliceState& s = m.slices[mix.slice[c]];
+  return s.incident != nullptr ? m.brdf.eval_luminance(local, *s.incident) : m.brdf.eval_luminance(local, s.wo);
 }
 
 // Component c's term w_c f_c cos θi / I_c of the mixture density (the mirror and the turns

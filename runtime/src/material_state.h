@@ -18,6 +18,11 @@ namespace detail {
 // Constants of one slice, computed once at open so the hot path only multiplies.
 struct SliceState {
   Dir wo;                    // the slice's incident direction
+  // What f computes from wo alone, for models that keep it (BrdfModel::has_incident), in
+  // Material::State::incidents; else null and f takes wo. Every trial evaluates f against its
+  // slice's wo: Poulin–Fournier's arcs seen from wo were an arctangent, an arcsine and a
+  // square root of every trial.
+  const BrdfModel::Incident* incident = nullptr;
   double cos_phi = 1, sin_phi = 0;
   double integral = 0, inv_integral = 0, envelope = 0;
   const fb::Leaf* leaves = nullptr;
@@ -57,6 +62,7 @@ struct Material::State {
   double inv_phi_period = 0, inv_phi_step = 0;
   std::vector<detail::SliceState> slices;
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
+  std::vector<BrdfModel::Incident> incidents;  // one a slice where the model keeps one (SliceState::incident)
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;
   std::size_t section_size = 0;

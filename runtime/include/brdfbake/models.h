@@ -365,6 +365,11 @@ class BrdfModel {
   bool mirror_symmetric() const {
     return visit(*this, [](const auto& m) { return m.mirror_y(); });
   }
+  // Whether incident() keeps anything beyond wo itself (HTSG, Oren–Nayar, Poulin–Fournier):
+  // only then is an Incident worth its bytes to a caller that evaluates many wi against one wo.
+  bool has_incident() const {
+    return visit(*this, [](const auto& m) { return std::decay_t<decltype(m)>::kHasIncident; });
+  }
   // For the bake: whether f depends on wi through its angle about an axis in the surface
   // (parallel cylinders); if so, the axis as (x, y) in `axis` (may be null).
   bool cross_section_axis(double* axis) const {

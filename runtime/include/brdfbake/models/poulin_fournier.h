@@ -119,6 +119,7 @@ struct PoulinFournier {
   struct Incident {
     double u = 0, z = 0, psi = 0, r = 0;
     Interval arc{0, 0}, floor{0, 0};
+    double cos_lo = 0, sin_lo = 0, cos_hi = 0, sin_hi = 0;  // of arc.lo and arc.hi (lit_and_seen's test)
     Dir mirror;
     bool sectioned = false;
     Section section;
@@ -130,6 +131,17 @@ struct PoulinFournier {
     in.psi = std::atan2(in.u, wo.z);
     in.r = std::sqrt(in.u * in.u + wo.z * wo.z);
     in.arc = arc_lit(in.psi, wo.z / in.r);
+    // The ends' cosines and sines without trigonometry: each end is the floor contact ±ψmax
+    // (cos ψmax = −height), ψo ∓ asin(reach) at the neighbour's shadow or ψo ± π/2, as arc_lit chose.
+    const double c = wo.z / in.r, s = in.u / in.r, reach = period * c - 1, rc = std::max(reach, -1.0);
+    const double root = std::sqrt(std::max(0.0, (1 - rc) * (1 + rc)));  // cos asin(reach)
+    const bool shadowed = reach < 1;
+    if (in.arc.hi == psi_max) in.cos_hi = -height, in.sin_hi = floor_half;
+    else if (in.psi > 0 && shadowed) in.cos_hi = c * root - s * rc, in.sin_hi = s * root + c * rc;
+    else in.cos_hi = -s, in.sin_hi = c;
+    if (in.arc.lo == -psi_max) in.cos_lo = -height, in.sin_lo = -floor_half;
+    else if (in.psi < 0 && shadowed) in.cos_lo = c * root + s * rc, in.sin_lo = s * root - c * rc;
+    else in.cos_lo = s, in.sin_lo = -c;
     in.floor = floor_lit(in.u / wo.z);
     in.mirror = reflect_about_normal(wo);
     return in;
@@ -161,13 +173,34 @@ struct PoulinFournier {
     if (!(b > a)) return 0;
     return 1 + (centre < a ? 1u : 0u) + (centre > b ? 2u : 0u);
   }
+  // The arc lit along a direction of cross-section angle psi and seen from wo's Incident o (psi's
+  // cosine and sine times `length`, as section() takes them): arc_lit's interval cut by wo's arc.
+  // The neighbour's shadow ends it at ψ ± asin(reach) on psi's side, but only where that edge
+  // falls inside wo's arc: asin(reach) < E, E the gap from ψ to the end of wo's arc on that side,
+  // is reach < sin E for |E| < π/2 (sin E and cos E from the ends' kept cosines and sines), holds
+  // for any E ≥ π/2 and never for E ≤ −π/2. The arcsine is skipped where it cannot matter: it
+  // was ~16 ns of an evaluation's ~120.
+  Interval lit_and_seen(double psi, double cos_psi, double sin_psi, double length, const Incident& o) const {
+    Interval r{std::max(psi - kPi / 2, o.arc.lo), std::min(psi + kPi / 2, o.arc.hi)};
+    const double reach = period * (cos_psi / length) - 1;  // arc_lit's, to the bit
+    if (!(reach < 1) || psi == 0) return r;
+    // For ψ < 0, mirrored: the gap from −ψ to −arc.lo.
+    const bool up = psi > 0;
+    const double end_cos = up ? o.cos_hi : o.cos_lo, end_sin = up ? o.sin_hi : -o.sin_lo, s = up ? sin_psi : -sin_psi;
+    const double sin_gap = end_sin * cos_psi - end_cos * s, cos_gap = end_cos * cos_psi + end_sin * s;  // × length
+    if (!(cos_gap > 0 ? reach * length < sin_gap : sin_gap > 0)) return r;
+    const double limit = std::asin(std::max(reach, -1.0));
+    if (up) r.hi = std::min(r.hi, psi + limit);
+    else r.lo = std::max(r.lo, psi - limit);
+    return r;
+  }
   // The Section of cross-section angle psi for wo's Incident o, from psi's cosine and sine
   // times `length` (wi's cross-section components and their length ri, or 1).
   Section section(double psi, double cos_psi, double sin_psi, double length, const Incident& o) const {
     Section sc;
     sc.psi = psi;
-    const Interval li = arc_lit(psi, cos_psi / length);
-    sc.a = std::max(li.lo, o.arc.lo), sc.b = std::min(li.hi, o.arc.hi);
+    const Interval seen = lit_and_seen(psi, cos_psi, sin_psi, length, o);
+    sc.a = seen.lo, sc.b = seen.hi;
     sc.cos_io = (cos_psi * o.z + sin_psi * o.u) / (length * o.r);  // from the projections
     if (sc.b > sc.a) {
       // ∫ (n·wi)(n·wo) dψ = ri ro/2 [(b − a) cos(ψi − ψo) + (sin(2b − ψi − ψo) − sin(2a − ψi − ψo))/2],
