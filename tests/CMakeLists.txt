@@ -6,6 +6,7 @@ add_executable(brdfbake_tests
   half_vector_albedo_test.cpp
   library_open_test.cpp
   alias_table_test.cpp
+  slice_sampler_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp
   bake_test.cpp

@@ -21,26 +21,6 @@ TEST(AliasTable, EveryIndexGetsItsShare) {
   for (std::size_t i = 0; i < w.size(); ++i) EXPECT_NEAR(p[i], w[i] / total, 1e-7) << i;  // float column shares
 }
 
-// The reciprocals that rescale the remainder: 1/q for the own side, 1/(1 − q) for the alias
-// side, wherever that side can be taken (0 < q, q < 1).
-TEST(AliasTable, SlotsCarryTheReciprocalsOfTheirSides) {
-  const std::vector<double> w = {0.0, 1.0, 5.0, 0.25, 3.0, 0.0, 10.0, 2.0};
-  std::vector<AliasSlot> table(w.size());
-  AliasTableBuilder().build(w.data(), static_cast<std::uint32_t>(w.size()), table.data());
-  int split = 0;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    const double q = table[i].probability;
-    if (q > 0) {
-      EXPECT_NEAR(table[i].inv_own * q, 1.0, 1e-7) << i;
-    }
-    if (q < 1) {
-      EXPECT_NEAR(table[i].inv_alias * (1 - q), 1.0, 1e-7) << i;
-    }
-    split += q > 0 && q < 1;
-  }
-  EXPECT_GE(split, 3);  // the case exercises both sides
-}
-
 // A builder reused for a second, longer table gives the same table as a fresh one.
 TEST(AliasTable, ReusedBuilderMatchesAFreshOne) {
   AliasTableBuilder reused;

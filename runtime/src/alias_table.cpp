@@ -3,11 +3,8 @@
 namespace brdfbake::detail {
 namespace {
 
-// A slot keeping its own index with probability q (else taking `alias`), with the reciprocals
-// of both sides (0 for a side never taken).
-AliasSlot make_slot(float q, std::uint32_t alias) {
-  return {q, alias, q > 0 ? static_cast<float>(1 / double(q)) : 0.0f, q < 1 ? static_cast<float>(1 / (1 - double(q))) : 0.0f};
-}
+// A slot keeping its own index with probability q (else taking `alias`).
+AliasSlot make_slot(float q, std::uint32_t alias) { return {q, alias}; }
 
 }  // namespace
 

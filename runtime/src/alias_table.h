@@ -12,13 +12,12 @@ namespace brdfbake::detail {
 struct AliasSlot {
   float probability;    // keep the own index when the scaled remainder is below this
   std::uint32_t alias;  // the index to take otherwise
-  // 1/probability and 1/(1 − probability) (0 where that side is never taken): the pick
-  // rescales the remainder to a fresh uniform by a product, not a division. Floats keep the
-  // slot at 16 bytes (an anisotropic material's tables are megabytes, read at random); the
-  // rounding (< 1e-7 relative) stretches the fresh uniform by at most that before its clamp
-  // below 1: far below the float rounding of the sampled direction itself.
-  float inv_own, inv_alias;
 };
+// 8 bytes a slot: an anisotropic material's tables are megabytes, read at random. The pick
+// rescales the remainder to a fresh uniform by a division; the reciprocals that slots once kept
+// for a product made them 16 bytes, and dropping them took a brushed Ward–Dür sample 5.3 → 4.6×
+// the cost of a cosine sample with f (blue Ward 3.0 → 2.9×; interleaved benchmark runs).
+static_assert(sizeof(AliasSlot) == 8, "a slot is a float and an index");
 
 // Builds tables one after another, reusing its scratch lists.
 class AliasTableBuilder {

@@ -25,7 +25,7 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
   // Leaf i is the likelier pick: fetching it alongside slot i turns two dependent cache misses
-  // into one where they are out of cache (5 MB of slots and leaves for a brushed Ward–Dür:
+  // into one where they are out of cache (then 5 MB of slots and leaves for a brushed Ward–Dür:
   // −8 % a sample, interleaved runs; no change for an isotropic Ward).
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(&s.leaves[i]);
@@ -33,10 +33,10 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const AliasSlot& slot = s.alias[i];
   const double q = slot.probability;
   if (frac < q) {
-    *u_rest = std::min(frac * slot.inv_own, 0x1.fffffffffffffp-1);
+    *u_rest = std::min(frac / q, 0x1.fffffffffffffp-1);
     return s.leaves[i];
   }
-  *u_rest = std::min((frac - q) * slot.inv_alias, 0x1.fffffffffffffp-1);
+  *u_rest = std::min((frac - q) / (1 - q), 0x1.fffffffffffffp-1);
   return s.leaves[slot.alias];
 }
 
