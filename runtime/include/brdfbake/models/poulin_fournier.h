@@ -161,11 +161,15 @@ struct PoulinFournier {
     return code(li, o.arc, arc) + 32 * code(fi, o.floor, floor);
   }
   // Where the lobe's centre ψ* = (ψ + ψo)/2 lies against the lit-and-seen arc, as a code, for
-  // a lobe narrower than the bake's grids (n > kNarrowLobeExponent, width ~1/√(4n) ≤ 0.5°;
-  // 0 otherwise): along the lines of wi's ψ where ψ* crosses an end of the arc, f steps by much
-  // of the lobe within a few of its widths (n 10⁴, spacing 10, height 0.29 at 20°: ×3 within
-  // 0.06° of ψ = 88.5°), with no change of section_regime() there.
-  static constexpr double kNarrowLobeExponent = 3000;
+  // a lobe about as narrow as the bake's grids or narrower (n > kNarrowLobeExponent, width
+  // ~1/√(4n) ≤ 0.9°; 0 otherwise): along the lines of wi's ψ where ψ* crosses an end of the
+  // arc, f steps by much of the lobe within a few of its widths (n 10⁴, spacing 10, height 0.29
+  // at 20°: ×3 within 0.06° of ψ = 88.5°), with no change of section_regime() there. The first
+  // threshold, 3000, let a campaign find n 2 256 (RGB spacing 14–93, height −0.47) with g 4 %
+  // over a leaf bound at 10°, where g falls 0.037 → 0.006 within 0.002 of the disk; at 1000 none
+  // of 200 such random materials, 150 with n in [1000, 3000] and 150 in [400, 1000] (48 probes
+  // a leaf) is over, and that band's bakes take ~1.6× (an n 2 022 material 0.44 → 0.83 s).
+  static constexpr double kNarrowLobeExponent = 1000;
   unsigned section_lobe_regime(double psi, const Incident& o) const {
     if (!(ks > 0 && n > kNarrowLobeExponent)) return 0;
     const Interval li = arc_lit(psi, std::cos(psi));
