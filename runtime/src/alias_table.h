@@ -15,8 +15,9 @@ struct AliasSlot {
 };
 // 8 bytes a slot: an anisotropic material's tables are megabytes, read at random. The pick
 // rescales the remainder to a fresh uniform by a division; the reciprocals that slots once kept
-// for a product made them 16 bytes, and dropping them took a brushed Ward–Dür sample 5.3 → 4.6×
-// the cost of a cosine sample with f (blue Ward 3.0 → 2.9×; interleaved benchmark runs).
+// for a product made them 16 bytes, and dropping them took a brushed Ward–Dür sample from
+// 5.1–5.5 to 4.3–4.9× the cost of a cosine sample with f (blue Ward 3.0 → 2.9×; 3 interleaved
+// benchmark runs each).
 static_assert(sizeof(AliasSlot) == 8, "a slot is a float and an index");
 
 // Builds tables one after another, reusing its scratch lists.
