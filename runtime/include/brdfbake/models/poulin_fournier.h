@@ -355,8 +355,8 @@ struct PoulinFournier {
     // widths), the half sum; cut beyond the inner piece (4 to 6 widths), the half sum less the
     // tail beyond the cut, by the 3-point Laguerre rule of a tail after the core (what the
     // pieces below take there too, within 2e-9 of the lobe); cut within it, the piece alone.
-    // A shadow's edge near the highlight cuts one side (7.5 % of the paper shape's evaluations
-    // within 4 widths, 5 % beyond); the half sum is computed once for both sides.
+    // A shadow's edge near the highlight cuts one side (counted over the paper shape's bake:
+    // 9 % of its evaluations within 4 widths, 6 % at 4–6); the half sum serves both sides.
     const double left = centre - a, right = b - centre;  // how far the arc reaches either side
     if (gaussian && left >= 0 && right >= 0 && std::max(left, right) >= w4) {
       double at[5];
