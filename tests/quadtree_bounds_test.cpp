@@ -139,11 +139,12 @@ const std::vector<CatalogueEntry>& narrow_crest_catalogue() {
 
 // Points where a campaign's probes found g over the bound of the leaf holding them (each
 // material at its own slices, depth and n_max): crests below the first crest thresholds
-// (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's n 2·10⁴), a Poulin–Fournier lobe step
-// below the first narrow-lobe threshold and Beard–Maxwell's retro-reflection cusp. The bound of
-// every leaf whose rectangle holds such a point must now cover g there. Before: 82.53 against
-// 73.5, 0.08207 against 0.07861, 0.4925 and 0.4921 against 0.4883, 0.03658 against 0.03516,
-// 34.05 against 27.5 and 8.220 against 7.469.
+// (Ashikhmin–Shirley's exponent 2·10⁴, Poulin–Fournier's n 2·10⁴), Ashikhmin–Shirley's tent
+// along cos θi = cos θo, a Poulin–Fournier lobe step below the first narrow-lobe threshold and
+// Beard–Maxwell's retro-reflection cusp. The bound of every leaf whose rectangle holds such a
+// point must now cover g there. Before: 82.53 against 73.5, 0.08207 against 0.07861, 0.4925 and
+// 0.4921 against 0.4883, 2.126 against 2.109, 0.03658 against 0.03516, 34.05 against 27.5 and
+// 8.220 against 7.469.
 TEST(CampaignFindings, PointsAProbeFoundOverTheirLeafBoundAreBoundedNow) {
   static constexpr const char* kPoulinFournierN2022 =
       R"({"name": "m", "model": "poulin_fournier", "slices": 7, "max_depth": 5, "n_max": 2.736317927162518, "phi_slices": 12, "params": {"kd": 0.9645828680261349, "ks": 0.01680454797000353, "n": 2022.377692150676, "spacing": 0.009355181155008448, "height": -0.18338360523091868, "tangent_deg": 174.77631107191942}})";
@@ -159,6 +160,9 @@ TEST(CampaignFindings, PointsAProbeFoundOverTheirLeafBoundAreBoundedNow) {
        0.1745f, 0.7854f, -0.875000109, -0.108916863},
       {kPoulinFournierN2022, 0.0f, 3.0504f, -0.047767075, -0.506314490},
       {kPoulinFournierN2022, 0.0f, 4.0976f, -0.049826534, -0.500652651},
+      // Ashikhmin–Shirley's tent along cos θi = cos θo (its max(cos θi, cos θo)), at 78.75°.
+      {R"({"name": "m", "model": "ashikhmin_shirley", "slices": 8, "phi_slices": 12, "max_depth": 4, "n_max": 1.3051412075757982, "params": {"rd": [0.12102753994986415, 0.24419476184993982, 0.31471074558794498], "rs": 0.38594833039678633, "nu": 31.359233517127091, "nv": 3.0937429671382461}})",
+       1.3744f, 0.0f, -0.888240817, 0.125000119},
       // A lobe-centre step below the first narrow-lobe threshold (n 2 256 < 3000), just above a leaf's lower side.
       {R"({"name": "m", "model": "poulin_fournier", "slices": 9, "phi_slices": 12, "max_depth": 6, "n_max": 3.4487301108078103, "params": {"kd": 0.023801779141649604, "ks": [0.65307604405097663, 0.39582465915009379, 0.25122469291090965], "n": 2256.3670134247445, "spacing": [92.760935006663203, 41.567291272804141, 14.475864451378584], "height": -0.47084835492772981, "tangent_deg": -338.60999800264835}})",
        0.1745f, -5.3863f, -0.474879844, 0.875000006},

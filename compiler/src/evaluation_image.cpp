@@ -660,6 +660,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   }
   if (transposed_) transpose_level_zero();
   raise_around_points(brdf, incident, map, label);
+  if (brdf.kinks_at_equal_elevation()) raise_along_equal_elevation(brdf, incident, map, label);
   if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
   const std::vector<double> steps = brdf.cross_section_axis(nullptr)
                                         ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset)
@@ -712,6 +713,24 @@ void EvaluationImage::raise_around_points(const BrdfModel& brdf, const BrdfModel
     for (int j = cj - 1; j <= cj + 1; ++j)
       for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
   }
+}
+
+// Ashikhmin–Shirley's specular term divides by max(cos θi, cos θo), so g kinks along the ring
+// cos θi = cos θo, and between slopes rising towards it from both sides the top of the tent
+// lies on the ring, between the vertices: a campaign found nu 31, nv 3.1 (8 × 12 slices,
+// depth 4) with g 0.8 % over a leaf bound there at 78.75°. Along the ring g is smooth, so it is
+// sampled every quarter cell and each sample (with the bounds' margin) raises the cell holding it.
+void EvaluationImage::raise_along_equal_elevation(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                                  const std::string& label) {
+  const double radius = radius_of(incident.wo().z), h = 2.0 / res_;
+  if (!(radius > 0 && radius < 1)) return;
+  const int samples = std::max(16, static_cast<int>(std::ceil(2 * kPi * radius / (0.25 * h))));
+  for (int k = 0; k < samples; ++k) {
+    const double a = 2 * kPi * (k + 0.5) / samples, px = radius * std::cos(a), py = radius * std::sin(a);
+    const double g = kRelativeMargin * disk_function(brdf, incident, map, px, py, label);
+    raise_cell(std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1), g);
+  }
+  evaluations_ += std::uint64_t(samples);
 }
 
 double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px,

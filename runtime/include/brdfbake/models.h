@@ -353,6 +353,9 @@ class BrdfModel {
   ModelId id() const { return id_; }
   // Measured data: f is piecewise constant over its bins (bounds and quadrature treat it so).
   bool piecewise_constant() const { return id_ == ModelId::merl; }
+  // For the bake: f kinks along the ring cos θi = cos θo (Ashikhmin–Shirley divides by
+  // max(cos θi, cos θo)), where a tent's top can lie between any grid's vertices.
+  bool kinks_at_equal_elevation() const { return id_ == ModelId::ashikhmin_shirley; }
   // The table of a measured material (whose bins bound the bake's cells), else nullptr.
   const models::Merl* measured_table() const { return id_ == ModelId::merl ? &merl_.table : nullptr; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
