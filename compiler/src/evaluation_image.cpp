@@ -708,8 +708,7 @@ void EvaluationImage::raise_around_points(const BrdfModel& brdf, const BrdfModel
     }
     g *= kRelativeMargin;
     evaluations_ += 1 + kMirrorRing;
-    const double h = 2.0 / res_;
-    const int ci = std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), cj = std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1);
+    const int ci = cell_of(px), cj = cell_of(py);
     for (int j = cj - 1; j <= cj + 1; ++j)
       for (int i = ci - 1; i <= ci + 1; ++i) raise_cell(i, j, g);
   }
@@ -728,7 +727,7 @@ void EvaluationImage::raise_along_equal_elevation(const BrdfModel& brdf, const B
   for (int k = 0; k < samples; ++k) {
     const double a = 2 * kPi * (k + 0.5) / samples, px = radius * std::cos(a), py = radius * std::sin(a);
     const double g = kRelativeMargin * disk_function(brdf, incident, map, px, py, label);
-    raise_cell(std::clamp(static_cast<int>((px + 1) / h), 0, res_ - 1), std::clamp(static_cast<int>((py + 1) / h), 0, res_ - 1), g);
+    raise_cell(cell_of(px), cell_of(py), g);
   }
   evaluations_ += std::uint64_t(samples);
 }
@@ -883,6 +882,11 @@ void EvaluationImage::raise_near_horizon(const BrdfModel& brdf, const Dir& wo) {
       }
       raise_cell(i, j, bound);
     }
+}
+
+int EvaluationImage::cell_of(double p) const {
+  const double h = 2.0 / res_;
+  return std::clamp(static_cast<int>((p + 1) / h), 0, res_ - 1);
 }
 
 void EvaluationImage::raise_cell(int i, int j, double g) {

@@ -72,6 +72,7 @@ class EvaluationImage {
   void raise_near_horizon(const BrdfModel& brdf, const Dir& wo);
   double bin_bound(const models::Merl& table, int i, int j) const;  // measured data: cell (i, j) by its bins
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
+  int cell_of(double p) const;              // the column (row) of the cell holding x (y) = p, clamped to the grid
   // g at grid point (px, py), or at (py, px) while the image is built transposed.
   double grid_value(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, double px, double py,
                     const std::string& label) const;
