@@ -7,6 +7,7 @@ add_executable(brdfbake_tests
   library_open_test.cpp
   alias_table_test.cpp
   slice_sampler_test.cpp
+  section_filter_test.cpp
   bad_input_test.cpp
   bake_determinism_test.cpp
   bake_test.cpp

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/models/merl.h"
@@ -178,6 +179,44 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   EXPECT_NE(rect.find(std::string(m.name())), std::string::npos) << rect;
   const std::string bound = tampered([](fb::Leaf* l) { l->mutate_bound(2 * l->bound() + 1); });
   EXPECT_NE(bound.find("slice 2 has an envelope that does not match its leaves"), std::string::npos) << bound;
+}
+
+// A half slice (fb::SliceHalf) whose tree or leaves break its layout: sampling would mirror
+// leaves onto ones it already has (a dropped child that is a real node, a leaf across the axis)
+// or leave a side without trials.
+TEST(BadBakedFile, TamperedHalvesAreRejectedNamingTheSliceAndTheProblem) {
+  TempDir dir;
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  const Material& m = lib.material(0);
+  const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
+  ASSERT_EQ(data->slices()->Get(2)->half(), fb::SliceHalf::lower);  // an isotropic material's slice
+  const std::uint32_t root = data->slices()->Get(2)->nodes()->Get(0)->link();
+  auto tampered = [&](auto&& change) {
+    const std::string path = dir.path("tampered.brdfbake");
+    write_tampered_copy(path, m, [&](fb::MaterialData* d) { change(d->mutable_slices()->GetMutableObject(2)); });
+    Library t;
+    EXPECT_FALSE(t.open(path, &error));
+    EXPECT_NE(error.find(std::string(m.name())), std::string::npos) << error;
+    return error;
+  };
+  auto has = [](const std::string& message, const std::string& what) { return message.find(what) != std::string::npos; };
+  const std::string dropped_is_leaf =
+      tampered([&](fb::Slice* s) { s->mutable_nodes()->GetMutableObject(root + 2)->mutate_link(fb::kLeafLinkBit); });
+  EXPECT_TRUE(has(dropped_is_leaf, "slice 2 node " + std::to_string(root + 2) + " should link the mirror")) << dropped_is_leaf;
+  const std::string kept_is_mirror =
+      tampered([&](fb::Slice* s) { s->mutable_nodes()->GetMutableObject(root)->mutate_link(fb::kMirrorLink); });
+  EXPECT_TRUE(has(kept_is_mirror, "slice 2 node " + std::to_string(root) + " links a mirror out of place")) << kept_is_mirror;
+  const std::string across = tampered([](fb::Slice* s) {
+    fb::Leaf* l = s->mutable_leaves()->GetMutableObject(0);
+    l->mutate_y0(static_cast<std::uint16_t>(fb::kGridMidline - l->height()));
+  });
+  EXPECT_TRUE(has(across, "slice 2 leaf 0 crosses the axis of its half")) << across;
+  const std::string unknown = tampered([](fb::Slice* s) { ASSERT_TRUE(s->mutate_half(static_cast<fb::SliceHalf>(3))); });
+  EXPECT_TRUE(has(unknown, "slice 2 has an unknown half")) << unknown;
+  const std::string whole = tampered([](fb::Slice* s) { ASSERT_TRUE(s->mutate_half(fb::SliceHalf::whole)); });
+  EXPECT_TRUE(has(whole, "slice 2 node " + std::to_string(root + 2) + " links a mirror out of place")) << whole;
 }
 
 // Settings the FlatBuffers verifier accepts but sampling could not use: an azimuthal period of

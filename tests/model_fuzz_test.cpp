@@ -14,6 +14,7 @@
 #include "brdfbake/compiler/random_material.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
 #include "test_support.h"
@@ -102,10 +103,13 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
           double px, py;
           fb::leaf_point(*leaf, probe_fraction(rng.next_double(), k), probe_fraction(rng.next_double(), k), &px, &py);
           if (px * px + py * py >= 1) continue;
-          const Dir d = disk_to_direction(map, px, py);
-          const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
-          ASSERT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << px
-                                              << ", " << py << ")";
+          for (int side = 0; side < (s->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {  // a half's mirror too
+            if (side == 1) fb::mirror_across_axis(s->half(), &px, &py);
+            const Dir d = disk_to_direction(map, px, py);
+            const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+            ASSERT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at ("
+                                                << px << ", " << py << ")";
+          }
         }
     }
   }

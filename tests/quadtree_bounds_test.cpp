@@ -9,6 +9,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
 #include "test_support.h"
@@ -57,7 +58,8 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       const Visit v = stack.back();
       stack.pop_back();
       const std::uint32_t link = s->nodes()->Get(v.node)->link();
-      if (link & 0x80000000u) {
+      if (link == fb::kMirrorLink) continue;  // a half's dropped side: the kept leaves mirrored
+      if (link & fb::kLeafLinkBit) {
         const std::uint32_t i = link & 0x7fffffffu;
         leaf_depth[i] = v.depth;
         const fb::Leaf& l = *s->leaves()->Get(i);
@@ -96,10 +98,14 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
         const double u = probe_fraction(rng.next_double(), k), v = probe_fraction(rng.next_double(), k);
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
-        const Dir d = disk_to_direction(map, px, py);
-        const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
-        ++probes;
-        ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
+        // A half slice's leaf bounds its mirror image too, where the runtime also samples.
+        for (int side = 0; side < (s->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {
+          if (side == 1) fb::mirror_across_axis(s->half(), &px, &py);
+          const Dir d = disk_to_direction(map, px, py);
+          const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+          ++probes;
+          ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
+        }
       }
     }
     if (s->integral() == 0) {  // f = 0 at every wi (a horizon lobe at normal incidence): nothing to pick
@@ -190,9 +196,11 @@ TEST(CampaignFindings, PointsAProbeFoundOverTheirLeafBoundAreBoundedNow) {
       const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
       const Dir d = disk_to_direction(map, f.px, f.py);
       const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+      double px = f.px, py = f.py;  // in a half slice, the kept leaf whose mirror holds the point
+      fb::fold_onto_kept_side(s->half(), &px, &py);
       for (const fb::Leaf* leaf : *s->leaves()) {
         const double x0 = fb::leaf_x0(*leaf), y0 = fb::leaf_y0(*leaf);
-        if (f.px < x0 || f.px > x0 + fb::leaf_width(*leaf) || f.py < y0 || f.py > y0 + fb::leaf_height(*leaf)) continue;
+        if (px < x0 || px > x0 + fb::leaf_width(*leaf) || py < y0 || py > y0 + fb::leaf_height(*leaf)) continue;
         ++holding;
         EXPECT_LE(g, double(leaf->bound())) << f.entry << " at (" << f.px << ", " << f.py << ")";
       }

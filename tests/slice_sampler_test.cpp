@@ -1,8 +1,11 @@
-// The alias pick of the sampling hot path (runtime/src/slice_sampler.h): which leaf a uniform
-// picks, and the fresh uniform it hands on from the part of u the pick did not use.
+// The sampling hot path inside a slice (runtime/src/slice_sampler.h): which leaf a uniform
+// picks, the fresh uniform it hands on from the part of u the pick did not use, and where a
+// trial's point lands in a whole slice and in a half one.
 #include <gtest/gtest.h>
 
 #include <vector>
+
+#include "brdfbake/leaf_rect.h"
 
 #include "alias_table.h"
 #include "slice_sampler.h"
@@ -44,6 +47,42 @@ TEST(SliceSampler, PickedLeavesGetTheirShareAndHandOnAUniform) {
     EXPECT_NEAR(double(picks[i]) / kPoints, weights[i] / total, 1e-6) << "leaf " << i;  // float column shares
     for (int b = 0; b < kBins; ++b)
       EXPECT_NEAR(bins[i][b], picks[i] / double(kBins), 0.01 * picks[i] / kBins + 1) << "leaf " << i << " bin " << b;
+  }
+}
+
+// A half slice's trial point: over a regular grid of (u, v), half the points land in the leaf
+// and half in its mirror image, each side's points evenly spread over it (the mirrored ones,
+// mirrored back, fill the leaf's 8 × 8 cells equally too). A whole slice's point is the leaf's.
+TEST(SliceSampler, AHalfSliceSpreadsItsTrialsEvenlyOverTheLeafAndItsMirror) {
+  fb::Leaf leaf(8192, 16384, 4095, 2047, 1.0f);  // [−0.75, −0.625] × [−0.5, −0.4375]
+  const double x0 = fb::leaf_x0(leaf), y0 = fb::leaf_y0(leaf), w = fb::leaf_width(leaf), h = fb::leaf_height(leaf);
+  for (int axis = 0; axis < 3; ++axis) {  // whole, mirrored across y = 0, across x = 0
+    SliceState slice;
+    slice.fold_y = axis == 1 ? 1.0 : 0.0;
+    slice.fold_x = axis == 2 ? 1.0 : 0.0;
+    constexpr int kSide = 400, kCells = 8;
+    int cells[2][kCells][kCells] = {};
+    for (int i = 0; i < kSide; ++i)
+      for (int j = 0; j < kSide; ++j) {
+        const double u = (i + 0.5) / kSide, v = (j + 0.5) / kSide;
+        double px, py;
+        trial_point(slice, leaf, u, v, &px, &py);
+        if (axis == 0) {
+          double lx, ly;
+          fb::leaf_point(leaf, u, v, &lx, &ly);
+          ASSERT_EQ(px, lx);
+          ASSERT_EQ(py, ly);
+        }
+        const int mirrored = (axis == 1 && py > 0) || (axis == 2 && px > 0);
+        if (mirrored) (axis == 1 ? py : px) *= -1;
+        const double fx = (px - x0) / w, fy = (py - y0) / h;
+        ASSERT_TRUE(fx >= 0 && fx <= 1 && fy >= 0 && fy <= 1) << axis << ": (" << px << ", " << py << ")";
+        ++cells[mirrored][std::min(int(fx * kCells), kCells - 1)][std::min(int(fy * kCells), kCells - 1)];
+      }
+    const int sides = axis == 0 ? 1 : 2, per_cell = kSide * kSide / (sides * kCells * kCells);
+    for (int m = 0; m < sides; ++m)
+      for (int a = 0; a < kCells; ++a)
+        for (int b = 0; b < kCells; ++b) EXPECT_EQ(cells[m][a][b], per_cell) << "axis " << axis << " side " << m << " cell " << a << ", " << b;
   }
 }
 

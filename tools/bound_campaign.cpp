@@ -22,6 +22,7 @@
 #include "brdfbake/compiler/random_material.h"
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
 #include "brdfbake/slice_incident.h"
@@ -73,15 +74,19 @@ void probe_material(const Material& m, const std::string& entry, int probes, det
         double px, py;
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
-        ++tally->probes;
-        const Dir wi = disk_to_direction(map, px, py);
-        const double g = disk_function_value(map, wi, m.brdf().eval_luminance(wi, wo));
-        if (!(g > bound)) continue;
-        ++tally->over;
-        any = true;
-        tally->worst = std::max(tally->worst, g / bound - 1);
-        std::printf("  over: %s slice %u (θ %.4f°, φ %.4f°) point (%.9f, %.9f): g %.7g, bound %.7g (+%.3g %%)\n", entry.c_str(), s,
-                    slice->theta() * 180 / kPi, slice->phi() * 180 / kPi, px, py, g, bound, 100 * (g / bound - 1));
+        // A half slice's leaf bounds its mirror image too, where the runtime also samples.
+        for (int side = 0; side < (slice->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {
+          if (side == 1) fb::mirror_across_axis(slice->half(), &px, &py);
+          ++tally->probes;
+          const Dir wi = disk_to_direction(map, px, py);
+          const double g = disk_function_value(map, wi, m.brdf().eval_luminance(wi, wo));
+          if (!(g > bound)) continue;
+          ++tally->over;
+          any = true;
+          tally->worst = std::max(tally->worst, g / bound - 1);
+          std::printf("  over: %s slice %u (θ %.4f°, φ %.4f°) point (%.9f, %.9f): g %.7g, bound %.7g (+%.3g %%)\n", entry.c_str(), s,
+                      slice->theta() * 180 / kPi, slice->phi() * 180 / kPi, px, py, g, bound, 100 * (g / bound - 1));
+        }
       }
     }
   }

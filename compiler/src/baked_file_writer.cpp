@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
 #include "evaluation_image.h"
 
@@ -65,7 +66,7 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   for (const BuiltSlice& s : slices) {
     const auto nodes = b.CreateVectorOfStructs(s.nodes);
     const auto leaves = b.CreateVectorOfStructs(s.leaves);
-    slice_offsets.push_back(fb::CreateSlice(b, s.theta, s.phi, s.integral, s.envelope, nodes, leaves));
+    slice_offsets.push_back(fb::CreateSlice(b, s.theta, s.phi, s.integral, s.envelope, nodes, leaves, s.half));
   }
   std::vector<flatbuffers::Offset<fb::Parameter>> params;
   for (const ParameterValue& p : spec.parameters)
@@ -86,8 +87,10 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   out.model = spec.model;
   out.content_hash = content_hash(spec);
   out.raw_size = b.GetSize();
-  std::vector<std::uint8_t> packed(ZSTD_compressBound(b.GetSize()));
-  const std::size_t n = ZSTD_compress(packed.data(), packed.size(), b.GetBufferPointer(), b.GetSize(), compression_level(b.GetSize()));
+  std::vector<std::uint8_t> filtered(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize());
+  fb::filter_quadtrees(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
+  std::vector<std::uint8_t> packed(ZSTD_compressBound(filtered.size()));
+  const std::size_t n = ZSTD_compress(packed.data(), packed.size(), filtered.data(), filtered.size(), compression_level(filtered.size()));
   if (!ZSTD_isError(n) && n < b.GetSize() * 9 / 10) {
     packed.resize(n);
     out.bytes = std::move(packed);

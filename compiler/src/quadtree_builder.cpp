@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/slice_incident.h"
 #include "brdfbake/random.h"
 #include "albedo_quadrature.h"
@@ -16,7 +17,7 @@
 namespace brdfbake::compiler {
 namespace {
 
-constexpr std::uint32_t kLeafBit = 0x80000000u;
+using fb::kLeafLinkBit;
 constexpr int kProbesPerLeaf = 8;
 constexpr int kClimbSteps = 32;           // every leaf: a short local search from the best probe
 constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the image's bound,
@@ -62,6 +63,45 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
   leaf->mutate_y0(y0);
   leaf->mutate_width(w);
   leaf->mutate_height(h);
+}
+
+// Keeps the side of a symmetric slice's tree that `half` names and links the dropped root
+// children to the mirror (fb::SliceHalf). The tree was built whole, and a symmetric slice's
+// tree is its own mirror image leaf for leaf (same split tests on mirrored squares, the twin's
+// probed bound), so the kept side's leaves are those of the whole tree, in the same order; the
+// dropped side is exactly their mirror. The kept side is the one whose leaves were probed (the
+// first of each twin pair in breadth-first order).
+void keep_half(fb::SliceHalf half, BuiltSlice* s) {
+  std::vector<fb::Node> nodes{fb::Node(1)};
+  std::vector<fb::Leaf> leaves;
+  std::deque<std::pair<std::uint32_t, std::uint32_t>> queue;  // (old index, new index), breadth first
+  const std::uint32_t root_children = s->nodes[0].link();
+  for (int c = 0; c < 4; ++c) {
+    nodes.push_back(fb::Node(drops_root_child(half, c) ? fb::kMirrorLink : 0));
+    if (!drops_root_child(half, c)) queue.push_back({root_children + c, 1 + c});
+  }
+  while (!queue.empty()) {
+    const auto [from, to] = queue.front();
+    queue.pop_front();
+    const std::uint32_t link = s->nodes[from].link();
+    if (link & kLeafLinkBit) {
+      nodes[to] = fb::Node(kLeafLinkBit | static_cast<std::uint32_t>(leaves.size()));
+      leaves.push_back(s->leaves[link & ~kLeafLinkBit]);
+      continue;
+    }
+    const auto first = static_cast<std::uint32_t>(nodes.size());
+    nodes[to] = fb::Node(first);
+    for (std::uint32_t c = 0; c < 4; ++c) {
+      nodes.push_back(fb::Node(0));
+      queue.push_back({link + c, first + c});
+    }
+  }
+  double kept = 0;
+  for (const fb::Leaf& l : leaves) kept += fb::leaf_volume(l);
+  s->nodes = std::move(nodes);
+  s->leaves = std::move(leaves);
+  s->envelope = 2 * kept;
+  s->half = half;
 }
 
 }  // namespace
@@ -190,13 +230,15 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
       }
       continue;
     }
-    out.nodes[n.index] = fb::Node(kLeafBit | leaf_index);
+    out.nodes[n.index] = fb::Node(kLeafLinkBit | leaf_index);
     leaf.mutate_bound(stored_bound(safe));
     const double stored_volume = fb::leaf_volume(leaf);
     if (stored_volume > 0 && settings.n_max * integral < stored_volume && n.depth == settings.max_depth) ++out.leaves_over_n_max;
     out.envelope += stored_volume;
     out.leaves.push_back(leaf);
   }
+
+  if (mirrored && !(out.nodes[0].link() & kLeafLinkBit)) keep_half(mirrored_y ? fb::SliceHalf::lower : fb::SliceHalf::left, &out);
 
   // The pdf's normalisation: an accurate quadrature, not the sum of the image's leaf estimates
   // (those only steer the subdivision; sampling is exact whatever their error).

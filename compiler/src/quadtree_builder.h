@@ -16,7 +16,8 @@ struct BuiltSlice {
   std::vector<fb::Node> nodes;
   std::vector<fb::Leaf> leaves;
   double integral = 0;       // directional albedo (accurate quadrature): the pdf's normalisation
-  double envelope = 0;       // Σ leaf area · bound (as stored, in float)
+  double envelope = 0;       // Σ leaf area · bound (as stored, in float) over the whole disk
+  fb::SliceHalf half = fb::SliceHalf::whole;  // the side of its symmetry axis stored, if one
   std::uint64_t evaluations = 0;
   std::uint32_t leaves_over_n_max = 0;  // leaves at the depth limit still accepting < 1/n_max
   bool below_least_peak = false;        // g > 0 somewhere but below 1e-30 everywhere: stored black

@@ -15,6 +15,8 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/runtime.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/section_filter.h"
+#include "brdfbake/slice_half.h"
 #include "brdfbake/slice_incident.h"
 #include "mapped_file.h"
 #include "material_state.h"
@@ -33,7 +35,7 @@ struct Library::Impl {
 namespace {
 
 constexpr std::uint64_t kMaxSectionBytes = std::uint64_t(1) << 32;  // 4 GiB: refuse anything larger
-constexpr std::uint32_t kLeafBit = 0x80000000u;
+using fb::kLeafLinkBit;
 
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0; }
 
@@ -43,16 +45,26 @@ std::string verify_slice(const fb::Slice& s) {
   const auto* leaves = s.leaves();
   if (nodes == nullptr || nodes->size() == 0) return "has no quadtree nodes";
   if (leaves == nullptr || leaves->size() == 0) return "has no leaves";
-  if (leaves->size() >= kLeafBit) return "has too many leaves";
+  if (leaves->size() >= kLeafLinkBit) return "has too many leaves";
+  const fb::SliceHalf half = s.half();
+  if (half > fb::SliceHalf::MAX) return "has an unknown half";
   if (!std::isfinite(s.theta()) || s.theta() < 0 || s.theta() >= 1.5707964f) return "has an incident elevation out of [0, 90°)";
   if (!std::isfinite(s.phi())) return "has a non-finite azimuth";
   if (!finite_nonnegative(s.integral()) || !finite_nonnegative(s.envelope())) return "has a non-finite or negative integral";
   if (s.integral() > 0 && !(s.envelope() >= s.integral() * 0.999)) return "has an envelope below its integral";
   std::vector<std::uint8_t> leaf_seen(leaves->size(), 0);
+  // A half's tree: the root is split and exactly its two children on the dropped side link the
+  // mirror.
+  const std::uint32_t root = nodes->Get(0)->link();
+  if (half != fb::SliceHalf::whole && ((root & kLeafLinkBit) || std::uint64_t(root) + 4 > nodes->size()))
+    return "is a half without a split root";
   for (flatbuffers::uoffset_t i = 0; i < nodes->size(); ++i) {
     const std::uint32_t link = nodes->Get(i)->link();
-    if (link & kLeafBit) {
-      const std::uint32_t leaf = link & ~kLeafBit;
+    const bool dropped = half != fb::SliceHalf::whole && i >= root && i < root + 4 && fb::drops_root_child(half, int(i - root));
+    if (dropped != (link == fb::kMirrorLink)) return "node " + std::to_string(i) + (dropped ? " should link the mirror" : " links a mirror out of place");
+    if (dropped) continue;
+    if (link & kLeafLinkBit) {
+      const std::uint32_t leaf = link & ~kLeafLinkBit;
       if (leaf >= leaves->size()) return "node " + std::to_string(i) + " names a leaf out of range";
       if (leaf_seen[leaf]++) return "leaf " + std::to_string(leaf) + " is reached twice";
     } else if (link <= i || std::uint64_t(link) + 4 > nodes->size()) {
@@ -62,6 +74,7 @@ std::string verify_slice(const fb::Slice& s) {
   for (flatbuffers::uoffset_t i = 0; i < leaves->size(); ++i) {
     const fb::Leaf& l = *leaves->Get(i);
     if (!fb::leaf_rect_valid(l)) return "leaf " + std::to_string(i) + " has a rectangle outside [-1, 1]²";
+    if (!fb::leaf_on_kept_side(half, l)) return "leaf " + std::to_string(i) + " crosses the axis of its half";
     if (!finite_nonnegative(l.bound())) return "leaf " + std::to_string(i) + " has a non-finite or negative bound";
     if (!leaf_seen[i]) return "leaf " + std::to_string(i) + " is not in the tree";
   }
@@ -82,7 +95,9 @@ std::string build_alias_tables(Material::State* st) {
     volume.resize(ss.leaf_count);
     double sum = 0;
     for (std::uint32_t k = 0; k < ss.leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.leaves[k]);
-    if (!(std::fabs(sum - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
+    ss.stored_envelope = sum;
+    const double whole = ss.fold_x + ss.fold_y > 0 ? 2 * sum : sum;  // a half's mirror has the same volume
+    if (!(std::fabs(whole - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
     builder.build(volume.data(), ss.leaf_count, &st->alias[at]);
     ss.alias = &st->alias[at];
     at += ss.leaf_count;
@@ -144,6 +159,8 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
     ss.leaf_count = s->leaves()->size();
     ss.map = static_cast<DiskMap>(set->disk_map());
+    ss.fold_x = s->half() == fb::SliceHalf::left ? 1.0 : 0.0;
+    ss.fold_y = s->half() == fb::SliceHalf::lower ? 1.0 : 0.0;
   }
   if (st->brdf.has_incident()) {  // filled before any pointer into it is taken
     st->incidents.reserve(st->slices.size());
@@ -208,6 +225,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       impl->stored_sizes.push_back(section_size);
       if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
       auto st = std::make_unique<Material::State>();
+      std::uint8_t* inflated = nullptr;  // a zstd section's copy, whose quadtrees are still filtered
       if (e->compression() == fb::Compression::zstd) {
         const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
         if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e->raw_size())
@@ -215,7 +233,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
         auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
         const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
         if (ZSTD_isError(got) || got != frame) return fail(label + ": compressed section is corrupt");
-        section = reinterpret_cast<const std::uint8_t*>(buffer.get());
+        section = inflated = reinterpret_cast<std::uint8_t*>(buffer.get());
         section_size = static_cast<std::size_t>(frame);
         impl->inflated.push_back(std::move(buffer));
       } else if (e->compression() != fb::Compression::none) {
@@ -226,6 +244,11 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       if (reinterpret_cast<std::uintptr_t>(section) % 8 != 0) return fail(label + ": section is misaligned");
       flatbuffers::Verifier inner(section, section_size);
       if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification");
+      if (inflated) {
+        fb::filter_quadtrees(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
+        flatbuffers::Verifier restored(section, section_size);
+        if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification once its quadtrees are restored");
+      }
       const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
       problem = verify_material(*md, st.get());
       if (!problem.empty()) return fail(label + ": " + problem);

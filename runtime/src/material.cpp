@@ -358,7 +358,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     const double target = share - 4.0 * std::sqrt(double(share));
     if (share >= 64 && target > 0) {
       const double trials = std::floor(target / expected_rate);
-      const double stride = s.envelope / trials;
+      const double stride = s.stored_envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
       for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
         const fb::Leaf& leaf = s.leaves[i];
@@ -366,7 +366,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
         for (; next_at < running; next_at += stride) {
           double px, py;
           const double u = rng.next_double(), v = rng.next_double();
-          fb::leaf_point(leaf, u, v, &px, &py);
+          detail::trial_point(s, leaf, u, v, &px, &py);
           const double h = rng.next_double() * leaf.bound();
           if (px * px + py * py >= 1.0) continue;
           Candidate cand;

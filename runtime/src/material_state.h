@@ -25,6 +25,11 @@ struct SliceState {
   const BrdfModel::Incident* incident = nullptr;
   double cos_phi = 1, sin_phi = 0;
   double integral = 0, inv_integral = 0, envelope = 0;
+  double stored_envelope = 0;  // Σ V of the stored leaves: envelope, or half of it for a half
+  // A half slice (fb::SliceHalf) mirrors a trial's point across x = 0 (fold_x = 1) or y = 0
+  // (fold_y = 1) on a coin; both 0 for a whole one. Numbers, not a flag: the trial applies
+  // them without a branch that would mispredict on every other coin.
+  double fold_x = 0, fold_y = 0;
   const fb::Leaf* leaves = nullptr;
   const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
   std::uint32_t leaf_count = 0;

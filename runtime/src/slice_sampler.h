@@ -40,6 +40,18 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   return s.leaves[slot.alias];
 }
 
+// The point of a trial in `leaf` at fractions (u, v). In a half slice the top half of v is a
+// coin: heads mirror the point across the axis, and 2v or 2v − 1 (exact) places it. The kept
+// side and its mirror then each get half of the trials with the density ∝ V_i the kept leaves
+// give, which is the whole disk's, since g and so the right bounds are symmetric.
+inline void trial_point(const SliceState& s, const fb::Leaf& leaf, double u, double v, double* px, double* py) {
+  const double folds = s.fold_x + s.fold_y;  // 1 for a half
+  const double heads = double(v >= 0.5) * folds;
+  fb::leaf_point(leaf, u, v * (1 + folds) - heads, px, py);
+  *px *= 1 - 2 * heads * s.fold_x;
+  *py *= 1 - 2 * heads * s.fold_y;
+}
+
 // The proposal of one trial from the uniforms (u_leaf, u_y): a point uniform in a leaf picked
 // ∝ V_i, as a direction in the slice's frame. Returns the leaf's bound M_i (the trial then
 // accepts when u_height · M_i < g there), or 0 when the point fell outside the disk (g = 0).
@@ -47,7 +59,7 @@ inline double propose(const SliceState& s, double u_leaf, double u_y, Dir* d) {
   double u_x;
   const fb::Leaf& leaf = pick_leaf(s, u_leaf, &u_x);
   double px, py;
-  fb::leaf_point(leaf, u_x, u_y, &px, &py);
+  trial_point(s, leaf, u_x, u_y, &px, &py);
   if (px * px + py * py >= 1.0) return 0.0;
   *d = disk_to_direction(s.map, px, py);
   return leaf.bound();
