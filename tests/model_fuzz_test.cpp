@@ -81,7 +81,7 @@ std::string entry_named(const std::vector<std::string>& entries, std::string_vie
 // Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
 // leaf of a coarse bake (4 elevations, 2 azimuths; every fourth near the leaf's sides,
-// probe_fraction). Crests thinner than the evaluation image's spacing were found this way (Ward
+// probe_fractions). Crests thinner than the evaluation image's spacing were found this way (Ward
 // αx 0.001: probes 2 600× over a leaf bound), and a lobe confined to the horizon (Lafortune).
 TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
@@ -101,7 +101,9 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
       for (const fb::Leaf* leaf : *s->leaves())
         for (int k = 0; k < 16; ++k) {
           double px, py;
-          fb::leaf_point(*leaf, probe_fraction(rng.next_double(), k), probe_fraction(rng.next_double(), k), &px, &py);
+          double u, v;
+          probe_fractions(rng.next_double(), rng.next_double(), k, &u, &v);
+          fb::leaf_point(*leaf, u, v, &px, &py);
           if (px * px + py * py >= 1) continue;
           for (int side = 0; side < (s->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {  // a half's mirror too
             if (side == 1) fb::mirror_across_axis(s->half(), &px, &py);

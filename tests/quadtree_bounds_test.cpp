@@ -90,12 +90,13 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       const float bound = leaf->bound();
       std::memcpy(&bits, &bound, sizeof bits);
       EXPECT_EQ(bits & 0xffffu, 0u) << c.name << " θ=" << s->theta() << " leaf " << i << " bound " << bound;
-      // 64 probes a leaf, and at least 4096 a slice however few leaves it has (probe_fraction:
+      // 64 probes a leaf, and at least 4096 a slice however few leaves it has (probe_fractions:
       // every fourth near the rectangle's sides).
       const int count = std::max<int>(64, 4096 / int(s->leaves()->size()));
       for (int k = 0; k < count; ++k) {
         double px, py;
-        const double u = probe_fraction(rng.next_double(), k), v = probe_fraction(rng.next_double(), k);
+        double u, v;
+        probe_fractions(rng.next_double(), rng.next_double(), k, &u, &v);
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
         // A half slice's leaf bounds its mirror image too, where the runtime also samples.

@@ -78,12 +78,15 @@ std::vector<std::string> catalogue_entries();
 // A library with just `entries` (and optional "defaults" JSON).
 std::string library_json(const std::vector<std::string>& entries, const std::string& defaults = "");
 
-// A bound probe's fraction u ∈ [0, 1) of a leaf side, for probe k of a leaf: uniform, except
-// every fourth crowded within ~1e-6 of the sides (t^20 from either end), where a fitted
-// rectangle touches the rim and a lobe along the horizon hides.
-inline double probe_fraction(double u, int k) {
-  if (k % 4 != 3) return u;
-  return u < 0.5 ? 0.5 * std::pow(2 * u, 20) : 1 - 0.5 * std::pow(2 * (1 - u), 20);
+// Bound probe k of a leaf at fractions (u, v) of its sides, from two uniforms: uniform, except
+// that every fourth hugs a side, one fraction crowded within ~1e-6 of 0 or 1 (t^20 from either
+// end; x and y in turn) and the other uniform along it, where a fitted rectangle touches the
+// rim and a lobe along the horizon hides. (Crowding both put those probes in the corners.)
+inline void probe_fractions(double a, double b, int k, double* u, double* v) {
+  *u = a, *v = b;
+  if (k % 4 != 3) return;
+  double& hugged = (k / 4) % 2 == 0 ? *u : *v;
+  hugged = hugged < 0.5 ? 0.5 * std::pow(2 * hugged, 20) : 1 - 0.5 * std::pow(2 * (1 - hugged), 20);
 }
 
 }  // namespace brdfbake::test
