@@ -66,11 +66,12 @@ void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0,
 }
 
 // Keeps the side of a symmetric slice's tree that `half` names and links the dropped root
-// children to the mirror (fb::SliceHalf). The tree was built whole, and a symmetric slice's
-// tree is its own mirror image leaf for leaf (same split tests on mirrored squares, the twin's
-// probed bound), so the kept side's leaves are those of the whole tree, in the same order; the
-// dropped side is exactly their mirror. The kept side is the one whose leaves were probed (the
-// first of each twin pair in breadth-first order).
+// children to the mirror (fb::SliceHalf). The tree was built whole, so the kept leaves are the
+// whole tree's, in the same order, and the side kept is the one whose leaves were probed (the
+// first of each twin pair in breadth-first order). Sampling needs only g's symmetry: the kept
+// bounds then bound the mirror image too. (The dropped side was the mirror image leaf for leaf
+// anyway, by the same split tests on mirrored squares and the twins' shared bounds: the
+// isotropic example materials keep exactly half their leaves.)
 void keep_half(fb::SliceHalf half, BuiltSlice* s) {
   std::vector<fb::Node> nodes{fb::Node(1)};
   std::vector<fb::Leaf> leaves;

@@ -77,7 +77,7 @@ struct SliceInfo {
   float theta = 0, phi = 0;       // incident direction of the slice (radians)
   double integral = 0;            // directional albedo (luminance) at that direction
   double envelope = 0;            // Σ area · bound; envelope / integral = mean trials
-  std::uint32_t node_count = 0, leaf_count = 0;
+  std::uint32_t node_count = 0, leaf_count = 0;  // as stored: a symmetric slice keeps one side of its axis
 };
 
 class Material {
