@@ -20,6 +20,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <cstddef>
 #include "brdfbake/models/elementary.h"
 #include "brdfbake/models/gauss_legendre.h"
@@ -266,8 +267,11 @@ struct PoulinFournier {
     // With n·wi = ri cos(ψ − ψi) and n·wo = ro cos(ψ − ψo), (n·wi)(n·wo) = (r + wi·wo)/2
     // and r = A cos 2δ + B: the integrand depends on cos 2δ alone (one cosine a node), and when
     // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
-    // A rule's nodes go through each step together (the powers' squarings side by side).
-    auto nodes = [&](const double* at, const double* weight, int count, double scale) {
+    // A rule's nodes go through each step together (the powers' squarings side by side). The
+    // count is a constant of each call site (8, 6, 5, 3), so every loop below unrolls: the
+    // paper shape's bake 1.665–1.678 → 1.607–1.616 s (4 interleaved runs), the same bytes.
+    auto nodes = [&](auto count_constant, const double* at, const double* weight, double scale) {
+      constexpr int count = decltype(count_constant)::value;
       // Every node is within |2δ| ≤ π (inside the lobe's support) up to rounding, checked once
       // for the rule so that the cosines and powers run side by side without a branch.
       double r[8], lobe[8];
@@ -288,7 +292,7 @@ struct PoulinFournier {
       const double mid = 0.5 * (from + to), rad = 0.5 * (to - from);
       double at[8];
       for (int q = 0; q < 8; ++q) at[q] = mid + rad * kGauss8Nodes[q];
-      return nodes(at, kGauss8Weights, 8, rad);
+      return nodes(std::integral_constant<int, 8>{}, at, kGauss8Weights, rad);
     };
     // ∫ from δ = start outwards (direction ±1) to infinity of an integrand falling like
     // e^{−|δ − start|/decay}: Gauss–Laguerre in units of the decay length. Beyond a whole
@@ -300,7 +304,8 @@ struct PoulinFournier {
       const int count = after_core ? 3 : 6;
       const double* node = after_core ? kLaguerre3Nodes : kLaguerre6Nodes;
       for (int q = 0; q < count; ++q) at[q] = start + direction * decay * node[q];
-      return nodes(at, after_core ? kLaguerre3ScaledWeights : kLaguerre6ScaledWeights, count, decay);
+      return after_core ? nodes(std::integral_constant<int, 3>{}, at, kLaguerre3ScaledWeights, decay)
+                        : nodes(std::integral_constant<int, 6>{}, at, kLaguerre6ScaledWeights, decay);
     };
     auto integrand_at = [&](double d) {
       const double r = big_a * cos_within_pi(2 * d) + big_b;
@@ -361,7 +366,7 @@ struct PoulinFournier {
     if (gaussian && left >= 0 && right >= 0 && std::max(left, right) >= w4) {
       double at[5];
       for (int q = 0; q < 5; ++q) at[q] = std::sqrt(2.0) * width * kHermite10Nodes[q];
-      const double half_sum = nodes(at, kHermite10ScaledWeights, 5, std::sqrt(2.0) * width);  // one whole side
+      const double half_sum = nodes(std::integral_constant<int, 5>{}, at, kHermite10ScaledWeights, std::sqrt(2.0) * width);  // one whole side
       auto side = [&](double reach) {  // the integrand is even in δ: either side as δ ∈ [0, reach]
         if (reach >= kWholeLobe * width) return half_sum;
         if (reach >= w4) return half_sum - laguerre(reach, 1.0, decay_at(reach), true);
