@@ -61,15 +61,18 @@ struct LobePower {
 // all). Always both doublings: choosing by |x| mispredicted (the Lambert part's arguments
 // vary per evaluation), and a fixed sequence lets a quadrature's nodes run side by side
 // (cos_doubled_twice, vectorised). Every coefficient is a constant multiplier: the last
-// written y / 14! was a division a call, 7 % of Poulin–Fournier's evaluation time.
-inline double cos_doubled_twice(double x) {  // |x| ≤ 3.2, unchecked
+// written y / 14! was a division a call, 7 % of Poulin–Fournier's evaluation time. Both are
+// always inlined: once a lobe rule's loops unrolled, GCC called them out of line a node (15 %
+// of the paper shape's bake in the two); inlined, 1.994–2.043 → 1.913–2.002 s (4 interleaved
+// runs in a slow phase), the same bytes.
+[[gnu::always_inline]] inline double cos_doubled_twice(double x) {  // |x| ≤ 3.2, unchecked
   const double h = 0.25 * x, y = h * h;
   const double c = 1 + y * (-1.0 / 2 + y * (1.0 / 24 + y * (-1.0 / 720 + y * (1.0 / 40320 + y * (-1.0 / 3628800 + y * (1.0 / 479001600 - y * (1.0 / 87178291200.0)))))));
   const double half = 2 * c * c - 1;
   return 2 * half * half - 1;
 }
 // The same with std::cos for larger |x| and NaN.
-inline double cos_within_pi(double x) { return std::fabs(x) <= 3.2 ? cos_doubled_twice(x) : std::cos(x); }
+[[gnu::always_inline]] inline double cos_within_pi(double x) { return std::fabs(x) <= 3.2 ? cos_doubled_twice(x) : std::cos(x); }
 
 // std::exp(x) bit for bit, but 0 without a call below −746, where e^x rounds to 0 anyway and
 // libm takes its underflow path (errno, a second call): a glossy lobe's far tail, which is
