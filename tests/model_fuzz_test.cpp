@@ -105,13 +105,13 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
           probe_fractions(rng.next_double(), rng.next_double(), k, &u, &v);
           fb::leaf_point(*leaf, u, v, &px, &py);
           if (px * px + py * py >= 1) continue;
-          for (int side = 0; side < (s->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {  // a half's mirror too
-            if (side == 1) fb::mirror_across_axis(s->half(), &px, &py);
-            const Dir d = disk_to_direction(map, px, py);
+          fb::at_point_and_mirror(s->half(), px, py, [&](double x, double y) {  // a half's mirror too
+            const Dir d = disk_to_direction(map, x, y);
             const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
-            ASSERT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at ("
-                                                << px << ", " << py << ")";
-          }
+            EXPECT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << x
+                                                << ", " << y << ")";
+          });
+          if (HasFailure()) return;
         }
     }
   }

@@ -100,13 +100,13 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
         // A half slice's leaf bounds its mirror image too, where the runtime also samples.
-        for (int side = 0; side < (s->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {
-          if (side == 1) fb::mirror_across_axis(s->half(), &px, &py);
-          const Dir d = disk_to_direction(map, px, py);
+        fb::at_point_and_mirror(s->half(), px, py, [&](double x, double y) {
+          const Dir d = disk_to_direction(map, x, y);
           const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
           ++probes;
-          ASSERT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << px << ", " << py << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
-        }
+          EXPECT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << x << ", " << y << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
+        });
+        if (HasFailure()) return;
       }
     }
     if (s->integral() == 0) {  // f = 0 at every wi (a horizon lobe at normal incidence): nothing to pick

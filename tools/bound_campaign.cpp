@@ -75,18 +75,17 @@ void probe_material(const Material& m, const std::string& entry, int probes, det
         fb::leaf_point(*leaf, u, v, &px, &py);
         if (px * px + py * py >= 1) continue;
         // A half slice's leaf bounds its mirror image too, where the runtime also samples.
-        for (int side = 0; side < (slice->half() == fb::SliceHalf::whole ? 1 : 2); ++side) {
-          if (side == 1) fb::mirror_across_axis(slice->half(), &px, &py);
+        fb::at_point_and_mirror(slice->half(), px, py, [&](double x, double y) {
           ++tally->probes;
-          const Dir wi = disk_to_direction(map, px, py);
+          const Dir wi = disk_to_direction(map, x, y);
           const double g = disk_function_value(map, wi, m.brdf().eval_luminance(wi, wo));
-          if (!(g > bound)) continue;
+          if (!(g > bound)) return;
           ++tally->over;
           any = true;
           tally->worst = std::max(tally->worst, g / bound - 1);
           std::printf("  over: %s slice %u (θ %.4f°, φ %.4f°) point (%.9f, %.9f): g %.7g, bound %.7g (+%.3g %%)\n", entry.c_str(), s,
-                      slice->theta() * 180 / kPi, slice->phi() * 180 / kPi, px, py, g, bound, 100 * (g / bound - 1));
-        }
+                      slice->theta() * 180 / kPi, slice->phi() * 180 / kPi, x, y, g, bound, 100 * (g / bound - 1));
+        });
       }
     }
   }

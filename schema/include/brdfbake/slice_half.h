@@ -31,6 +31,16 @@ inline void mirror_across_axis(SliceHalf half, double* x, double* y) {
   if (half == SliceHalf::left) *x = -*x;
 }
 
+// Calls f(x, y) for disk point (x, y) and, in a half, for its mirror image: the points a kept
+// leaf's bound must hold at (the bound tests and the campaign probe both).
+template <class F>
+void at_point_and_mirror(SliceHalf half, double x, double y, F&& f) {
+  f(x, y);
+  if (half == SliceHalf::whole) return;
+  mirror_across_axis(half, &x, &y);
+  f(x, y);
+}
+
 // The point on the kept side that stands for (x, y): itself there, else its mirror image, whose
 // leaf's mirror holds (x, y).
 inline void fold_onto_kept_side(SliceHalf half, double* x, double* y) {
