@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/slice_half.h"
@@ -217,6 +218,28 @@ TEST(BadBakedFile, TamperedHalvesAreRejectedNamingTheSliceAndTheProblem) {
   EXPECT_TRUE(has(unknown, "slice 2 has an unknown half")) << unknown;
   const std::string whole = tampered([](fb::Slice* s) { ASSERT_TRUE(s->mutate_half(fb::SliceHalf::whole)); });
   EXPECT_TRUE(has(whole, "slice 2 node " + std::to_string(root + 2) + " links a mirror out of place")) << whole;
+}
+
+// A slice integral far below its envelope (a damaged file: mean trials 10^300 as recorded) opens,
+// as an extreme but well-formed bake would, and every sampling entry then ends with a reported
+// failure (the pdf f cos / I is beyond float range): the batch no longer plans the 10^300
+// stratified trials its pass would take, which never ended.
+TEST(BadBakedFile, AnIntegralFarBelowItsEnvelopeEndsEverySamplingCall) {
+  TempDir dir;
+  Library lib;
+  std::string error;
+  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  const Material& m = lib.material(0);
+  write_tampered_copy(dir.path("tiny.brdfbake"), m, [](fb::MaterialData* d) {
+    for (flatbuffers::uoffset_t i = 0; i < d->slices()->size(); ++i) ASSERT_TRUE(d->mutable_slices()->GetMutableObject(i)->mutate_integral(1e-300));
+  });
+  Library t;
+  ASSERT_TRUE(t.open(dir.path("tiny.brdfbake"), &error)) << error;
+  const Material& tiny = t.material(0);
+  std::vector<BsdfSample> out(256);
+  ASSERT_EQ(tiny.sample_batch(incident(40), 7, out.data(), out.size()), out.size());
+  for (const BsdfSample& s : out) EXPECT_EQ(s.status, SampleStatus::out_of_range);
+  EXPECT_EQ(tiny.sample(incident(40), 0.3f, 0.6f).status, SampleStatus::out_of_range);
 }
 
 // Settings the FlatBuffers verifier accepts but sampling could not use: an azimuthal period of

@@ -356,7 +356,10 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
 
     const double expected_rate = s.integral / s.envelope;  // acceptances per trial
     const double target = share - 4.0 * std::sqrt(double(share));
-    if (share >= 64 && target > 0) {
+    // Not where a sample's mean trials exceed kMaxTrials (only a damaged file's integral does
+    // that): the pass would spend target / rate trials (a flipped integral of 1e-300 made it
+    // endless), where the independent sampler below gives up sample by sample.
+    if (share >= 64 && target > 0 && expected_rate * Material::kMaxTrials >= 1) {
       const double trials = std::floor(target / expected_rate);
       const double stride = s.stored_envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
