@@ -20,8 +20,8 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 #include <cstddef>
+#include <type_traits>
 #include "brdfbake/models/elementary.h"
 #include "brdfbake/models/gauss_legendre.h"
 #include "brdfbake/vec.h"
