@@ -143,11 +143,14 @@ bool vertex_unresolved(const At& at, int i, int j, double h, double peak) {
 // function's concavity large beside its value (Ward α 0.2 at 60°: 5.3 % at radius 0.993).
 // The cells there take subgrids anyway: those cut by the rim always, the others where their
 // own corners show them unresolved.
-bool resolves(const std::vector<double>& v, int side) {
+bool resolves(const std::vector<double>& v, int side, bool mirrored) {
   const int n = side + 1;
   auto at = [&](int i, int j) { return v[std::size_t(j) * n + i]; };
   const double h = 2.0 / side, peak = peak_of(at, side);
-  for (int j = 1; j < side; ++j)
+  // A mirrored grid's rows above the middle copy those below, neighbours and all: the lower
+  // half and the middle row decide.
+  const int last = mirrored ? side / 2 + 1 : side;
+  for (int j = 1; j < last; ++j)
     for (int i = 1; i < side; ++i)
       if (vertex_unresolved(at, i, j, h, peak)) return false;
   return true;
@@ -480,7 +483,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
         vertex_known[std::size_t(j) * (coarse + 1) + i] = known[stored_row(2 * j) * n + 2 * i];
       }
     mirror_rows(coarse);
-    if (resolves(v, coarse)) {
+    if (resolves(v, coarse, mirrored)) {
       res_ = coarse;
       sparse_interpolation_ = true;
       return;
@@ -604,7 +607,12 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   std::vector<double>& concave_at = scratch.concavity;
   curvature.assign(std::size_t(n) * n, 0.0);
   concave_at.assign(std::size_t(n) * n, 0.0);
-  for (int j = 1; j < res_; ++j)
+  // A mirrored image's cells above the middle copy those below, so only vertex rows up to the
+  // middle are ever read. With the same cut in resolves(), the paper's 14 models other than
+  // HTSG and Poulin–Fournier bake in 1.16–1.19 s instead of 1.22–1.23 s (one thread,
+  // interleaved runs), byte for byte the same files.
+  const int rows_read = mirrored ? res_ / 2 + 1 : res_;
+  for (int j = 1; j < rows_read; ++j)
     for (int i = 1; i < res_; ++i) {
       const std::size_t k = std::size_t(j) * n + i;  // interior: every neighbour is on the grid
       const double c = v[k], dx = v[k + 1] - 2 * c + v[k - 1], dy = v[k + n] - 2 * c + v[k - n];
