@@ -150,6 +150,17 @@ void write_tampered_copy(const std::string& path, const Material& m, Change&& ch
   write_single_section_file(path, m, copy);
 }
 
+// The error that opening a tampered copy of m gives (the open must fail), written into dir.
+template <class Change>
+std::string tampered_open_error(const TempDir& dir, const Material& m, Change&& change) {
+  const std::string path = dir.path("tampered.brdfbake");
+  write_tampered_copy(path, m, change);
+  Library t;
+  std::string error;
+  EXPECT_FALSE(t.open(path, &error));
+  return error;
+}
+
 // Leaves that pass the FlatBuffers verifier but not the runtime's own checks: a rectangle past
 // the edge of [−1, 1]², a bound that no longer matches the slice's recorded envelope.
 TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
@@ -160,14 +171,10 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   const Material& m = lib.material(0);
   const std::vector<std::uint8_t> section(m.section_data(), m.section_data() + m.section_size());
   auto tampered = [&](auto&& change) {
-    const std::string path = dir.path("tampered.brdfbake");
-    write_tampered_copy(path, m, [&](fb::MaterialData* d) {
+    return tampered_open_error(dir, m, [&](fb::MaterialData* d) {
       auto* leaves = d->mutable_slices()->GetMutableObject(2)->mutable_leaves();
       change(leaves->GetMutableObject(leaves->size() / 2));
     });
-    Library t;
-    EXPECT_FALSE(t.open(path, &error));
-    return error;
   };
   // The repacked file itself is sound: what fails below fails for the change made.
   write_single_section_file(dir.path("repacked.brdfbake"), m, section);
@@ -195,12 +202,9 @@ TEST(BadBakedFile, TamperedHalvesAreRejectedNamingTheSliceAndTheProblem) {
   ASSERT_EQ(data->slices()->Get(2)->half(), fb::SliceHalf::lower);  // an isotropic material's slice
   const std::uint32_t root = data->slices()->Get(2)->nodes()->Get(0)->link();
   auto tampered = [&](auto&& change) {
-    const std::string path = dir.path("tampered.brdfbake");
-    write_tampered_copy(path, m, [&](fb::MaterialData* d) { change(d->mutable_slices()->GetMutableObject(2)); });
-    Library t;
-    EXPECT_FALSE(t.open(path, &error));
-    EXPECT_NE(error.find(std::string(m.name())), std::string::npos) << error;
-    return error;
+    const std::string message = tampered_open_error(dir, m, [&](fb::MaterialData* d) { change(d->mutable_slices()->GetMutableObject(2)); });
+    EXPECT_NE(message.find(std::string(m.name())), std::string::npos) << message;
+    return message;
   };
   auto has = [](const std::string& message, const std::string& what) { return message.find(what) != std::string::npos; };
   const std::string dropped_is_leaf =

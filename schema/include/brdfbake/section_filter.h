@@ -18,11 +18,12 @@
 #include <vector>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/slice_half.h"
 
 namespace brdfbake::fb {
 namespace filter_detail {
 
-constexpr std::uint32_t kLeaf = 0x80000000u, kLow = 0x7fffffffu, kMirror = 0xffffffffu;
+constexpr std::uint32_t kLeaf = kLeafLinkBit, kLow = ~kLeafLinkBit, kMirror = kMirrorLink;  // slice_half.h
 
 inline std::uint32_t load32(const std::uint8_t* p) { return flatbuffers::ReadScalar<std::uint32_t>(p); }
 inline void store32(std::uint8_t* p, std::uint32_t v) { flatbuffers::WriteScalar<std::uint32_t>(p, v); }
