@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "brdfbake/disk_map.h"
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "disk_geometry.h"
 
@@ -32,6 +33,41 @@ TEST(DiskGeometry, FittedRectangleIsTheBoundingBoxOfTheIntersection) {
   EXPECT_NEAR(c, std::sqrt(0.75), 1e-15);
   EXPECT_NEAR(d, std::sqrt(0.75), 1e-15);
   EXPECT_FALSE(fit_rect_to_disk(0.75, 0.75, 1, 1, &a, &b, &c, &d));
+}
+
+// The rectangle a leaf stores, computed in integers (fb::disk_rect, which the section filter
+// predicts from the square), is the fitted rectangle of the square rounded outwards to the
+// grid, for every square to depth 9 (349 525 of them), and a one-step sliver in the corner of
+// a square the disk misses.
+TEST(DiskGeometry, TheIntegerLeafRectangleIsTheFittedRectangleOnTheGrid) {
+  std::size_t in_disk = 0, slivers = 0;
+  for (int depth = 0; depth <= 9; ++depth) {
+    const std::uint32_t count = 1u << depth;
+    const double size = 2.0 / count;
+    for (std::uint32_t iy = 0; iy < count; ++iy)
+      for (std::uint32_t ix = 0; ix < count; ++ix) {
+        std::uint16_t x0, y0, w, h;
+        fb::disk_rect(depth, ix, iy, &x0, &y0, &w, &h);
+        const double cx = -1 + ix * size, cy = -1 + iy * size;
+        double fx0, fy0, fx1, fy1;
+        std::uint16_t ex0, ey0, ew, eh;
+        if (fit_rect_to_disk(cx, cy, cx + size, cy + size, &fx0, &fy0, &fx1, &fy1)) {
+          fb::encode_span(fx0, fx1, cx, cx + size, &ex0, &ew);
+          fb::encode_span(fy0, fy1, cy, cy + size, &ey0, &eh);
+          ++in_disk;
+        } else {
+          ex0 = static_cast<std::uint16_t>((cx + 1) / fb::kRectQuantum), ey0 = static_cast<std::uint16_t>((cy + 1) / fb::kRectQuantum);
+          ew = eh = 0;
+          ++slivers;
+        }
+        ASSERT_EQ(x0, ex0) << depth << " " << ix << " " << iy;
+        ASSERT_EQ(y0, ey0) << depth << " " << ix << " " << iy;
+        ASSERT_EQ(w, ew) << depth << " " << ix << " " << iy;
+        ASSERT_EQ(h, eh) << depth << " " << ix << " " << iy;
+      }
+  }
+  EXPECT_GT(in_disk, 250000u);
+  EXPECT_GT(slivers, 50000u);
 }
 
 TEST(DiskMap, BothMapsRoundTripAndKeepTheirMeasure) {

@@ -52,13 +52,14 @@ float stored_bound(double v) {
   std::memcpy(&g, &up, sizeof g);
   return std::isfinite(g) ? g : f;
 }
-// The leaf's fitted rectangle on the file's grid, rounded outwards but never leaving the
-// leaf's square (the squares are an exact dyadic partition on that grid; keeping inside them
-// keeps the rectangles disjoint).
-void store_rect(fb::Leaf* leaf, double cx0, double cy0, double size, double fx0, double fy0, double fx1, double fy1) {
+// The leaf's rectangle: the disk part of its square, rounded outwards on the file's grid but
+// never leaving the square (the squares are an exact dyadic partition on that grid; keeping
+// inside them keeps the rectangles disjoint). fb::disk_rect computes it in integers, the
+// rectangle fit_rect_to_disk gives in doubles to the step (a test checks every square to
+// depth 9), so that the section filter can predict it exactly.
+void store_rect(fb::Leaf* leaf, const PendingNode& n) {
   std::uint16_t x0, y0, w, h;
-  fb::encode_span(fx0, fx1, cx0, cx0 + size, &x0, &w);
-  fb::encode_span(fy0, fy1, cy0, cy0 + size, &y0, &h);
+  fb::disk_rect(n.depth, std::uint32_t(n.ix), std::uint32_t(n.iy), &x0, &y0, &w, &h);
   leaf->mutate_x0(x0);
   leaf->mutate_y0(y0);
   leaf->mutate_width(w);
@@ -208,7 +209,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     auto too_loose = [&](double v) { return n.depth < settings.max_depth && bound > 0 && settings.n_max * integral < v; };
     const bool split_by_image = too_loose(volume);
     if (!split_by_image && in_disk) {
-      store_rect(&leaf, cx0, cy0, size, fx0, fy0, fx1, fy1);
+      store_rect(&leaf, n);
       const auto twin = mirrored ? probed_twin.find(twin_key(n)) : probed_twin.end();
       if (twin != probed_twin.end()) {
         safe = twin->second;
@@ -217,7 +218,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
         if (mirrored) probed_twin.emplace(twin_key(n), safe);
       }
     } else if (!in_disk) {
-      store_rect(&leaf, cx0, cy0, size, cx0, cy0, cx0, cy0);  // never picked (bound 0); kept in its square
+      store_rect(&leaf, n);  // never picked (bound 0): a sliver in its square
     }
     // The test again on what would be stored (grid rectangle, rounded-up bound): a bound the
     // probes had to raise may call for the split the image did not ask for.

@@ -125,7 +125,7 @@ double eval_at(const M& m, const Dir& wi, const Dir& wo, const typename Incident
 }
 
 // Models that are affine in some coefficients taken together declare kLinearCoefficients, a
-// bit mask of their indices in the block (see Channels).
+// bit mask of their indices in the block (see Channels); only the first 32 can be.
 template <class M, class = void>
 struct HasLinearCoefficients : std::false_type {};
 template <class M>
@@ -197,7 +197,7 @@ struct Channels {
     double mixed[block];
     for (std::size_t i = 0; i < block; ++i) {
       const double r = c[i], g = c[block + i], b = c[2 * block + i];
-      if (M::kLinearCoefficients >> i & 1u) {
+      if (i < 32 && (M::kLinearCoefficients >> i & 1u)) {  // (a shift by 32 or more is undefined: coupled has 37)
         mixed[i] = brdfbake::luminance(r, g, b);
       } else if (r == g && g == b) {
         mixed[i] = r;

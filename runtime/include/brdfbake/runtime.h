@@ -19,7 +19,7 @@
 namespace brdfbake {
 
 // The format version this runtime reads; files of another version are refused at open.
-inline constexpr std::uint32_t kFormatVersion = 4;
+inline constexpr std::uint32_t kFormatVersion = 5;
 
 enum class SampleStatus : std::uint8_t {
   ok = 0,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 
 #include "brdfbake/baked_library_generated.h"
 
@@ -42,6 +43,54 @@ inline void encode_span(double lo, double hi, double cell_lo, double cell_hi, st
   }
   *corner = static_cast<std::uint16_t>(k0);
   *side = static_cast<std::uint16_t>(k1 - k0 - 1);
+}
+
+// The rectangle a leaf of square (depth, ix, iy) stores (the square is the (ix, iy)-th of side
+// 65536 >> depth steps): the bounding box of the square's part of the disk, rounded outwards
+// to the grid and kept within the square, or a one-step sliver at the square's corner when the
+// square misses the disk. Exact in integers: in steps about the centre the disk is
+// x² + y² < 2^30 and the widest chord of a band of rows, at the row nearest the centre
+// (distance d), reaches ±√(2^30 − d²), so the box ends at the ceiling of that root. The
+// compiler stores it and the section filter predicts it, so they agree on every machine.
+// A sliver also stands for a square that touches the disk in a chord too short to round to a
+// step: its side is one step, inside the square.
+inline void disk_rect(int depth, std::uint32_t ix, std::uint32_t iy, std::uint16_t* x0, std::uint16_t* y0,
+                      std::uint16_t* width, std::uint16_t* height) {
+  constexpr std::int64_t kCentre = kRectSteps / 2, kRadius2 = kCentre * kCentre;
+  const std::int64_t size = std::int64_t(kRectSteps) >> depth, sx = ix * size, sy = iy * size;
+  auto nearest = [&](std::int64_t lo) {  // distance from the centre to the band [lo, lo + size]
+    return lo <= kCentre && lo + size >= kCentre ? 0 : std::min(std::llabs(lo - kCentre), std::llabs(lo + size - kCentre));
+  };
+  auto ceil_sqrt = [](std::int64_t n) {
+    auto r = static_cast<std::int64_t>(std::sqrt(double(n)));
+    while (r * r > n) --r;
+    while ((r + 1) * (r + 1) <= n) ++r;
+    return r * r == n ? r : r + 1;
+  };
+  const std::int64_t far_x = std::max(std::llabs(sx - kCentre), std::llabs(sx + size - kCentre));
+  const std::int64_t far_y = std::max(std::llabs(sy - kCentre), std::llabs(sy + size - kCentre));
+  if (far_x * far_x + far_y * far_y <= kRadius2) {  // the square lies in the disk: all of it (no root)
+    *x0 = static_cast<std::uint16_t>(sx), *y0 = static_cast<std::uint16_t>(sy);
+    *width = *height = static_cast<std::uint16_t>(size - 1);
+    return;
+  }
+  const std::int64_t near_x = nearest(sx), near_y = nearest(sy);
+  const bool in_disk = near_x * near_x + near_y * near_y < kRadius2;
+  auto span = [&](std::int64_t lo, std::int64_t other_near, std::uint16_t* corner, std::uint16_t* side) {
+    std::int64_t k0 = lo, k1 = lo;
+    if (in_disk) {
+      const std::int64_t reach = ceil_sqrt(kRadius2 - other_near * other_near);
+      k0 = std::max(lo, kCentre - reach), k1 = std::min(lo + size, kCentre + reach);
+    }
+    if (k1 <= k0) {  // a sliver: one step
+      if (k0 + 1 <= lo + size) k1 = k0 + 1;
+      else k0 = k1 - 1;
+    }
+    *corner = static_cast<std::uint16_t>(k0);
+    *side = static_cast<std::uint16_t>(k1 - k0 - 1);
+  };
+  span(sx, near_y, x0, width);
+  span(sy, near_x, y0, height);
 }
 
 }  // namespace brdfbake::fb

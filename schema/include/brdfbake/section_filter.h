@@ -3,13 +3,24 @@
 // runtime undoes it after inflating, so the MaterialData it verifies and samples from is the
 // one the compiler built, byte for byte.
 //
-// What zstd gains: a breadth-first tree's links are predictable (the k-th split node's
-// children start at 1 + 4k, the j-th leaf node names leaf j), so they become residuals from
-// that prediction, zero for every tree the compiler writes; a leaf's bound is a float whose low
-// half is zero and whose high bytes change slowly, so the bounds go as byte planes after the
-// rectangles. Brushed Ward–Dür (450 quadtrees) 139.8 → 113.5 KB at level 6, the example library
-// −18 %. Both steps are bijections on any bytes (residuals modulo 2^31 under the kept leaf bit,
-// permutations), so a damaged section decodes to some buffer the runtime's checks then judge.
+// What zstd gains, in three steps:
+// - Leaves from the tree: walking the links gives every leaf its square, and a leaf's
+//   rectangle is a function of its square (fb::disk_rect), so it becomes a residual that is
+//   zero for every leaf the compiler writes. Its bound becomes the difference from the bound
+//   the slice one elevation below (same azimuth) has at the square's corner, zigzagged in its
+//   high half (the low half of a stored bound is zero): neighbouring elevations' trees are
+//   alike, and so are their bounds.
+// - Links from breadth-first order: the k-th split node's children start at 1 + 4k, the j-th
+//   leaf node names leaf j, so links become residuals from that prediction, zero for every
+//   tree the compiler writes but a half's two mirror links.
+// - Byte planes: links as 4 planes; leaves as their 8 rectangle bytes, then the bounds as 4
+//   planes, most significant first.
+// Brushed Ward–Dür (450 quadtrees) at level 6: 139.8 KB unfiltered, 113.5 KB with the last two
+// steps, 82.9 KB with all three; the example library's file 262.0 → 214.4 → 154.5 KB.
+// Every step is a bijection on any bytes (residuals modulo 2^16, 2^32 or 2^31 under the kept
+// leaf bit, a zigzag, permutations; a leaf's square comes from the links alone, both directions
+// read the slice below decoded, and the restore undoes the leaves' steps in the reverse order),
+// so a damaged section decodes to some buffer the runtime's checks then judge.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +29,7 @@
 #include <vector>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/slice_half.h"
 
 namespace brdfbake::fb {
@@ -27,6 +39,8 @@ constexpr std::uint32_t kLeaf = kLeafLinkBit, kLow = ~kLeafLinkBit, kMirror = kM
 
 inline std::uint32_t load32(const std::uint8_t* p) { return flatbuffers::ReadScalar<std::uint32_t>(p); }
 inline void store32(std::uint8_t* p, std::uint32_t v) { flatbuffers::WriteScalar<std::uint32_t>(p, v); }
+inline std::uint16_t load16(const std::uint8_t* p) { return flatbuffers::ReadScalar<std::uint16_t>(p); }
+inline void store16(std::uint8_t* p, std::uint16_t v) { flatbuffers::WriteScalar<std::uint16_t>(p, v); }
 
 // Link i ↔ its residual; `decode` tells the direction. The prediction advances on the decoded
 // link, which both directions know when they need it.
@@ -78,10 +92,108 @@ struct Arrays {
   std::size_t node_count = 0, leaf_count = 0;
 };
 
-inline void arrays(const Arrays& a, bool forward, std::vector<std::uint8_t>* scratch) {
-  if (a.nodes && forward) links(a.nodes, a.node_count, false), planes(a.nodes, a.node_count, 4, true, scratch);
-  if (a.nodes && !forward) planes(a.nodes, a.node_count, 4, false, scratch), links(a.nodes, a.node_count, true);
-  if (a.leaves) leaves(a.leaves, a.leaf_count, forward, scratch);
+// A node's square (depth and position on that depth's grid; depth −1 where the walk from the
+// root never reached the node) and its partner: the node of the slice below over the same
+// square, or the leaf there that holds it (kNoPartner: no slice below).
+struct Square {
+  std::int8_t depth = -1;
+  std::uint16_t ix = 0, iy = 0;
+  std::uint32_t partner = 0;
+};
+constexpr int kGridDepth = 16;  // squares of one leaf-grid step
+constexpr std::uint32_t kNoPartner = 0xffffffffu;
+
+// The children of split node i of tree `a`, if its link is one the walks follow: forward (after
+// the node) and the four in range. A damaged tree is walked in one pass, without revisiting.
+inline bool children_of(const Arrays& a, std::size_t i, std::uint32_t* first) {
+  const std::uint32_t link = load32(a.nodes + 4 * i);
+  *first = link;
+  return !(link & kLeaf) && link > i && link + std::uint64_t(4) <= a.node_count;
+}
+
+// Squares and partners of every node reached from the root, each node taking the first square
+// it is given. A partner that is a leaf (or a link not followed) stays the partner of the
+// children: its leaf holds their squares too.
+inline void node_squares(const Arrays& a, const Arrays* below, std::vector<Square>* out) {
+  out->assign(a.node_count, Square{});
+  if (a.node_count == 0) return;
+  (*out)[0].depth = 0;
+  (*out)[0].partner = below && below->node_count > 0 ? 0 : kNoPartner;
+  for (std::size_t i = 0; i < a.node_count; ++i) {
+    const Square s = (*out)[i];
+    std::uint32_t first, below_first = 0;
+    if (s.depth < 0 || s.depth >= kGridDepth || !children_of(a, i, &first)) continue;
+    const bool partner_splits = s.partner != kNoPartner && children_of(*below, s.partner, &below_first);
+    for (std::uint32_t c = 0; c < 4; ++c) {
+      Square& child = (*out)[first + c];
+      if (child.depth >= 0) continue;
+      child = {std::int8_t(s.depth + 1), std::uint16_t(2 * s.ix + (c & 1)), std::uint16_t(2 * s.iy + (c >> 1)),
+               partner_splits ? below_first + c : s.partner};
+    }
+  }
+}
+
+// The bound bits the slice below has at the lower-left corner of a square whose partner is
+// `node`: the leaf holding it, down the first children where the slice below splits further;
+// 0 where no leaf is reached (no slice below, a mirror link, a damaged link).
+inline std::uint32_t bound_bits_below(const Arrays* below, std::uint32_t node) {
+  if (node == kNoPartner) return 0;
+  for (int depth = 0; depth <= kGridDepth; ++depth) {
+    const std::uint32_t link = load32(below->nodes + 4 * node);
+    if (link == kMirror) return 0;
+    if (link & kLeaf) return (link & kLow) < below->leaf_count ? load32(below->leaves + sizeof(Leaf) * (link & kLow) + 8) : 0;
+    if (!children_of(*below, node, &node)) return 0;
+  }
+  return 0;
+}
+
+// A bound's difference from its prediction with the high half zigzagged (small differences of
+// either sign become small numbers), and back.
+inline std::uint32_t zigzag_high(std::uint32_t d) {
+  const auto h = static_cast<std::uint16_t>(d >> 16);
+  const auto z = static_cast<std::uint16_t>((h << 1) ^ -(h >> 15));
+  return std::uint32_t(z) << 16 | (d & 0xffffu);
+}
+inline std::uint32_t unzigzag_high(std::uint32_t v) {
+  const auto z = static_cast<std::uint16_t>(v >> 16);
+  const auto h = static_cast<std::uint16_t>((z >> 1) ^ -(z & 1));
+  return std::uint32_t(h) << 16 | (v & 0xffffu);
+}
+
+// The tree step on the natural layout of the arrays: each leaf a node reaches gets its
+// rectangle less fb::disk_rect of the node's square and its bound as the zigzagged difference
+// from `below`'s bound at the square's corner (none: 0). A damaged tree may name a leaf twice;
+// the restore then undoes the steps in the reverse order.
+inline void leaves_from_tree(const Arrays& a, const Arrays* below, bool forward, std::vector<Square>* squares) {
+  node_squares(a, below, squares);
+  for (std::size_t k = 0; k < a.node_count; ++k) {
+    const std::size_t i = forward ? k : a.node_count - 1 - k;
+    const Square s = (*squares)[i];
+    const std::uint32_t link = load32(a.nodes + 4 * i);
+    if (s.depth < 0 || !(link & kLeaf) || link == kMirror || (link & kLow) >= a.leaf_count) continue;
+    std::uint8_t* leaf = a.leaves + sizeof(Leaf) * (link & kLow);
+    std::uint16_t rect[4];
+    disk_rect(s.depth, s.ix, s.iy, &rect[0], &rect[1], &rect[2], &rect[3]);
+    for (int j = 0; j < 4; ++j) store16(leaf + 2 * j, std::uint16_t(forward ? load16(leaf + 2 * j) - rect[j] : load16(leaf + 2 * j) + rect[j]));
+    const std::uint32_t predicted = bound_bits_below(below, s.partner);
+    const std::uint32_t bits = load32(leaf + 8);
+    store32(leaf + 8, forward ? zigzag_high(bits - predicted) : unzigzag_high(bits) + predicted);
+  }
+}
+
+// One slice's arrays; `below` is the slice one elevation down in its natural layout (the
+// filter runs down the slices, the restore up).
+inline void arrays(const Arrays& a, const Arrays* below, bool forward, std::vector<std::uint8_t>* scratch,
+                   std::vector<Square>* squares) {
+  if (forward) {
+    if (a.nodes && a.leaves) leaves_from_tree(a, below, true, squares);
+    if (a.nodes) links(a.nodes, a.node_count, false), planes(a.nodes, a.node_count, 4, true, scratch);
+    if (a.leaves) leaves(a.leaves, a.leaf_count, true, scratch);
+  } else {
+    if (a.nodes) planes(a.nodes, a.node_count, 4, false, scratch), links(a.nodes, a.node_count, true);
+    if (a.leaves) leaves(a.leaves, a.leaf_count, false, scratch);
+    if (a.nodes && a.leaves) leaves_from_tree(a, below, false, squares);
+  }
 }
 
 }  // namespace filter_detail
@@ -101,8 +213,15 @@ inline void filter_quadtrees(MaterialData* d, bool forward) {
       if (auto* l = s ? s->mutable_leaves() : nullptr) a.leaves = reinterpret_cast<std::uint8_t*>(l->Data()), a.leaf_count = l->size();
       spans.push_back(a);
     }
+  // Slices are elevation-major (index θ · phi_slices + φ): the one below is phi_slices back.
+  const std::size_t step = d->settings() && d->settings()->phi_slices() > 0 ? std::size_t(d->settings()->phi_slices()) : 0;
   std::vector<std::uint8_t> scratch;
-  for (const filter_detail::Arrays& a : spans) filter_detail::arrays(a, forward, &scratch);
+  std::vector<filter_detail::Square> squares;
+  for (std::size_t k = 0; k < spans.size(); ++k) {
+    const std::size_t i = forward ? spans.size() - 1 - k : k;
+    const filter_detail::Arrays* below = step > 0 && i >= step && spans[i - step].nodes && spans[i - step].leaves ? &spans[i - step] : nullptr;
+    filter_detail::arrays(spans[i], below, forward, &scratch, &squares);
+  }
 }
 
 }  // namespace brdfbake::fb
