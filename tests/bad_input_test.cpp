@@ -46,6 +46,10 @@ TEST(BadLibrary, EachKindOfBadEntryIsAnErrorNamingTheEntryAndTheProblem) {
       {R"({"materials": [{"name": "a", "model": "lambert", "colour": 1}]})", "unknown key 'colour'"},
       {R"({"materials": [{"model": "lambert"}]})", "materials[0]: entry needs a non-empty string 'name'"},
       {R"({"materials": [{"name": "a", "model": "lambert", "params": {"albedo": "x"}}]})", "must be a number"},
+      // A key given as null is given: not the default (flexbuffers reads absent keys as null).
+      {R"({"materials": [{"name": "a", "model": "lambert", "params": {"albedo": null}}]})", "'albedo' must be a number"},
+      {R"({"materials": [{"name": "a", "model": "lambert", "slices": null}]})", "'slices' must be a number"},
+      {R"({"materials": [{"name": "t", "model": "merl", "file": null}]})", "parameter 'file' must be a string"},
       {R"({"materials": [ {"name": "a", "model": "lambert" ]})", "invalid JSON"},
       {R"({"materials": []})", "'materials' is empty"},
       {R"({"materials": [{"name": "w", "model": "ward", "disk_map": "projected"}]})", "unbounded at the horizon"},

@@ -112,6 +112,13 @@ TEST(CommandLine, ErrorsAreOneLineOnStderrWithANonZeroExitAndNoOutput) {
   EXPECT_NE(negative.status, 0);
   EXPECT_NE(negative.err.find("--count: must not be negative"), std::string::npos) << negative.err;
   EXPECT_EQ(negative.out, "");
+  // CLI11's Range passes NaN (every comparison with it is false); a NaN n_max split nothing.
+  for (const char* n_max : {"nan", "1", "1000.5"}) {
+    const CliRun bad_n_max = brdfbake(dir, "bake \"" + dir.path("lib.json") + "\" -o \"" + dir.path("nan.brdfbake") + "\" --n-max " + n_max);
+    EXPECT_NE(bad_n_max.status, 0) << n_max;
+    EXPECT_NE(bad_n_max.err.find("--n-max: must be in (1, 1000]"), std::string::npos) << bad_n_max.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("nan.brdfbake"))) << n_max;
+  }
 }
 
 }  // namespace

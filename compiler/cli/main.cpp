@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "brdfbake/compiler/material_library.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
@@ -27,7 +28,14 @@ int main(int argc, char** argv) {
   b->add_option("--max-depth", bake.overrides.max_depth, "Quadtree depth limit")->check(CLI::Range(0, 8));
   b->add_option("--disk-map", bake.overrides.disk_map, "Disk parameterisation: equal_area (default) or projected (the paper's)")
       ->check(CLI::IsMember({"projected", "equal_area"}));
-  b->add_option("--n-max", bake.overrides.n_max, "Split while n_max * I / V < 1 (mean trials bound)")->check(CLI::Range(1.0001, 1000.0));
+  // CLI::Range lets NaN through (every comparison with it is false); the library's rule does not.
+  const CLI::Validator n_max_range(
+      [](std::string& v) {
+        double x = 0;
+        return CLI::detail::lexical_cast(v, x) && brdfbake::compiler::valid_n_max(x) ? std::string() : "must be in (1, 1000]";
+      },
+      "(1, 1000]");
+  b->add_option("--n-max", bake.overrides.n_max, "Split while n_max * I / V < 1 (mean trials bound)")->check(n_max_range);
 
   InspectArgs inspect;
   auto* i = app.add_subcommand("inspect", "Describe a baked file, per material");

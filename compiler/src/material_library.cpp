@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -41,7 +42,14 @@ void require_known_keys(const Map& m, const std::set<std::string>& allowed, cons
     }
 }
 
-bool has(const Map& m, const char* key) { return !m[key].IsNull(); }
+// Whether the key is there at all: a key given as null is given (and then fails its type
+// check), not a default (flexbuffers answers Null for absent keys and null values alike).
+bool has(const Map& m, const char* key) {
+  const auto keys = m.Keys();
+  for (size_t i = 0; i < keys.size(); ++i)
+    if (std::strcmp(keys[i].AsKey(), key) == 0) return true;
+  return false;
+}
 
 double number(const Reference& r, const std::string& label, const std::string& key) {
   if (!r.IsNumeric()) throw InputError(label + ": '" + key + "' must be a number");
@@ -69,13 +77,14 @@ void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
     throw InputError(label + ": 'disk_map' = '" + s->disk_map + "' is not one of: equal_area, projected");
   if (has(m, "n_max")) {
     s->n_max = number(m["n_max"], label, "n_max");
-    if (!(s->n_max > 1 && s->n_max <= 1000)) throw InputError(label + ": 'n_max' must be in (1, 1000]");
+    if (!valid_n_max(s->n_max)) throw InputError(label + ": 'n_max' must be in (1, 1000]");
   }
 }
 
 void apply(const SettingOverrides& o, BakeSettings* s) {
   if (o.theta_slices) s->theta_slices = *o.theta_slices;
   if (o.max_depth) s->max_depth = *o.max_depth;
+  if (o.n_max && !valid_n_max(*o.n_max)) throw InputError("n_max override " + std::to_string(*o.n_max) + " is not in (1, 1000]");
   if (o.n_max) s->n_max = *o.n_max;
   if (o.phi_slices) s->phi_slices = *o.phi_slices;
   if (o.disk_map) s->disk_map = *o.disk_map;
@@ -165,8 +174,9 @@ std::vector<ParameterValue> read_parameters(const ModelTable& table, const Map* 
   if (!table.lobe.empty()) read_lobes(table, params, label, &out);
   for (const TextParameter& p : table.text) {
     ParameterValue v{p.name, {}, p.default_value, true};
-    Reference r = params && has(*params, p.name.c_str()) ? (*params)[p.name.c_str()] : entry[p.name.c_str()];
-    if (!r.IsNull()) {
+    const bool in_params = params && has(*params, p.name.c_str());
+    if (in_params || has(entry, p.name.c_str())) {
+      const Reference r = in_params ? (*params)[p.name.c_str()] : entry[p.name.c_str()];
       if (!r.IsString()) throw InputError(label + ": parameter '" + p.name + "' must be a string");
       v.text = r.AsString().str();
       v.defaulted = false;

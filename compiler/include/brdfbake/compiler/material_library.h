@@ -28,6 +28,9 @@ struct BakeSettings {
   std::string disk_map = "equal_area";  // or "projected", the paper's map (runtime/.../disk_map.h)
 };
 
+// n_max's range, (1, 1000]: at 1 no leaf could ever stop splitting; NaN is refused.
+inline bool valid_n_max(double n_max) { return n_max > 1 && n_max <= 1000; }
+
 // Settings given on the command line; each overrides every material's value.
 struct SettingOverrides {
   std::optional<int> theta_slices, phi_slices, max_depth;
