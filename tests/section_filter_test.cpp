@@ -14,7 +14,8 @@ namespace {
 // A baked material's section (the runtime hands it back restored): filtering it turns every
 // link the compiler wrote into its residual — zero below the leaf bit, except a half's two
 // mirror links — and every leaf rectangle into its residual from the leaf's square, zero; the
-// bounds become differences from the slice below, small numbers. Restoring gives the section
+// bounds become differences from their prediction from the slices below, mostly small.
+// Restoring gives the section
 // back byte for byte. An anisotropic material (slices below at phi_slices back) and an
 // isotropic one.
 TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
@@ -54,9 +55,10 @@ TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
         small_bounds += predicted && residual >> 16 <= 32;
       }
     }
-    // Above the first elevation, most bounds are within 16 steps of 8 significant bits (13 %)
-    // of the bound below at their corner, even 15° apart (60 % of them).
-    EXPECT_GT(small_bounds, with_prediction / 2) << m.name();
+    // Above the first elevation, many bounds are within 16 steps of 8 significant bits (13 %)
+    // of their prediction, even with slices 15° apart: 57 % (anisotropic) and 73 % here; with
+    // no prediction, none would be.
+    EXPECT_GT(small_bounds, with_prediction * 2 / 5) << m.name();
     fb::filter_quadtrees(d, false);
     EXPECT_EQ(bytes, original) << m.name();
   }

@@ -7,16 +7,16 @@
 // - Leaves from the tree: walking the links gives every leaf its square, and a leaf's
 //   rectangle is a function of its square (fb::disk_rect), so it becomes a residual that is
 //   zero for every leaf the compiler writes. Its bound becomes the difference from the bound
-//   the slice one elevation below (same azimuth) has at the square's corner, zigzagged in its
-//   high half (the low half of a stored bound is zero): neighbouring elevations' trees are
-//   alike, and so are their bounds.
+//   extrapolated from the slices one and two elevations below (same azimuth) at the square's
+//   corner, zigzagged in its high half (the low half of a stored bound is zero): neighbouring
+//   elevations' trees are alike, and their bounds change smoothly.
 // - Links from breadth-first order: the k-th split node's children start at 1 + 4k, the j-th
 //   leaf node names leaf j, so links become residuals from that prediction, zero for every
 //   tree the compiler writes but a half's two mirror links.
 // - Byte planes: links as 4 planes; leaves as their 8 rectangle bytes, then the bounds as 4
 //   planes, most significant first.
 // Brushed Ward–Dür (450 quadtrees) at level 6: 139.8 KB unfiltered, 113.5 KB with the last two
-// steps, 82.9 KB with all three; the example library's file 262.0 → 214.4 → 154.5 KB.
+// steps, 74.4 KB with all three; the example library's file 262.0 → 214.4 → 142.1 KB.
 // Every step is a bijection on any bytes (residuals modulo 2^16, 2^32 or 2^31 under the kept
 // leaf bit, a zigzag, permutations; a leaf's square comes from the links alone, both directions
 // read the slice below decoded, and the restore undoes the leaves' steps in the reverse order),
@@ -93,12 +93,12 @@ struct Arrays {
 };
 
 // A node's square (depth and position on that depth's grid; depth −1 where the walk from the
-// root never reached the node) and its partner: the node of the slice below over the same
-// square, or the leaf there that holds it (kNoPartner: no slice below).
+// root never reached the node) and its partners in the two slices below: the node there over
+// the same square, or the leaf that holds it (kNoPartner: no such slice).
 struct Square {
   std::int8_t depth = -1;
   std::uint16_t ix = 0, iy = 0;
-  std::uint32_t partner = 0;
+  std::uint32_t partner[2] = {0, 0};
 };
 constexpr int kGridDepth = 16;  // squares of one leaf-grid step
 constexpr std::uint32_t kNoPartner = 0xffffffffu;
@@ -114,28 +114,30 @@ inline bool children_of(const Arrays& a, std::size_t i, std::uint32_t* first) {
 // Squares and partners of every node reached from the root, each node taking the first square
 // it is given. A partner that is a leaf (or a link not followed) stays the partner of the
 // children: its leaf holds their squares too.
-inline void node_squares(const Arrays& a, const Arrays* below, std::vector<Square>* out) {
+inline void node_squares(const Arrays& a, const Arrays* const below[2], std::vector<Square>* out) {
   out->assign(a.node_count, Square{});
   if (a.node_count == 0) return;
   (*out)[0].depth = 0;
-  (*out)[0].partner = below && below->node_count > 0 ? 0 : kNoPartner;
+  for (int b = 0; b < 2; ++b) (*out)[0].partner[b] = below[b] && below[b]->node_count > 0 ? 0 : kNoPartner;
   for (std::size_t i = 0; i < a.node_count; ++i) {
     const Square s = (*out)[i];
-    std::uint32_t first, below_first = 0;
+    std::uint32_t first;
     if (s.depth < 0 || s.depth >= kGridDepth || !children_of(a, i, &first)) continue;
-    const bool partner_splits = s.partner != kNoPartner && children_of(*below, s.partner, &below_first);
+    std::uint32_t below_first[2] = {0, 0};
+    bool splits[2];
+    for (int b = 0; b < 2; ++b) splits[b] = s.partner[b] != kNoPartner && children_of(*below[b], s.partner[b], &below_first[b]);
     for (std::uint32_t c = 0; c < 4; ++c) {
       Square& child = (*out)[first + c];
       if (child.depth >= 0) continue;
       child = {std::int8_t(s.depth + 1), std::uint16_t(2 * s.ix + (c & 1)), std::uint16_t(2 * s.iy + (c >> 1)),
-               partner_splits ? below_first + c : s.partner};
+               {splits[0] ? below_first[0] + c : s.partner[0], splits[1] ? below_first[1] + c : s.partner[1]}};
     }
   }
 }
 
-// The bound bits the slice below has at the lower-left corner of a square whose partner is
-// `node`: the leaf holding it, down the first children where the slice below splits further;
-// 0 where no leaf is reached (no slice below, a mirror link, a damaged link).
+// The bound bits a slice below has at the lower-left corner of a square whose partner is
+// `node`: the leaf holding it, down the first children where that slice splits further; 0
+// where no leaf is reached (no slice below, a mirror link, a damaged link).
 inline std::uint32_t bound_bits_below(const Arrays* below, std::uint32_t node) {
   if (node == kNoPartner) return 0;
   for (int depth = 0; depth <= kGridDepth; ++depth) {
@@ -160,11 +162,18 @@ inline std::uint32_t unzigzag_high(std::uint32_t v) {
   return std::uint32_t(h) << 16 | (v & 0xffffu);
 }
 
+// A bound predicted from the bounds one and two elevations below at the same point, b1 and b2
+// (0: none): a positive float's bits grow like its logarithm, so 2 b1 − b2 carries on the
+// change of log M from one elevation to the next (brushed Ward–Dür 82.9 → 74.4 KB, copper
+// 11.7 → 10.2 KB; b1 alone where there is no b2).
+inline std::uint32_t extrapolated(std::uint32_t b1, std::uint32_t b2) { return b1 != 0 && b2 != 0 ? 2 * b1 - b2 : b1; }
+
 // The tree step on the natural layout of the arrays: each leaf a node reaches gets its
 // rectangle less fb::disk_rect of the node's square and its bound as the zigzagged difference
-// from `below`'s bound at the square's corner (none: 0). A damaged tree may name a leaf twice;
-// the restore then undoes the steps in the reverse order.
-inline void leaves_from_tree(const Arrays& a, const Arrays* below, bool forward, std::vector<Square>* squares) {
+// from the bound extrapolated from the two slices `below` (one and two elevations down) at the
+// square's corner. A damaged tree may name a leaf twice; the restore then undoes the steps in
+// the reverse order.
+inline void leaves_from_tree(const Arrays& a, const Arrays* const below[2], bool forward, std::vector<Square>* squares) {
   node_squares(a, below, squares);
   for (std::size_t k = 0; k < a.node_count; ++k) {
     const std::size_t i = forward ? k : a.node_count - 1 - k;
@@ -175,15 +184,16 @@ inline void leaves_from_tree(const Arrays& a, const Arrays* below, bool forward,
     std::uint16_t rect[4];
     disk_rect(s.depth, s.ix, s.iy, &rect[0], &rect[1], &rect[2], &rect[3]);
     for (int j = 0; j < 4; ++j) store16(leaf + 2 * j, std::uint16_t(forward ? load16(leaf + 2 * j) - rect[j] : load16(leaf + 2 * j) + rect[j]));
-    const std::uint32_t predicted = bound_bits_below(below, s.partner);
+    const std::uint32_t predicted =
+        extrapolated(bound_bits_below(below[0], s.partner[0]), bound_bits_below(below[1], s.partner[1]));
     const std::uint32_t bits = load32(leaf + 8);
     store32(leaf + 8, forward ? zigzag_high(bits - predicted) : unzigzag_high(bits) + predicted);
   }
 }
 
-// One slice's arrays; `below` is the slice one elevation down in its natural layout (the
-// filter runs down the slices, the restore up).
-inline void arrays(const Arrays& a, const Arrays* below, bool forward, std::vector<std::uint8_t>* scratch,
+// One slice's arrays; `below` are the slices one and two elevations down in their natural
+// layout (the filter runs down the slices, the restore up).
+inline void arrays(const Arrays& a, const Arrays* const below[2], bool forward, std::vector<std::uint8_t>* scratch,
                    std::vector<Square>* squares) {
   if (forward) {
     if (a.nodes && a.leaves) leaves_from_tree(a, below, true, squares);
@@ -219,7 +229,11 @@ inline void filter_quadtrees(MaterialData* d, bool forward) {
   std::vector<filter_detail::Square> squares;
   for (std::size_t k = 0; k < spans.size(); ++k) {
     const std::size_t i = forward ? spans.size() - 1 - k : k;
-    const filter_detail::Arrays* below = step > 0 && i >= step && spans[i - step].nodes && spans[i - step].leaves ? &spans[i - step] : nullptr;
+    const filter_detail::Arrays* below[2];
+    for (std::size_t b = 0; b < 2; ++b) {
+      const std::size_t back = (b + 1) * step;
+      below[b] = step > 0 && i >= back && spans[i - back].nodes && spans[i - back].leaves ? &spans[i - back] : nullptr;
+    }
     filter_detail::arrays(spans[i], below, forward, &scratch, &squares);
   }
 }
