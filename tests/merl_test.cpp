@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 
+#include "brdfbake/baked_library_generated.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
 #include "chi_square.h"
@@ -54,6 +57,21 @@ TEST(Merl, ReadsTheBinaryLayoutWithTheReferenceIndexing) {
   if ((g / 180) % 90 > 86) {
     EXPECT_EQ(m.eval_rgb(grazing_i, grazing_o).r, 0.0f);
   }
+}
+
+// The table the runtime evaluates is the file's, bit for bit, after the compressed section's
+// round trip (the filter puts it in byte planes before zstd and back after).
+TEST(Merl, TheBakedTableIsTheFilesTableBitForBit) {
+  TempDir dir;
+  compiler::write_merl_file(dir.path("m.binary"), synthetic_table());
+  const std::string baked = bake_json(dir, library_json({R"({"name": "m", "model": "merl", "file": "m.binary"})"}, R"({"slices": 4})"));
+  const std::vector<float> rgb = compiler::read_merl_file(dir.path("m.binary"), "test");
+  EXPECT_LT(std::filesystem::file_size(baked), rgb.size() * sizeof(float)) << "the section is compressed, so filtered";
+  auto lib = open_library(baked);
+  const auto* d = flatbuffers::GetRoot<fb::MaterialData>(lib->find("m")->section_data());
+  ASSERT_NE(d->measured_rgb(), nullptr);
+  ASSERT_EQ(d->measured_rgb()->size(), rgb.size());
+  EXPECT_EQ(std::memcmp(d->measured_rgb()->data(), rgb.data(), rgb.size() * sizeof(float)), 0);
 }
 
 TEST(Merl, MeasuredMaterialSamplesItsPdf) {

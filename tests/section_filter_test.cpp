@@ -32,7 +32,7 @@ TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
     std::vector<std::uint32_t> raw_bounds;
     for (const fb::Slice* s : *d->slices())
       for (const fb::Leaf* l : *s->leaves()) raw_bounds.push_back(flatbuffers::ReadScalar<std::uint32_t>(reinterpret_cast<const std::uint8_t*>(l) + 8));
-    fb::filter_quadtrees(d, true);
+    fb::filter_section(d, true);
     ASSERT_NE(bytes, original);
     std::size_t leaf = 0, small_bounds = 0, with_prediction = 0;
     for (const fb::Slice* s : *d->slices()) {
@@ -59,7 +59,7 @@ TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
     // of their prediction, even with slices 15° apart: 57 % (anisotropic) and 73 % here; with
     // no prediction, none would be.
     EXPECT_GT(small_bounds, with_prediction * 2 / 5) << m.name();
-    fb::filter_quadtrees(d, false);
+    fb::filter_section(d, false);
     EXPECT_EQ(bytes, original) << m.name();
   }
   EXPECT_TRUE(lib->material(0).phi_slices() > 1 || lib->material(1).phi_slices() > 1);
@@ -92,12 +92,12 @@ TEST(SectionFilter, ArbitraryArraysRoundTripBothWays) {
       for (std::size_t i = 0; i < s->leaves()->size() * sizeof(fb::Leaf); ++i) leaves[i] = std::uint8_t(rng.next_u32());
     }
     const std::vector<std::uint8_t> random = bytes;
-    fb::filter_quadtrees(d, true);
+    fb::filter_section(d, true);
     ASSERT_NE(bytes, random) << round;
-    fb::filter_quadtrees(d, false);
+    fb::filter_section(d, false);
     ASSERT_EQ(bytes, random) << "filter then restore, round " << round;
-    fb::filter_quadtrees(d, false);
-    fb::filter_quadtrees(d, true);
+    fb::filter_section(d, false);
+    fb::filter_section(d, true);
     ASSERT_EQ(bytes, random) << "restore then filter, round " << round;
   }
 }

@@ -88,7 +88,7 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   out.content_hash = content_hash(spec);
   out.raw_size = b.GetSize();
   std::vector<std::uint8_t> filtered(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize());
-  fb::filter_quadtrees(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
+  fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
   std::vector<std::uint8_t> packed(ZSTD_compressBound(filtered.size()));
   const std::size_t n = ZSTD_compress(packed.data(), packed.size(), filtered.data(), filtered.size(), compression_level(filtered.size()));
   if (!ZSTD_isError(n) && n < b.GetSize() * 9 / 10) {

@@ -245,7 +245,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       flatbuffers::Verifier inner(section, section_size);
       if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification");
       if (inflated) {
-        fb::filter_quadtrees(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
+        fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
         flatbuffers::Verifier restored(section, section_size);
         if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification once its quadtrees are restored");
       }
