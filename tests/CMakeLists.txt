@@ -32,7 +32,7 @@ add_executable(brdfbake_tests
   sample_consistency_test.cpp
   chi_square.cpp
   test_support.cpp)
-target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler GTest::gtest_main brdfbake_warnings)
+target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler GTest::gtest_main zstd::libzstd_shared brdfbake_warnings)
 target_include_directories(brdfbake_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # white-box tests of runtime parts
 target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>")
 add_dependencies(brdfbake_tests brdfbake)

@@ -6,7 +6,11 @@
 #include <fstream>
 #include <vector>
 
+#include <zstd.h>
+
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/random.h"
+#include "brdfbake/section_filter.h"
 #include "brdfbake/slice_half.h"
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
@@ -135,13 +139,16 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
   EXPECT_NE(error.find("does-not-exist"), std::string::npos);
 }
 
-// A file whose only material is `section` (an uncompressed MaterialData), as the writer lays it out.
-void write_single_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& section) {
+// A file whose only material is `section`, as the writer lays it out: uncompressed, or the
+// bytes of a zstd frame of a section `raw_size` long once inflated.
+void write_single_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& section,
+                               fb::Compression compression = fb::Compression::none, std::size_t raw_size = 0) {
   flatbuffers::FlatBufferBuilder b;
   b.ForceVectorAlignment(section.size(), 1, 16);
   const auto bytes = b.CreateVector(section);
+  const std::size_t raw = compression == fb::Compression::none ? section.size() : raw_size;
   const auto entry = fb::CreateMaterialEntry(b, b.CreateString(std::string(m.name())), static_cast<fb::Model>(m.model()),
-                                             m.content_hash(), fb::Compression::none, section.size(), bytes);
+                                             m.content_hash(), compression, raw, bytes);
   fb::FinishSizePrefixedLibraryBuffer(b, fb::CreateLibrary(b, kFormatVersion, b.CreateString("test"), b.CreateVector(&entry, 1)));
   write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
@@ -163,6 +170,66 @@ std::string tampered_open_error(const TempDir& dir, const Material& m, Change&& 
   std::string error;
   EXPECT_FALSE(t.open(path, &error));
   return error;
+}
+
+// Damage behind a sound zstd frame: bytes flipped in a section after the filter and before
+// compression, so that the runtime's restore walks damaged trees (links, rectangle and bound
+// residuals, the planes). The open then fails with a message naming the file, or the material
+// samples finitely. An anisotropic material (half and whole slices, the slices below at
+// phi_slices back) and an isotropic one.
+TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({analytic_catalogue()[4].json, analytic_catalogue()[3].json}, R"({"slices": 6})")));
+  const std::string path = dir.path("damaged.brdfbake");
+  detail::Pcg32 rng(2024);
+  std::size_t rejected = 0, opened = 0;
+  for (std::size_t k = 0; k < lib->size(); ++k) {
+    const Material& m = lib->material(k);
+    std::vector<std::uint8_t> filtered(m.section_data(), m.section_data() + m.section_size());
+    fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
+    for (int round = 0; round < 150; ++round) {
+      std::vector<std::uint8_t> damaged = filtered;
+      for (int flips = 1 + int(rng.next_u32() % 4); flips > 0; --flips) damaged[rng.next_u32() % damaged.size()] ^= std::uint8_t(1 + rng.next_u32() % 255);
+      std::vector<std::uint8_t> frame(ZSTD_compressBound(damaged.size()));
+      const std::size_t n = ZSTD_compress(frame.data(), frame.size(), damaged.data(), damaged.size(), 3);
+      ASSERT_FALSE(ZSTD_isError(n));
+      frame.resize(n);
+      write_single_section_file(path, m, frame, fb::Compression::zstd, damaged.size());
+      Library t;
+      std::string error;
+      if (!t.open(path, &error)) {
+        EXPECT_NE(error.find("damaged.brdfbake"), std::string::npos) << error;
+        ++rejected;
+        continue;
+      }
+      ++opened;
+      const Material& d = t.material(0);
+      for (double theta : {0.0, 40.0, 85.0}) {
+        const BsdfSample s = d.sample(incident(theta, 20), 0.37f, 0.71f);
+        if (s.ok()) {
+          EXPECT_TRUE(std::isfinite(s.pdf) && s.pdf > 0 && std::isfinite(s.weight.r)) << m.name() << " round " << round;
+        }
+        BsdfSample batch[64];
+        for (std::size_t i = 0, made = d.sample_batch(incident(theta, 20), round, batch, 64); i < made; ++i)
+          if (batch[i].ok()) {
+            EXPECT_TRUE(std::isfinite(batch[i].pdf) && std::isfinite(batch[i].weight.r));
+          }
+      }
+    }
+  }
+  // Most damage is caught (a flipped bound no longer matches its slice's envelope, a flipped
+  // link breaks the tree: 273 of the 300 here), and the clean section itself opens, so the
+  // frame is written right.
+  EXPECT_GT(rejected, 200u);
+  EXPECT_EQ(rejected + opened, 300u);
+  std::vector<std::uint8_t> clean(lib->material(0).section_data(), lib->material(0).section_data() + lib->material(0).section_size());
+  fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(clean.data()), true);
+  std::vector<std::uint8_t> frame(ZSTD_compressBound(clean.size()));
+  frame.resize(ZSTD_compress(frame.data(), frame.size(), clean.data(), clean.size(), 3));
+  write_single_section_file(path, lib->material(0), frame, fb::Compression::zstd, clean.size());
+  Library t;
+  std::string error;
+  EXPECT_TRUE(t.open(path, &error)) << error;
 }
 
 // Leaves that pass the FlatBuffers verifier but not the runtime's own checks: a rectangle past
