@@ -15,9 +15,8 @@ namespace {
 // link the compiler wrote into its residual — zero below the leaf bit, except a half's two
 // mirror links — and every leaf rectangle into its residual from the leaf's square, zero; the
 // bounds become differences from their prediction from the slices below, mostly small.
-// Restoring gives the section
-// back byte for byte. An anisotropic material (slices below at phi_slices back) and an
-// isotropic one.
+// Restoring gives the section back byte for byte. An anisotropic material (slices below at
+// phi_slices back) and an isotropic one.
 TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
   TempDir dir;
   auto lib = open_library(bake_json(dir, library_json({analytic_catalogue()[4].json, analytic_catalogue()[3].json}, R"({"slices": 6})")));
