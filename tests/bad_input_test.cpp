@@ -153,6 +153,16 @@ void write_single_section_file(const std::string& path, const Material& m, const
   write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
 
+// A file whose only material is m with `filtered` (a section through fb::filter_section) as
+// its zstd frame, as the writer compresses it.
+void write_compressed_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& filtered) {
+  std::vector<std::uint8_t> frame(ZSTD_compressBound(filtered.size()));
+  const std::size_t n = ZSTD_compress(frame.data(), frame.size(), filtered.data(), filtered.size(), 3);
+  ASSERT_FALSE(ZSTD_isError(n));
+  frame.resize(n);
+  write_single_section_file(path, m, frame, fb::Compression::zstd, filtered.size());
+}
+
 // A file holding only a copy of m's section, changed in place by change(fb::MaterialData*).
 template <class Change>
 void write_tampered_copy(const std::string& path, const Material& m, Change&& change) {
@@ -187,14 +197,16 @@ TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
     const Material& m = lib->material(k);
     std::vector<std::uint8_t> filtered(m.section_data(), m.section_data() + m.section_size());
     fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
+    {  // undamaged, the section opens: the frame is written right
+      write_compressed_section_file(path, m, filtered);
+      Library t;
+      std::string error;
+      EXPECT_TRUE(t.open(path, &error)) << m.name() << ": " << error;
+    }
     for (int round = 0; round < 150; ++round) {
       std::vector<std::uint8_t> damaged = filtered;
       for (int flips = 1 + int(rng.next_u32() % 4); flips > 0; --flips) damaged[rng.next_u32() % damaged.size()] ^= std::uint8_t(1 + rng.next_u32() % 255);
-      std::vector<std::uint8_t> frame(ZSTD_compressBound(damaged.size()));
-      const std::size_t n = ZSTD_compress(frame.data(), frame.size(), damaged.data(), damaged.size(), 3);
-      ASSERT_FALSE(ZSTD_isError(n));
-      frame.resize(n);
-      write_single_section_file(path, m, frame, fb::Compression::zstd, damaged.size());
+      write_compressed_section_file(path, m, damaged);
       Library t;
       std::string error;
       if (!t.open(path, &error)) {
@@ -218,18 +230,9 @@ TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
     }
   }
   // Most damage is caught (a flipped bound no longer matches its slice's envelope, a flipped
-  // link breaks the tree: 273 of the 300 here), and the clean section itself opens, so the
-  // frame is written right.
+  // link breaks the tree: 273 of the 300 here).
   EXPECT_GT(rejected, 200u);
   EXPECT_GT(opened, 0u);  // some damage is harmless to the structure, and those files must sample
-  std::vector<std::uint8_t> clean(lib->material(0).section_data(), lib->material(0).section_data() + lib->material(0).section_size());
-  fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(clean.data()), true);
-  std::vector<std::uint8_t> frame(ZSTD_compressBound(clean.size()));
-  frame.resize(ZSTD_compress(frame.data(), frame.size(), clean.data(), clean.size(), 3));
-  write_single_section_file(path, lib->material(0), frame, fb::Compression::zstd, clean.size());
-  Library t;
-  std::string error;
-  EXPECT_TRUE(t.open(path, &error)) << error;
 }
 
 // Leaves that pass the FlatBuffers verifier but not the runtime's own checks: a rectangle past
