@@ -6,6 +6,7 @@
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "disk_geometry.h"
+#include "test_support.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -52,8 +53,8 @@ TEST(DiskGeometry, TheIntegerLeafRectangleIsTheFittedRectangleOnTheGrid) {
         double fx0, fy0, fx1, fy1;
         std::uint16_t ex0, ey0, ew, eh;
         if (fit_rect_to_disk(cx, cy, cx + size, cy + size, &fx0, &fy0, &fx1, &fy1)) {
-          fb::encode_span(fx0, fx1, cx, cx + size, &ex0, &ew);
-          fb::encode_span(fy0, fy1, cy, cy + size, &ey0, &eh);
+          test::encode_span(fx0, fx1, cx, cx + size, &ex0, &ew);
+          test::encode_span(fy0, fy1, cy, cy + size, &ey0, &eh);
           ++in_disk;
         } else {
           ex0 = static_cast<std::uint16_t>((cx + 1) / fb::kRectQuantum), ey0 = static_cast<std::uint16_t>((cy + 1) / fb::kRectQuantum);

@@ -36,8 +36,8 @@ TEST(QuadtreeBuilder, ProbesRaiseABoundThatMissedANarrowPeak) {
   for (int k = 0; k < 40; ++k) {
     const double x0 = mx - size * (0.1 + 0.8 * rng.next_double()), y0 = my - size * (0.1 + 0.8 * rng.next_double());
     std::uint16_t qx, qy, qw, qh;
-    fb::encode_span(x0, x0 + size, x0, x0 + size, &qx, &qw);
-    fb::encode_span(y0, y0 + size, y0, y0 + size, &qy, &qh);
+    encode_span(x0, x0 + size, x0, x0 + size, &qx, &qw);
+    encode_span(y0, y0 + size, y0, y0 + size, &qy, &qh);
     const fb::Leaf leaf(qx, qy, qw, qh, 0.0f);
     std::uint64_t evaluations = 0;
     const double low = 0.97 * peak;

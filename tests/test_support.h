@@ -1,13 +1,16 @@
 // Helpers shared by the tests: temporary folders, baking a library given as JSON text.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "brdfbake/compiler/material_library.h"
+#include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
 
@@ -87,6 +90,22 @@ inline void probe_fractions(double a, double b, int k, double* u, double* v) {
   if (k % 4 != 3) return;
   double& hugged = (k / 4) % 2 == 0 ? *u : *v;
   hugged = hugged < 0.5 ? 0.5 * std::pow(2 * hugged, 20) : 1 - 0.5 * std::pow(2 * (1 - hugged), 20);
+}
+
+// Grid steps of [lo, hi] rounded outwards but kept within [cell_lo, cell_hi] (grid points
+// themselves): writes the corner step and the side minus one step. Leaves the compiler writes
+// take fb::disk_rect of their square; tests place rectangles anywhere with this (and check
+// disk_rect against it, applied to fit_rect_to_disk).
+inline void encode_span(double lo, double hi, double cell_lo, double cell_hi, std::uint16_t* corner, std::uint16_t* side) {
+  const double c0 = std::round((cell_lo + 1) / fb::kRectQuantum), c1 = std::round((cell_hi + 1) / fb::kRectQuantum);
+  double k0 = std::max(c0, std::floor((lo + 1) / fb::kRectQuantum));
+  double k1 = std::min(c1, std::ceil((hi + 1) / fb::kRectQuantum));
+  if (k1 <= k0) {  // a degenerate span (the disk touches the cell in a point) still gets one step
+    if (k0 + 1 <= c1) k1 = k0 + 1;
+    else k0 = k1 - 1;
+  }
+  *corner = static_cast<std::uint16_t>(k0);
+  *side = static_cast<std::uint16_t>(k1 - k0 - 1);
 }
 
 }  // namespace brdfbake::test

@@ -31,20 +31,6 @@ inline bool leaf_rect_valid(const Leaf& l) {
   return std::uint32_t(l.x0()) + l.width() + 1 <= kRectSteps && std::uint32_t(l.y0()) + l.height() + 1 <= kRectSteps;
 }
 
-// Grid steps of [lo, hi] rounded outwards but kept within [cell_lo, cell_hi] (grid points
-// themselves): writes the corner step and the side minus one step.
-inline void encode_span(double lo, double hi, double cell_lo, double cell_hi, std::uint16_t* corner, std::uint16_t* side) {
-  const double c0 = std::round((cell_lo + 1) / kRectQuantum), c1 = std::round((cell_hi + 1) / kRectQuantum);
-  double k0 = std::max(c0, std::floor((lo + 1) / kRectQuantum));
-  double k1 = std::min(c1, std::ceil((hi + 1) / kRectQuantum));
-  if (k1 <= k0) {  // a degenerate span (the disk touches the cell in a point) still gets one step
-    if (k0 + 1 <= c1) k1 = k0 + 1;
-    else k0 = k1 - 1;
-  }
-  *corner = static_cast<std::uint16_t>(k0);
-  *side = static_cast<std::uint16_t>(k1 - k0 - 1);
-}
-
 // The rectangle a leaf of square (depth, ix, iy) stores (the square is the (ix, iy)-th of side
 // 65536 >> depth steps): the bounding box of the square's part of the disk, rounded outwards
 // to the grid and kept within the square, or a one-step sliver at the square's corner when the
