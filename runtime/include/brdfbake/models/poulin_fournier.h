@@ -40,6 +40,7 @@ struct PoulinFournier {
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
   LobePower power;  // r^n
+  int tail_exponent = 0;  // ⌊n⌋ up to 4096: r^tail_exponent ≥ r^n for r ≤ 1
 
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2], period = 2 + c[3], height = c[4], tangent = c[5];
@@ -48,6 +49,7 @@ struct PoulinFournier {
     floor_half = std::sqrt(std::max(0.0, 1 - height * height));
     lobe_norm = ks * (n + 2) / (2 * kPi);
     power.set(n);
+    tail_exponent = n >= 0 ? static_cast<int>(std::min(std::floor(n), 4096.0)) : 0;
     return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
   }
   bool anisotropic() const { return height > -1; }
@@ -235,18 +237,25 @@ struct PoulinFournier {
     const double iu = -wi.x * ty + wi.y * tx;
     const double ri = std::sqrt(iu * iu + ci * ci), cosio = dot(wi, wo);
     const Section sc = o.sectioned ? o.section : section(std::atan2(iu, ci), ci, iu, ri, o);
-    double total = 0;
-    if (sc.b > sc.a) {
-      total += ri * sc.lambert;
-      if (lobe_norm > 0) total += lobe_norm * lobe_integral(sc.a, sc.b, sc.psi, o.psi, ri * o.r, ri * o.r * sc.cos_io, cosio);
-    }
+    const bool arc = sc.b > sc.a;
+    const double lambert = arc ? ri * sc.lambert : 0.0;
+    double floor_part = 0;
     const double seen = sc.floor_seen;
     if (seen > 0) {
       const double r = dot(o.mirror, wi);
       const double floor_brdf = kd * kInvPi + (r > 0 ? lobe_norm * power(r) : 0.0);
-      total += seen * floor_brdf * ci * co;
+      floor_part = seen * floor_brdf * ci * co;
     }
-    return total / (period * ci * co);
+    // The arc's lobe is left out where all it could add is below 2^-60 of the rest, which it
+    // would not move by more than an ulp: away from the streak r^n is that small along the whole
+    // arc. In the paper shape's bake 21 % of the lobes have peak^n < 1e-12; skipping them took
+    // it from 1.51–1.53 to 1.47–1.48 s (one core, 4 interleaved runs), the same bytes.
+    double lobe = 0;
+    if (arc && lobe_norm > 0) {
+      const double negligible = 0x1p-60 * (lambert + floor_part) / lobe_norm;
+      lobe = lobe_norm * lobe_integral(sc.a, sc.b, sc.psi, o.psi, ri * o.r, ri * o.r * sc.cos_io, cosio, negligible);
+    }
+    return (lambert + lobe + floor_part) / (period * ci * co);
   }
 
  private:
@@ -255,11 +264,16 @@ struct PoulinFournier {
   // components of wi and wo), B = A cos(ψi − ψo) − wi·wo.
   // Inlined into eval by request: left out of line (GCC 12 stops inlining it at this size) an
   // evaluation took 8 % more instructions and ~4 % more time (scratch loop over 1.9 M points).
-  [[gnu::always_inline]] inline double lobe_integral(double a, double b, double psi_i, double psi_o, double big_a, double a_cos_io, double cosio) const {
+  // Returns 0 when the integral is certainly at most `negligible`.
+  [[gnu::always_inline]] inline double lobe_integral(double a, double b, double psi_i, double psi_o, double big_a, double a_cos_io, double cosio,
+                                                     double negligible) const {
     // (n·wi)(n·wo) = (ri ro / 2)[cos(2ψ − ψi − ψo) + cos(ψi − ψo)], r = 2 (n·wi)(n·wo) − wi·wo.
     const double big_b = a_cos_io - cosio;
     const double peak = big_a + big_b;
     if (!(peak > 0)) return 0.0;
+    // On the arc r ≤ peak ≤ 1 and (n·wi)(n·wo) = (r + wi·wo)/2 ≤ (peak + wi·wo)/2, so the integral
+    // is at most peak^n (b − a)(peak + wi·wo)/2, and peak^n ≤ peak^⌊n⌋ (≤ 4096: squarings only).
+    if (whole_power(peak, tail_exponent) * (b - a) * 0.5 * (peak + cosio) <= negligible) return 0.0;
     const double centre = 0.5 * (psi_i + psi_o);
     // Near the peak the lobe is ≈ exp(−(ψ − ψ*)² / (2 w²)), w² = peak / (4 n A).
     const double width = std::sqrt(peak / (4 * std::max(n, 1.0) * big_a));
