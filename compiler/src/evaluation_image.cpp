@@ -746,9 +746,16 @@ double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incid
 }
 
 void EvaluationImage::transpose_level_zero() {
+  // In tiles of 16 × 16: swapping along whole rows walked down a column of the other side, a
+  // cache line a swap. Brushed Ward–Dür's images (a fifth of its slices, at φ = 90°, transpose)
+  // 0.249–0.257 → 0.225–0.244 s, its bake 0.452–0.460 → 0.447–0.452 s (one core, interleaved).
   auto transpose = [](auto& t, int side) {
-    for (int j = 0; j < side; ++j)
-      for (int i = j + 1; i < side; ++i) std::swap(t[std::size_t(j) * side + i], t[std::size_t(i) * side + j]);
+    constexpr int kTile = 16;
+    for (int j0 = 0; j0 < side; j0 += kTile)
+      for (int i0 = j0; i0 < side; i0 += kTile)
+        for (int j = j0; j < std::min(j0 + kTile, side); ++j)
+          for (int i = std::max(i0, j + 1); i < std::min(i0 + kTile, side); ++i)
+            std::swap(t[std::size_t(j) * side + i], t[std::size_t(i) * side + j]);
   };
   transpose(vertices_, res_ + 1);
   transpose(scratch.vertex_known, res_ + 1);  // for checked_integral
