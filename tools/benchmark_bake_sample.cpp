@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +17,8 @@
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
+
+#include "pin_to_cpu.h"
 
 using namespace brdfbake;
 using Clock = std::chrono::steady_clock;
@@ -160,10 +164,11 @@ void print_row(const Row& r) {
 
 }  // namespace
 
-int run_benchmark(const std::string& library, const std::string& measured_file) {
+int run_benchmark(const std::string& library, const std::string& measured_file, int cpu) {
   const std::string dir = (std::filesystem::temp_directory_path() / "brdfbake-bench").string();
   std::filesystem::create_directories(dir);
-  std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded)\n\n", library.c_str());
+  std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded); %s\n\n",
+              library.c_str(), tools::pinned_to(cpu).c_str());
   std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %6s %8s %6s %7s | %9s %9s %9s\n", "material", "model",
               "bake60 s", "bake90 s", "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio",
               "ns/blend", "ratio", "pdf ns", "rvar cos", "rvar smp", "rvar bld");
@@ -212,9 +217,13 @@ int main(int argc, char** argv) {
   std::string library = "examples/library.json", merl;
   app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
   app.add_option("merl", merl, "a MERL .binary file (default: a synthetic table)")->check(CLI::ExistingFile);
+  int cpu = -1;
+  app.add_option("--cpu", cpu, "the CPU to run on (default: the one it starts on)")->check(CLI::Range(0, 4095));
   CLI11_PARSE(app, argc, argv);
   try {
-    return run_benchmark(library, merl);
+    const int pinned = tools::pin_to_cpu(cpu);
+    if (cpu >= 0 && pinned < 0) throw std::runtime_error("cannot run on CPU " + std::to_string(cpu));
+    return run_benchmark(library, merl, pinned);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake_benchmark: %s\n", e.what());
     return 1;

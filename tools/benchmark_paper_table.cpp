@@ -4,11 +4,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <map>
 
 #include <CLI/CLI.hpp>
 
 #include "brdfbake/compiler/bake.h"
+
+#include "pin_to_cpu.h"
 
 using namespace brdfbake;
 
@@ -40,14 +44,14 @@ double bake_seconds(const compiler::MaterialSpec& spec, const std::string& out, 
 
 }  // namespace
 
-int print_table(const std::string& library) {
+int print_table(const std::string& library, int cpu) {
   const std::string out = (std::filesystem::temp_directory_path() / "brdfbake-paper-table.brdfbake").string();
   compiler::SettingOverrides o60, o90;
   o60.theta_slices = 60;
   o90.theta_slices = 90;
   const auto specs60 = compiler::load_material_library(library, o60);
   const auto specs90 = compiler::load_material_library(library, o90);
-  std::printf("library %s, one thread\n\n", library.c_str());
+  std::printf("library %s, one thread; %s\n\n", library.c_str(), tools::pinned_to(cpu).c_str());
   std::printf("%-18s %-16s %7s | %9s %9s %7s | %9s %9s %7s | %9s %7s\n", "material", "paper row", "slices", "ours 60", "paper 60",
               "×", "ours 90", "paper 90", "×", "bytes 90", "trials");
   double sum60 = 0, sum90 = 0, paper60 = 0, paper90 = 0, worst90 = 0;
@@ -73,9 +77,13 @@ int main(int argc, char** argv) {
   CLI::App app{"brdfbake_paper_table: the paper's Table 1 beside this machine's one-thread bakes"};
   std::string library = "examples/paper_models.json";
   app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
+  int cpu = -1;
+  app.add_option("--cpu", cpu, "the CPU to run on (default: the one it starts on)")->check(CLI::Range(0, 4095));
   CLI11_PARSE(app, argc, argv);
   try {
-    return print_table(library);
+    const int pinned = tools::pin_to_cpu(cpu);
+    if (cpu >= 0 && pinned < 0) throw std::runtime_error("cannot run on CPU " + std::to_string(cpu));
+    return print_table(library, pinned);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake_paper_table: %s\n", e.what());
     return 1;
