@@ -1,6 +1,6 @@
 // Benchmarks run on one CPU: a machine's CPUs need not be equally fast (on this project's
-// 2-vCPU machine one ran bakes 5–28 % slower than the other), and a process the scheduler moves between
-// them mid-run measures a peer on one and brdfbake on the other. Linux only; elsewhere a no-op.
+// 2-vCPU machine one ran bakes 5–28 % slower than the other), and a process the scheduler
+// moves between them mid-run measures a peer on one and brdfbake on the other. Linux only.
 #pragma once
 
 #include <string>
