@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -218,12 +217,10 @@ int main(int argc, char** argv) {
   app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
   app.add_option("merl", merl, "a MERL .binary file (default: a synthetic table)")->check(CLI::ExistingFile);
   int cpu = -1;
-  app.add_option("--cpu", cpu, "the CPU to run on (default: the one it starts on)")->check(CLI::Range(0, 4095));
+  tools::add_cpu_option(app, &cpu);
   CLI11_PARSE(app, argc, argv);
   try {
-    const int pinned = tools::pin_to_cpu(cpu);
-    if (cpu >= 0 && pinned < 0) throw std::runtime_error("cannot run on CPU " + std::to_string(cpu));
-    return run_benchmark(library, merl, pinned);
+    return run_benchmark(library, merl, tools::pin_as_asked(cpu));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake_benchmark: %s\n", e.what());
     return 1;

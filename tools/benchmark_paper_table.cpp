@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <map>
 
@@ -78,12 +77,10 @@ int main(int argc, char** argv) {
   std::string library = "examples/paper_models.json";
   app.add_option("library", library, "material library (JSON)")->check(CLI::ExistingFile);
   int cpu = -1;
-  app.add_option("--cpu", cpu, "the CPU to run on (default: the one it starts on)")->check(CLI::Range(0, 4095));
+  tools::add_cpu_option(app, &cpu);
   CLI11_PARSE(app, argc, argv);
   try {
-    const int pinned = tools::pin_to_cpu(cpu);
-    if (cpu >= 0 && pinned < 0) throw std::runtime_error("cannot run on CPU " + std::to_string(cpu));
-    return print_table(library, pinned);
+    return print_table(library, tools::pin_as_asked(cpu));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake_paper_table: %s\n", e.what());
     return 1;

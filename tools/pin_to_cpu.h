@@ -3,7 +3,10 @@
 // moves between them mid-run measures a peer on one and brdfbake on the other. Linux only.
 #pragma once
 
+#include <stdexcept>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #if defined(__linux__)
 #include <sched.h>
@@ -25,6 +28,19 @@ inline int pin_to_cpu(int cpu) {
   (void)cpu;
   return -1;
 #endif
+}
+
+// The --cpu option of a benchmark, into *cpu (left at −1: the CPU it starts on).
+inline void add_cpu_option(CLI::App& app, int* cpu) {
+  app.add_option("--cpu", *cpu, "the CPU to run on (default: the one it starts on)")->check(CLI::Range(0, 4095));
+}
+
+// pin_to_cpu, failing loudly when the CPU asked for cannot be had (a default that cannot is
+// only reported, by pinned_to).
+inline int pin_as_asked(int cpu) {
+  const int pinned = pin_to_cpu(cpu);
+  if (cpu >= 0 && pinned < 0) throw std::runtime_error("cannot run on CPU " + std::to_string(cpu));
+  return pinned;
 }
 
 // For a table's header: "pinned to CPU n", or that it is not.
