@@ -4,24 +4,13 @@
 // Coefficients: [kd, ks, n].
 #pragma once
 #include <cmath>
-#include <cstddef>
+#include "brdfbake/models/diffuse_and_lobe.h"
 #include "brdfbake/models/elementary.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
 
-struct Phong {
-  static constexpr std::size_t kCoefficients = 3;
-  // f is affine in these coefficients taken together (kd, ks): see Channels in models.h.
-  static constexpr unsigned kLinearCoefficients = 0b11;
-  double kd = 0.5, ks = 0.5, n = 100;
-  LobePower power;
-
-  bool load(const double* c) {
-    kd = c[0], ks = c[1], n = c[2];
-    power.set(n);
-    return n >= 0;
-  }
+struct Phong : DiffuseAndLobe {
   double eval(const Dir& wi, const Dir& wo) const {
     if (wi.z <= 0 || wo.z <= 0) return 0.0;
     const double c = dot(reflect_about_normal(wo), wi);
