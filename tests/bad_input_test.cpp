@@ -163,6 +163,13 @@ void write_compressed_section_file(const std::string& path, const Material& m, c
   write_single_section_file(path, m, frame, fb::Compression::zstd, filtered.size());
 }
 
+// Bakes one material (its library entry, with the library's `defaults`) in `dir` and opens the
+// file into *lib.
+void open_baked(const TempDir& dir, const std::string& material, const std::string& defaults, Library* lib) {
+  std::string error;
+  ASSERT_TRUE(lib->open(bake_json(dir, library_json({material}, defaults)), &error)) << error;
+}
+
 // A file holding only a copy of m's section, changed in place by change(fb::MaterialData*).
 template <class Change>
 void write_tampered_copy(const std::string& path, const Material& m, Change&& change) {
@@ -240,8 +247,7 @@ TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
 TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   TempDir dir;
   Library lib;
-  std::string error;
-  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, analytic_catalogue()[3].json, R"({"slices": 4})", &lib));
   const Material& m = lib.material(0);
   const std::vector<std::uint8_t> section(m.section_data(), m.section_data() + m.section_size());
   auto tampered = [&](auto&& change) {
@@ -253,6 +259,7 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   // The repacked file itself is sound: what fails below fails for the change made.
   write_single_section_file(dir.path("repacked.brdfbake"), m, section);
   Library repacked;
+  std::string error;
   ASSERT_TRUE(repacked.open(dir.path("repacked.brdfbake"), &error)) << error;
 
   const std::string rect = tampered([](fb::Leaf* l) { l->mutate_x0(65535), l->mutate_width(7); });
@@ -269,8 +276,7 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
 TEST(BadBakedFile, TamperedHalvesAreRejectedNamingTheSliceAndTheProblem) {
   TempDir dir;
   Library lib;
-  std::string error;
-  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, analytic_catalogue()[3].json, R"({"slices": 4})", &lib));
   const Material& m = lib.material(0);
   const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
   ASSERT_EQ(data->slices()->Get(2)->half(), fb::SliceHalf::lower);  // an isotropic material's slice
@@ -305,13 +311,13 @@ TEST(BadBakedFile, TamperedHalvesAreRejectedNamingTheSliceAndTheProblem) {
 TEST(BadBakedFile, AnIntegralFarBelowItsEnvelopeEndsEverySamplingCall) {
   TempDir dir;
   Library lib;
-  std::string error;
-  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[3].json}, R"({"slices": 4})")), &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, analytic_catalogue()[3].json, R"({"slices": 4})", &lib));
   const Material& m = lib.material(0);
   write_tampered_copy(dir.path("tiny.brdfbake"), m, [](fb::MaterialData* d) {
     for (flatbuffers::uoffset_t i = 0; i < d->slices()->size(); ++i) ASSERT_TRUE(d->mutable_slices()->GetMutableObject(i)->mutate_integral(1e-300));
   });
   Library t;
+  std::string error;
   ASSERT_TRUE(t.open(dir.path("tiny.brdfbake"), &error)) << error;
   const Material& tiny = t.material(0);
   std::vector<BsdfSample> out(256);
@@ -329,13 +335,13 @@ TEST(BadBakedFile, AnAzimuthalPeriodOutOfRangeIsRejected) {
     if (c.anisotropic && !c.expensive && aniso == nullptr) aniso = &c;
   ASSERT_NE(aniso, nullptr);
   Library lib;
-  std::string error;
-  ASSERT_TRUE(lib.open(bake_json(dir, library_json({aniso->json}, R"({"slices": 3, "phi_slices": 3})")), &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, aniso->json, R"({"slices": 3, "phi_slices": 3})", &lib));
   const Material& m = lib.material(0);
   for (const float period : {0.0f, 1e-30f, 7.0f}) {
     write_tampered_copy(dir.path("period.brdfbake"), m,
                         [&](fb::MaterialData* d) { ASSERT_TRUE(d->mutable_settings()->mutate_phi_period(period)); });
     Library t;
+    std::string error;
     EXPECT_FALSE(t.open(dir.path("period.brdfbake"), &error)) << period;
     EXPECT_NE(error.find("azimuthal period"), std::string::npos) << period << ": " << error;
   }
@@ -346,12 +352,12 @@ TEST(BadBakedFile, AnAzimuthalPeriodOutOfRangeIsRejected) {
 TEST(BadBakedFile, AParameterBeyondFloatRangeGivesAReportedFailureNotInf) {
   TempDir dir;
   Library lib;
-  std::string error;
-  ASSERT_TRUE(lib.open(bake_json(dir, library_json({analytic_catalogue()[0].json}, R"({"slices": 3})")), &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, analytic_catalogue()[0].json, R"({"slices": 3})", &lib));
   const Material& m = lib.material(0);
   ASSERT_EQ(m.model(), ModelId::lambert);
   write_tampered_copy(dir.path("huge.brdfbake"), m, [](fb::MaterialData* d) { d->mutable_coefficients()->Mutate(0, 1e40); });
   Library t;
+  std::string error;
   ASSERT_TRUE(t.open(dir.path("huge.brdfbake"), &error)) << error;
   for (const float u : {0.1f, 0.5f, 0.9f}) {
     const BsdfSample s = t.material(0).sample(incident(35), u, 0.4f);
