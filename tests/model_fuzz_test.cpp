@@ -25,11 +25,13 @@ namespace {
 using compiler::ModelTable;
 using compiler::NumericParameter;
 
-constexpr int kSets = 200;  // per model; htsg and poulin_fournier cost ~1 µs an evaluation and get fewer
-constexpr int kHtsgSets = 30, kPoulinFournierSets = 15;
+// Random valid parameter sets a model, the same for every model, the slow ones included
+// (Poulin–Fournier and HTSG take ~1 µs an evaluation: 29 s and 19 s of the first test below on
+// one core). The range ends take fewer, and those two fewer still (as many as before: 6, 7).
+constexpr int kSets = 300, kRangeEndSets = 50;
 
-int sets_for(const ModelTable& t) {
-  return t.model == ModelId::htsg ? kHtsgSets : t.model == ModelId::poulin_fournier ? kPoulinFournierSets : kSets;
+int range_end_sets_for(const ModelTable& t) {
+  return t.model == ModelId::htsg ? 7 : t.model == ModelId::poulin_fournier ? 6 : kRangeEndSets;
 }
 
 // Exponents up to 10⁴ (sharper lobes need a deeper tree than the default depth 5 to keep the
@@ -46,7 +48,7 @@ class Fuzz : public ::testing::TestWithParam<std::string> {};
 TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xf022 + std::hash<std::string>()(t.id));
-  const int sets = sets_for(t);
+  const int sets = kSets;
   std::vector<std::string> entries;
   for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng));
   TempDir dir;
@@ -86,7 +88,7 @@ std::string entry_named(const std::vector<std::string>& entries, std::string_vie
 TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xe2d5 + std::hash<std::string>()(t.id));
-  const int sets = std::max(6, sets_for(t) / 4);
+  const int sets = range_end_sets_for(t);
   std::vector<std::string> entries;
   for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng, /*range_ends=*/true));
   TempDir dir;
