@@ -1,8 +1,10 @@
 // Bake time, bytes, open time, mean trials and sampling cost per material, with uniform and
 // cosine-weighted hemisphere sampling (plus one f evaluation, what a renderer pays for a cosine
 // sample's weight) measured in the same run; then the same for a full-size measured material in
-// the MERL layout (a synthetic table unless one is given). Timings are the best of 3 runs.
-// Usage: brdfbake_benchmark [LIBRARY.json] [MERL.binary] (default: examples/library.json)
+// the MERL layout (a synthetic table unless one is given). Sampling times are the best of 7
+// interleaved rounds, open times the best of 3, all on one CPU (tools/pin_to_cpu.h).
+// Usage: brdfbake_benchmark [LIBRARY.json] [MERL.binary] [--cpu N] (default: examples/library.json,
+// on the CPU it starts on)
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -1,11 +1,12 @@
 // The paper's Table 1 side by side: bake time per model for 60 and 90 slices on one thread
 // here, next to the paper's precomputation times (2008 hardware), with bytes and mean trials.
-// Usage: brdfbake_paper_table [LIBRARY.json] (default: examples/paper_models.json)
+// Usage: brdfbake_paper_table [LIBRARY.json] [--cpu N] (default: examples/paper_models.json, on
+// the CPU it starts on)
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <string>
 #include <map>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
