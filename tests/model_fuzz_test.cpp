@@ -63,6 +63,9 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
         const BsdfSample s = m.sample(wo, UniformSource(rng));
         const std::string what = std::string(m.name()) + " θ=" + std::to_string(theta);
         ASSERT_TRUE(s.ok()) << what << " status " << int(s.status) << " " << entries[0];
+        const double length = std::sqrt(double(s.wi.x) * s.wi.x + double(s.wi.y) * s.wi.y + double(s.wi.z) * s.wi.z);
+        ASSERT_NEAR(length, 1.0, 1e-6) << what;  // a unit direction above the surface
+        ASSERT_GT(s.wi.z, 0.0f) << what;
         ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0) << what;
         ASSERT_TRUE(std::isfinite(s.weight.r) && std::isfinite(s.weight.g) && std::isfinite(s.weight.b)) << what;
         ASSERT_TRUE(s.weight.r >= 0 && s.weight.g >= 0 && s.weight.b >= 0) << what;
