@@ -84,8 +84,10 @@ void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
 void apply(const SettingOverrides& o, BakeSettings* s) {
   if (o.theta_slices) s->theta_slices = *o.theta_slices;
   if (o.max_depth) s->max_depth = *o.max_depth;
-  if (o.n_max && !valid_n_max(*o.n_max)) throw InputError("n_max override " + std::to_string(*o.n_max) + " is not in (1, 1000]");
-  if (o.n_max) s->n_max = *o.n_max;
+  if (o.n_max) {
+    if (!valid_n_max(*o.n_max)) throw InputError("n_max override " + std::to_string(*o.n_max) + " is not in (1, 1000]");
+    s->n_max = *o.n_max;
+  }
   if (o.phi_slices) s->phi_slices = *o.phi_slices;
   if (o.disk_map) s->disk_map = *o.disk_map;
 }

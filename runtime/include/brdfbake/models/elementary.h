@@ -34,7 +34,8 @@ inline void whole_powers(double* x, int count, int e) {
 
 // n as the whole exponent whole_power takes when it is one from 0 to 4096 (the usual lobe
 // exponents), else −1: std::pow's case.
-inline int whole_exponent(double n) { return n >= 0 && n <= 4096 && n == std::floor(n) ? static_cast<int>(n) : -1; }
+constexpr int kMaxWholeExponent = 4096;
+inline int whole_exponent(double n) { return n >= 0 && n <= kMaxWholeExponent && n == std::floor(n) ? static_cast<int>(n) : -1; }
 
 // x^n, the choice made per call (for exponents not kept in a LobePower).
 inline double lobe_power(double x, double n) {

@@ -40,7 +40,7 @@ struct PoulinFournier {
   double kd = 0.5, ks = 0.5, n = 50, period = 2.5, height = 0, tangent = 0;
   double tx = 1, ty = 0, psi_max = kPi / 2, floor_half = 1, lobe_norm = 0;
   LobePower power;  // r^n
-  int tail_exponent = 0;  // ⌊n⌋ up to 4096: r^tail_exponent ≥ r^n for r ≤ 1
+  int tail_exponent = 0;  // ⌊n⌋ up to kMaxWholeExponent: r^tail_exponent ≥ r^n for r ≤ 1
 
   bool load(const double* c) {
     kd = c[0], ks = c[1], n = c[2], period = 2 + c[3], height = c[4], tangent = c[5];
@@ -49,7 +49,7 @@ struct PoulinFournier {
     floor_half = std::sqrt(std::max(0.0, 1 - height * height));
     lobe_norm = ks * (n + 2) / (2 * kPi);
     power.set(n);
-    tail_exponent = n >= 0 ? static_cast<int>(std::min(std::floor(n), 4096.0)) : 0;
+    tail_exponent = n >= 0 ? static_cast<int>(std::min(std::floor(n), double(kMaxWholeExponent))) : 0;
     return n >= 0 && c[3] >= 0 && height >= -1 && height < 1;
   }
   bool anisotropic() const { return height > -1; }
