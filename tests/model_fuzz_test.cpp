@@ -43,6 +43,24 @@ std::string random_entry(const ModelTable& t, int index, detail::Pcg32& rng, boo
   return compiler::random_material_entry(t, t.id + "_" + std::to_string(index), rng, how);
 }
 
+// The entry of material `name` (a library lists its materials sorted by name, not as given).
+std::string entry_named(const std::vector<std::string>& entries, std::string_view name) {
+  const std::string key = "\"name\": \"" + std::string(name) + "\"";
+  for (const std::string& e : entries)
+    if (e.find(key) != std::string::npos) return e;
+  return std::string(name);
+}
+
+// The mean trials a sample needs in the material's worst slice (Σ V / ∫ g).
+double worst_mean_trials(const Material& m) {
+  double worst = 0;
+  for (std::size_t i = 0; i < m.slice_count(); ++i) {
+    const SliceInfo info = m.slice_info(i);
+    if (info.integral > 0) worst = std::max(worst, info.envelope / info.integral);
+  }
+  return worst;
+}
+
 class Fuzz : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
@@ -62,7 +80,11 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
       for (int k = 0; k < 40; ++k) {
         const BsdfSample s = m.sample(wo, UniformSource(rng));
         const std::string what = std::string(m.name()) + " θ=" + std::to_string(theta);
-        ASSERT_TRUE(s.ok()) << what << " status " << int(s.status) << " " << entries[0];
+        // A lobe too sharp for depth 5 (HTSG σ 0.006 µm, τ 66 µm: 1.8·10⁴ mean trials) gives up
+        // with probability exp(−kMaxTrials / T) ≈ 3 %, as documented; below T = kMaxTrials / 28
+        // (p < 7e-13) a give-up is a bug.
+        if (s.status == SampleStatus::too_many_trials && worst_mean_trials(m) > Material::kMaxTrials / 28.0) continue;
+        ASSERT_TRUE(s.ok()) << what << " status " << int(s.status) << " " << entry_named(entries, m.name());
         const double length = std::sqrt(double(s.wi.x) * s.wi.x + double(s.wi.y) * s.wi.y + double(s.wi.z) * s.wi.z);
         ASSERT_NEAR(length, 1.0, 1e-6) << what;  // a unit direction above the surface
         ASSERT_GT(s.wi.z, 0.0f) << what;
@@ -75,13 +97,6 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
   }
 }
 
-// The entry of material `name` (a library lists its materials sorted by name, not as given).
-std::string entry_named(const std::vector<std::string>& entries, std::string_view name) {
-  const std::string key = "\"name\": \"" + std::string(name) + "\"";
-  for (const std::string& e : entries)
-    if (e.find(key) != std::string::npos) return e;
-  return std::string(name);
-}
 
 // Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
