@@ -223,20 +223,24 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
 }
 
 // Rejection loop inside component c's slice; the first trial's uniforms are given, the rest
-// come from `next`. Returns the trial count, or 0 when it gave up.
+// come from `next`, in the order (height; leaf, point, height; ...). Returns the trial count, or
+// 0 when it gave up. Each trial draws the next trial's leaf uniform before it evaluates f and
+// starts fetching that leaf's alias slot: in an anisotropic material's megabytes of tables the
+// slot is an L3 miss, which then overlaps this trial's f instead of starting the next trial.
+// An accepted sample has drawn one uniform it did not use.
 template <class Next>
 int sample_component(const Material::State& m, const SliceMixture& mix, int c, double u_leaf, double u_y, Next&& next,
                      Candidate* out) {
   const SliceState& s = m.slices[mix.slice[c]];
-  auto trial = [&](double a, double b, double u_height) {
+  double a = u_leaf, b = u_y;
+  for (int t = 1; t <= Material::kMaxTrials; ++t) {
+    const double height = next();
     Dir local;
     const double bound = detail::propose(s, a, b, &local);
-    return bound > 0 && accept(m, mix, c, local, u_height * bound, out);
-  };
-  if (trial(u_leaf, u_y, next())) return 1;
-  for (int t = 2; t <= Material::kMaxTrials; ++t) {
-    const double a = next(), b = next(), h = next();
-    if (trial(a, b, h)) return t;
+    a = next();
+    detail::prefetch_pick(s, a);
+    if (bound > 0 && accept(m, mix, c, local, height * bound, out)) return t;
+    b = next();
   }
   return 0;
 }

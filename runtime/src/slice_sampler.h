@@ -18,6 +18,22 @@
 
 namespace brdfbake::detail {
 
+// The slot pick_leaf(s, u, ...) reads first, and the leaf it usually returns.
+inline std::uint32_t pick_slot(const SliceState& s, double u) {
+  return std::min(static_cast<std::uint32_t>(u * s.leaf_count), s.leaf_count - 1);
+}
+
+// Starts fetching what pick_leaf(s, u, ...) will read, ahead of the call.
+inline void prefetch_pick(const SliceState& s, double u) {
+#if defined(__GNUC__) || defined(__clang__)
+  const std::uint32_t i = pick_slot(s, u);
+  __builtin_prefetch(&s.alias[i]);
+  __builtin_prefetch(&s.leaves[i]);
+#else
+  (void)s, (void)u;
+#endif
+}
+
 // Alias-table pick (Walker/Vose) from one uniform: returns the leaf and a fresh uniform in
 // [0, 1) recovered from the part of u the choice did not use.
 inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) {
