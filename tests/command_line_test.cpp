@@ -121,5 +121,32 @@ TEST(CommandLine, ErrorsAreOneLineOnStderrWithANonZeroExitAndNoOutput) {
   }
 }
 
+// A lobe far too sharp for the depth limit (Phong n 10⁵ at depth 1: 1.7·10⁵ trials a sample)
+// bakes, with a warning naming the material and what to do; sampling it, most samples give up,
+// and `sample` says that is why they failed. The library above gives no such warning.
+TEST(CommandLine, ALobeTooSharpForTheDepthLimitIsWarnedOfAndItsGivenUpSamplesAreSaid) {
+  TempDir dir;
+  write_text(dir.path("lib.json"), kLibrary);
+  const CliRun plain = brdfbake(dir, "bake \"" + dir.path("lib.json") + "\" -o \"" + dir.path("plain.brdfbake") + "\" --slices 4");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("too sharp"), std::string::npos) << plain.err;
+
+  write_text(dir.path("sharp.json"), R"({ "defaults": { "slices": 2 }, "materials": [
+    { "name": "needle", "model": "phong", "params": { "kd": 0, "ks": 1, "n": 100000 } } ] })");
+  const std::string baked = dir.path("sharp.brdfbake");
+  const CliRun bake = brdfbake(dir, "bake \"" + dir.path("sharp.json") + "\" -o \"" + baked + "\" --max-depth 1");
+  ASSERT_EQ(bake.status, 0) << bake.err;
+  EXPECT_NE(bake.err.find("warning: needle: 2 of 2 slices need more than 64 rejection trials"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("too sharp for max_depth 1"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("--max-depth"), std::string::npos) << bake.err;
+
+  const CliRun sample = brdfbake(dir, "sample \"" + baked + "\" --material needle --theta 10 --count 100 --seed 3");
+  EXPECT_NE(sample.status, 0);
+  ASSERT_EQ(lines(sample.err).size(), 1u) << sample.err;
+  EXPECT_NE(sample.err.find("samples of material 'needle' failed"), std::string::npos) << sample.err;
+  EXPECT_NE(sample.err.find("gave up after 65535 rejection trials"), std::string::npos) << sample.err;
+  EXPECT_EQ(sample.err.find("no energy"), std::string::npos) << sample.err;
+}
+
 }  // namespace
 }  // namespace brdfbake::test

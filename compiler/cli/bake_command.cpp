@@ -2,11 +2,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
 
 #include "brdfbake/compiler/bake.h"
+#include "brdfbake/runtime.h"
 #include "commands.h"
 #include "json_text.h"
 
@@ -39,6 +41,20 @@ class Progress {
   std::size_t reported_ = 0;
 };
 
+// A lobe too sharp for the depth limit leaves slices needing far more trials than n_max. Where
+// a slice needs T trials a sample on average, a sample gives up after kMaxTrials with probability
+// (1 − 1/T)^kMaxTrials ≈ exp(−kMaxTrials / T): said when it is not negligible.
+void warn_of_slow_slices(const compiler::MaterialBakeSummary& s) {
+  const double give_up = std::exp(-Material::kMaxTrials / s.max_trials);
+  const std::string loss = give_up > 1e-9 ? fmt::format(", and about {:.2g} % of the samples its worst slice serves give up "
+                                                       "(SampleStatus::too_many_trials)", 100 * give_up)
+                                          : "";
+  spdlog::warn("{}: {} of {} slices need more than {:g} rejection trials a sample (up to {:.0f}; n_max {:g}): its lobe is "
+               "too sharp for max_depth {}{}. A larger --max-depth (up to 8) lowers the trials",
+               s.name, s.slow_slices, s.theta_slices * s.phi_slices, compiler::kSlowSliceFactor * s.n_max, s.max_trials,
+               s.n_max, s.max_depth, loss);
+}
+
 }  // namespace
 
 int run_bake(const BakeArgs& args) {
@@ -64,6 +80,7 @@ int run_bake(const BakeArgs& args) {
       spdlog::warn("{}: {} of {} slices have f·cos below 1e-30 everywhere (beyond what float bounds keep): stored black, "
                    "sample() reports a zero albedo there",
                    s.name, s.slices_stored_black, s.theta_slices * s.phi_slices);
+    if (s.slow_slices > 0) warn_of_slow_slices(s);
   }
   timings += "\n  },\n  \"wall_seconds\": " + std::to_string(wall) + "\n}\n";
   std::printf("wrote %s in %.2f s\n", args.output.c_str(), wall);

@@ -75,6 +75,8 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
     s.phi_slices = spec.azimuths.count;
     s.albedo_min = std::numeric_limits<double>::infinity();
     s.albedo_max = 0;
+    s.max_depth = spec.settings.max_depth;
+    s.n_max = spec.settings.n_max;
     for (std::size_t k = 0; k < count; ++k) {
       const BuiltSlice& b = slices[k];
       s.nodes += b.nodes.size();
@@ -88,6 +90,7 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
       s.albedo_max = std::max(s.albedo_max, b.integral);
       s.slices_over_n_max += b.leaves_over_n_max > 0;
       s.slices_stored_black += b.below_least_peak;
+      s.slow_slices += trials > kSlowSliceFactor * s.n_max;
     }
     sections.push_back(serialize_material(spec, slices, s.evaluations));
     s.stored_bytes = sections.back().bytes.size();

@@ -28,7 +28,14 @@ struct MaterialBakeSummary {
   std::uint64_t evaluations = 0;
   std::uint32_t slices_over_n_max = 0;     // slices with a depth-limited leaf accepting < 1/n_max
   std::uint32_t slices_stored_black = 0;   // slices where 0 < g < 1e-30 everywhere, stored as albedo 0
+  // Slices whose mean trials exceed kSlowSliceFactor · n_max: a lobe far too sharp for the
+  // depth limit (HTSG with σ ≪ λ and τ ≫ λ: 10⁴ trials at depth 5), which `bake` warns of.
+  std::uint32_t slow_slices = 0;
+  int max_depth = 0;
+  double n_max = 0;
 };
+
+inline constexpr double kSlowSliceFactor = 32;
 
 // Bakes `materials` into `out_path` (written to a temporary file in the same folder, then
 // renamed). Byte-identical output for any thread count. Throws InputError on bad input
