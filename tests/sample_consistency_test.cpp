@@ -93,5 +93,30 @@ TEST(Sampling, BelowTheHorizonAndNonFiniteInputsAreReportedFailures) {
   EXPECT_EQ(a.pdf, b.pdf);
 }
 
+// The caller's generator gives 3T + 1 numbers to a sample of T trials, as runtime.h says (a
+// renderer counting its dimensions relies on it): two for the first trial's leaf and point,
+// then a height, the next trial's leaf number (drawn ahead, to prefetch) and, on a rejection,
+// the next point. Over 4 000 samples of a glossy Ward, many of them retry.
+TEST(Sampling, TheCallersGeneratorGivesThreeNumbersATrialAndOneMore) {
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json(
+      {R"({"name": "w", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1}})"}, R"({"slices": 8})")));
+  const Material& m = lib->material(0);
+  struct Counting {
+    detail::Pcg32 rng{5};
+    int drawn = 0;
+    double operator()() noexcept { return ++drawn, rng.next_double(); }
+  } source;
+  int retried = 0;
+  for (int k = 0; k < 4000; ++k) {
+    source.drawn = 0;
+    const BsdfSample s = m.sample(incident(20 + k % 60, 7 * k), UniformSource(source));
+    ASSERT_TRUE(s.ok());
+    ASSERT_EQ(source.drawn, 3 * s.trials + 1) << "sample " << k;
+    retried += s.trials > 1;
+  }
+  EXPECT_GT(retried, 1000);
+}
+
 }  // namespace
 }  // namespace brdfbake::test

@@ -38,7 +38,7 @@ inline void prefetch_pick(const SliceState& s, double u) {
 // [0, 1) recovered from the part of u the choice did not use.
 inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) {
   const double scaled = u * s.leaf_count;
-  const std::uint32_t i = std::min(static_cast<std::uint32_t>(scaled), s.leaf_count - 1);
+  const std::uint32_t i = pick_slot(s, u);
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
   // Leaf i is the likelier pick: fetching it alongside slot i turns two dependent cache misses
   // into one where they are out of cache (then 5 MB of slots and leaves for a brushed Ward–Dür:

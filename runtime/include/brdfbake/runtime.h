@@ -102,7 +102,8 @@ class Material {
   // trial uses u0, u1; further trials draw from a generator seeded by a hash of (u, wo), so the
   // result is a deterministic function of (wo, u0, u1).
   BsdfSample sample(Vec3 wo, float u0, float u1) const noexcept;
-  // Same distribution, every random number from the caller's generator.
+  // Same distribution, every random number from the caller's generator: 3T + 1 of them for a
+  // sample of T trials (the last one drawn ahead for a trial that never came, to prefetch).
   BsdfSample sample(Vec3 wo, UniformSource uniform) const noexcept;
   // The solid-angle density sample() draws wi from (for MIS); 0 where it never samples.
   float pdf(Vec3 wo, Vec3 wi) const noexcept;
