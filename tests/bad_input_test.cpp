@@ -205,7 +205,7 @@ TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
     std::vector<std::uint8_t> filtered(m.section_data(), m.section_data() + m.section_size());
     fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
     {  // undamaged, the section opens: the frame is written right
-      write_compressed_section_file(path, m, filtered);
+      ASSERT_NO_FATAL_FAILURE(write_compressed_section_file(path, m, filtered));
       Library t;
       std::string error;
       EXPECT_TRUE(t.open(path, &error)) << m.name() << ": " << error;
@@ -213,7 +213,7 @@ TEST(BadBakedFile, DamageInsideACompressedSectionIsRejectedOrSamplesFinitely) {
     for (int round = 0; round < 150; ++round) {
       std::vector<std::uint8_t> damaged = filtered;
       for (int flips = 1 + int(rng.next_u32() % 4); flips > 0; --flips) damaged[rng.next_u32() % damaged.size()] ^= std::uint8_t(1 + rng.next_u32() % 255);
-      write_compressed_section_file(path, m, damaged);
+      ASSERT_NO_FATAL_FAILURE(write_compressed_section_file(path, m, damaged));
       Library t;
       std::string error;
       if (!t.open(path, &error)) {
