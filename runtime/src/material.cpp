@@ -95,8 +95,15 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
   const int c = mix->count++;
   mix->slice[c] = index;
   mix->weight[c] = w;
-  mix->cos_rot[c] = cos_phi * s.cos_phi + sin_phi * s.sin_phi;  // rotation by φ_wo − φ_slice
-  mix->sin_rot[c] = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
+  const double cr = cos_phi * s.cos_phi + sin_phi * s.sin_phi;  // rotation by φ_wo − φ_slice
+  const double sr = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
+  double* t = mix->to_caller[c];
+  if (!mix->mirrored) {
+    t[0] = cr, t[1] = -sr, t[2] = sr, t[3] = cr;
+  } else {  // the mirror [[c2, s2], [s2, −c2]] times the rotation [[cr, −sr], [sr, cr]]
+    const double c2 = m.mirror_cos2, s2 = m.mirror_sin2;
+    t[0] = c2 * cr + s2 * sr, t[1] = s2 * cr - c2 * sr, t[2] = s2 * cr - c2 * sr, t[3] = -(s2 * sr + c2 * cr);
+  }
 }
 
 // sample() and pdf() must report the same density bit for bit, and a sample reuses the f its
@@ -150,12 +157,11 @@ int pick_component(const SliceMixture& mix, double u, double* u_rest) {
   return mix.count - 1;
 }
 
-// f (luminance) of component c's slice at the caller's direction wi: mirrored into the frame
-// the mixture's slices share (when the mixture serves wo's mirror image), then turned into the
-// slice's frame.
+// f (luminance) of component c's slice at the caller's direction wi, taken into the slice's
+// frame (mirrored, where the mixture serves wo's mirror image, and turned).
 [[gnu::noinline]] double component_f(const Material::State& m, const SliceMixture& mix, int c, const Vec3& wi) {
-  const Dir frame = mix.mirrored ? mirror(m, to_dir(wi)) : to_dir(wi);
-  const Dir local = detail::rotate_z(frame, mix.cos_rot[c], -mix.sin_rot[c]);
+  const double* t = mix.to_caller[c];
+  const Dir local{t[0] * double(wi.x) + t[2] * double(wi.y), t[1] * double(wi.x) + t[3] * double(wi.y), double(wi.z)};
   const SliceState& s = m.slices[mix.slice[c]];
   return s.incident != nullptr ? m.brdf.eval_luminance(local, *s.incident) : m.brdf.eval_luminance(local, s.wo);
 }
@@ -191,8 +197,8 @@ struct Candidate {
 // within float rounding: a change of the density far below what any test resolves), so the
 // accepted f is exactly the term mixture_pdf computes there and need not be evaluated again.
 bool accept(const Material::State& m, const SliceMixture& mix, int c, const Dir& local, double height, Candidate* out) {
-  const Dir turned = detail::rotate_z(local, mix.cos_rot[c], mix.sin_rot[c]);
-  out->wi = to_vec3(mix.mirrored ? mirror(m, turned) : turned);
+  const double* t = mix.to_caller[c];
+  out->wi = to_vec3({t[0] * local.x + t[1] * local.y, t[2] * local.x + t[3] * local.y, local.z});
   if (!(out->wi.z > 0)) return false;  // rounded onto the horizon: the density vanishes there
   out->f = component_f(m, mix, c, out->wi);
   return height < disk_function_value(m.slices[mix.slice[c]].map, to_dir(out->wi), out->f);  // uses z only

@@ -46,7 +46,12 @@ struct SliceMixture {
   bool mirrored = false;
   int slice[4];
   double weight[4];
-  double cos_rot[4], sin_rot[4];
+  // Row-major 2 × 2 maps of (x, y) from each slice's frame to the caller's: the turn onto wo's
+  // azimuth, then the mirror where `mirrored`. Both are orthogonal, so the transpose maps back.
+  // One product a direction either way, in place of a branch on `mirrored` (which changes from
+  // sample to sample) and a rotation: brushed Ward–Dür 210–212 → 200–202 ns a sample, blue Ward
+  // 159 → 152 (3 and 2 interleaved runs, CPU 1).
+  double to_caller[4][4];
 };
 
 }  // namespace detail

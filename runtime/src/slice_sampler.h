@@ -81,6 +81,4 @@ inline double propose(const SliceState& s, double u_leaf, double u_y, Dir* d) {
   return leaf.bound();
 }
 
-inline Dir rotate_z(const Dir& v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
-
 }  // namespace brdfbake::detail
