@@ -14,7 +14,6 @@
 // its mirror image, and the sampled wi is mirrored back.
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "brdfbake/runtime.h"
 #include "material_state.h"
@@ -293,25 +292,26 @@ SliceInfo Material::slice_info(std::size_t i) const noexcept {
 
 BsdfSample Material::sample(Vec3 wo, float u0, float u1) const noexcept {
   // A hash of everything the call depends on (the words of wo spread by odd multipliers, then
-  // one SplitMix64 finaliser) gives the first trial's height; only a rejection seeds a PCG32
-  // with it for the trials after (most samples accept at once and skip that setup).
+  // one SplitMix64 finaliser) gives the first trial's height, and a PCG32 seeded with it every
+  // number after (the first trial already draws the second's leaf number, to prefetch).
   using detail::float_bits;
   const std::uint64_t key = (float_bits(u0) | (std::uint64_t(float_bits(u1)) << 32)) ^
                             (float_bits(wo.x) * 0x9e3779b97f4a7c15ull) ^ (float_bits(wo.y) * 0xc2b2ae3d27d4eb4full) ^
                             (float_bits(wo.z) * 0x165667b19e3779f9ull);
   struct HashedUniforms {
     std::uint64_t hash;
+    detail::Pcg32 rest;
     bool first = true;
-    std::optional<detail::Pcg32> rest;
     double operator()() noexcept {
       if (first) {
         first = false;
         return double(hash >> 11) * 0x1p-53;
       }
-      if (!rest) rest.emplace(hash);
-      return rest->next_double();
+      return rest.next_double();
     }
-  } next{detail::mix64(key), true, std::nullopt};
+  };
+  const std::uint64_t hash = detail::mix64(key);
+  HashedUniforms next{hash, detail::Pcg32(hash)};
   return sample_impl(*state_, wo, u0, u1, next);
 }
 
