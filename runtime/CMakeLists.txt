@@ -2,6 +2,7 @@
 # Depends on the FlatBuffers headers and zstd only.
 add_library(brdfbake_runtime
   src/alias_table.cpp
+  src/nearest_azimuth.cpp
   src/nearest_elevation.cpp
   src/library.cpp
   src/mapped_file.cpp

@@ -21,6 +21,7 @@ add_executable(brdfbake_tests
   merl_test.cpp
   model_stress_test.cpp
   model_fuzz_test.cpp
+  nearest_azimuth_test.cpp
   nearest_elevation_test.cpp
   poulin_fournier_test.cpp
   energy_test.cpp

@@ -93,6 +93,42 @@ TEST(Sampling, BelowTheHorizonAndNonFiniteInputsAreReportedFailures) {
   EXPECT_EQ(a.pdf, b.pdf);
 }
 
+// With the nearest slice, a wo exactly on a stored slice's direction, or on one of its images
+// under the material's symmetries (a half turn, the mirror about its axis), is served by that
+// slice: every sample's weight f(wo, wi) cos / pdf = f cos / (f cos / I) is the slice's albedo I.
+// A slice chosen wrongly, or a mirror applied on one side only, spreads the weights. Brushed
+// Ward–Dür, 6 × 3 stored slices (0°, 45°, 90°), with its axis turned 0.4 rad (Poulin–Fournier's
+// tangent is the model that turns it; Ward's is at 0, so the 0 case is the other material).
+TEST(Sampling, AnAnisotropicSlicesOwnDirectionAndItsImagesAreServedByThatSlice) {
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json(
+      {R"({"name": "w", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer"}})",
+       R"({"name": "p", "model": "poulin_fournier", "params": {"n": 20, "tangent_deg": 22.918311805232928}})"},
+      R"({"slices": 6, "phi_slices": 8})")));
+  for (std::size_t k = 0; k < lib->size(); ++k) {
+    const Material& m = lib->material(k);
+    ASSERT_EQ(m.phi_slices(), 3) << m.name();
+    int checked = 0;
+    for (std::size_t i = 0; i < m.slice_count(); ++i) {
+      const SliceInfo slice = m.slice_info(i);
+      if (slice.theta == 0 || !(slice.integral > 0)) continue;
+      const double axis = m.slice_info(0).phi;  // the first azimuth is the axis
+      const double rel = double(slice.phi) - axis;
+      for (const double phi : {axis + rel, axis + rel + kPi, axis - rel, axis - rel + kPi}) {
+        const Vec3 wo{float(std::sin(slice.theta) * std::cos(phi)), float(std::sin(slice.theta) * std::sin(phi)), float(std::cos(slice.theta))};
+        for (int n = 0; n < 50; ++n) {
+          const BsdfSample s = m.sample(wo, float((n + 0.5) / 50), float(std::fmod(n * 0.618034, 1.0)));
+          ASSERT_TRUE(s.ok());
+          ASSERT_NEAR(luminance(s.weight), slice.integral, 2e-3 * slice.integral)
+              << m.name() << " slice θ " << slice.theta << " φ " << slice.phi << " served at φ " << phi;
+        }
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, 4 * 5 * 3) << m.name();
+  }
+}
+
 // The caller's generator gives 3T + 1 numbers to a sample of T trials, as runtime.h says (a
 // renderer counting its dimensions relies on it): two for the first trial's leaf and point,
 // then a height, the next trial's leaf number (drawn ahead, to prefetch) and, on a rejection,

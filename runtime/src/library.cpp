@@ -141,6 +141,8 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   st->phi_step = st->phi_mirror ? (np > 1 ? st->phi_period / 2 / (np - 1) : 0.0) : st->phi_period / np;
   st->inv_phi_period = 1 / st->phi_period;
   st->inv_phi_step = st->phi_step > 0 ? 1 / st->phi_step : 0.0;
+  st->half_turn_mirror = st->phi_mirror && np >= 2 && std::fabs(st->phi_period - kPi) < 1e-6;
+  if (st->half_turn_mirror) st->nearest_phi.build(set->phi_origin(), np);
   st->data = &d;
   st->slices.resize(d.slices()->size());
   for (flatbuffers::uoffset_t i = 0; i < d.slices()->size(); ++i) {

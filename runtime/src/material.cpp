@@ -113,8 +113,12 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
 [[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
   SliceMixture mix;
   int j0, j1;
-  double tp;
-  azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
+  double tp = 0;
+  if (!m.blend_slices && m.half_turn_mirror) {
+    j0 = j1 = m.nearest_phi(wo_in.x, wo_in.y, &mix.mirrored);
+  } else {
+    azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
+  }
   const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
   const double inv_rho = rho > 0 ? 1 / rho : 0.0;

@@ -9,6 +9,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/runtime.h"
 #include "alias_table.h"
+#include "nearest_azimuth.h"
 #include "nearest_elevation.h"
 
 namespace brdfbake {
@@ -65,6 +66,9 @@ struct Material::State {
   bool phi_mirror = false;
   bool blend_slices = false;  // SliceChoice::blend, else the nearest slice alone
   detail::NearestElevation nearest_theta;
+  // The nearest azimuth without an angle, where the symmetry is a half turn and a mirror.
+  bool half_turn_mirror = false;
+  detail::NearestAzimuth nearest_phi;
   // The symmetry axis: its azimuth reduced into (−period, period) for the hot path, and the mirror
   // across it. The reciprocals of the period and of the slice step: products, not divisions,
   // place wo's azimuth.
