@@ -66,13 +66,12 @@ class Fuzz : public ::testing::TestWithParam<std::string> {};
 TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
   const ModelTable& t = *compiler::find_model_table(GetParam());
   detail::Pcg32 rng(0xf022 + std::hash<std::string>()(t.id));
-  const int sets = kSets;
   std::vector<std::string> entries;
-  for (int i = 0; i < sets; ++i) entries.push_back(random_entry(t, i, rng));
+  for (int i = 0; i < kSets; ++i) entries.push_back(random_entry(t, i, rng));
   TempDir dir;
   // Two elevations, two azimuths: what is fuzzed is the model, not the bake resolution.
   auto lib = open_library(bake_json(dir, library_json(entries, R"({"slices": 2, "phi_slices": 4})")));
-  ASSERT_EQ(lib->size(), std::size_t(sets));
+  ASSERT_EQ(lib->size(), std::size_t(kSets));
   for (std::size_t i = 0; i < lib->size(); ++i) {
     const Material& m = lib->material(i);
     for (const double theta : {10.0, 50.0, 85.0}) {
@@ -96,7 +95,6 @@ TEST_P(Fuzz, RandomValidParametersBakeAndSampleFinitely) {
     }
   }
 }
-
 
 // Parameters at the ends of their ranges (exponents up to 10⁶, Ward α and Schlick r down to
 // 0.001, HTSG's roughest and smoothest surfaces...) keep every bound above g: 16 probes in every
