@@ -136,8 +136,6 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   st->phi_period = set->phi_period();
   st->phi_mirror = set->phi_mirror();
   st->phi_origin = std::fmod(set->phi_origin(), st->phi_period);
-  st->mirror_cos2 = std::cos(2 * double(set->phi_origin()));
-  st->mirror_sin2 = std::sin(2 * double(set->phi_origin()));
   st->phi_step = st->phi_mirror ? (np > 1 ? st->phi_period / 2 / (np - 1) : 0.0) : st->phi_period / np;
   st->inv_phi_period = 1 / st->phi_period;
   st->inv_phi_step = st->phi_step > 0 ? 1 / st->phi_step : 0.0;

@@ -39,11 +39,6 @@ Dir unit_incident(const Vec3& wo) {
   return {d.x * k, d.y * k, d.z * k};
 }
 
-// Mirror across the material's symmetry axis (an involution).
-Dir mirror(const Material::State& m, const Dir& w) {
-  return {m.mirror_cos2 * w.x + m.mirror_sin2 * w.y, m.mirror_sin2 * w.x - m.mirror_cos2 * w.y, w.z};
-}
-
 // atan2(y, x) within 2.3e-5 rad: Abramowitz & Stegun 4.4.47 on the octant where the ratio is
 // ≤ 1, scaled to be exact at 1, so that it is continuous, increasing in the angle and exact
 // at multiples of π/4. It only places wo between slices: the mixture weights must be one fixed
@@ -86,23 +81,26 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
   }
 }
 
-// Adds slice `index` with weight w to the mixture, turned from its azimuth onto wo's
-// (cos_phi, sin_phi); slices without energy are left out.
-void add_component(const Material::State& m, int index, double w, double cos_phi, double sin_phi, SliceMixture* mix) {
+// Adds slice `index` with weight w to the mixture, carried from its azimuth φ_s onto wo's
+// azimuth φ (cos_phi, sin_phi); `side` is −1 where the mixture serves wo's mirror image, else 1.
+// Slices without energy are left out.
+// The map's first column is where the slice's x axis lands: at φ − φ_s for a turn. A mirror
+// across the axis at angle o after the turn onto the image's azimuth 2o − φ lands it at
+// 2o − (2o − φ − φ_s) = φ + φ_s, whatever o is. The second column is the first turned a quarter,
+// and reversed by a mirror. So one sign does what a branch on the mirror did (it mispredicted on
+// every other wo, before the first leaf could be fetched), and wo itself is never mirrored:
+// brushed Ward–Dür 184–187 → 172–178 ns a sample (3 interleaved runs, CPU 1).
+void add_component(const Material::State& m, int index, double w, double cos_phi, double sin_phi, double side,
+                   SliceMixture* mix) {
   const SliceState& s = m.slices[index];
   if (!(w > 0) || !(s.integral > 0)) return;
   const int c = mix->count++;
   mix->slice[c] = index;
   mix->weight[c] = w;
-  const double cr = cos_phi * s.cos_phi + sin_phi * s.sin_phi;  // rotation by φ_wo − φ_slice
-  const double sr = sin_phi * s.cos_phi - cos_phi * s.sin_phi;
+  const double sin_s = side * s.sin_phi;
+  const double x_x = cos_phi * s.cos_phi + sin_phi * sin_s, x_y = sin_phi * s.cos_phi - cos_phi * sin_s;
   double* t = mix->to_caller[c];
-  if (!mix->mirrored) {
-    t[0] = cr, t[1] = -sr, t[2] = sr, t[3] = cr;
-  } else {  // the mirror [[c2, s2], [s2, −c2]] times the rotation [[cr, −sr], [sr, cr]]
-    const double c2 = m.mirror_cos2, s2 = m.mirror_sin2;
-    t[0] = c2 * cr + s2 * sr, t[1] = s2 * cr - c2 * sr, t[2] = s2 * cr - c2 * sr, t[3] = -(s2 * sr + c2 * cr);
-  }
+  t[0] = x_x, t[1] = -side * x_y, t[2] = x_y, t[3] = side * x_x;
 }
 
 // sample() and pdf() must report the same density bit for bit, and a sample reuses the f its
@@ -110,22 +108,24 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
 // the same out-of-line function applied to the same float direction (inlined copies may be
 // compiled differently: at -O2 GCC's vectorised float→double conversion once gave densities up
 // to 3e-4 relative apart for an n = 10⁴ lobe).
-[[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo_in) {
+[[gnu::noinline]] SliceMixture mixture_for(const Material::State& m, const Dir& wo) {
   SliceMixture mix;
   int j0, j1;
   double tp = 0;
+  bool mirrored;
   if (!m.blend_slices && m.half_turn_mirror) {
-    j0 = j1 = m.nearest_phi(wo_in.x, wo_in.y, &mix.mirrored);
+    j0 = j1 = m.nearest_phi(wo.x, wo.y, &mirrored);
   } else {
-    azimuth_weights(m, wo_in, &j0, &j1, &tp, &mix.mirrored);
+    azimuth_weights(m, wo, &j0, &j1, &tp, &mirrored);
   }
-  const Dir wo = mix.mirrored ? mirror(m, wo_in) : wo_in;
+  const double side = 1 - 2 * double(mirrored);
+  // wo's azimuth, found alongside the slice: a mirror keeps |(x, y)| and θ.
   const double rho = std::sqrt(wo.x * wo.x + wo.y * wo.y);
   const double inv_rho = rho > 0 ? 1 / rho : 0.0;
   const double cos_phi = rho > 0 ? wo.x * inv_rho : 1.0, sin_phi = wo.y * inv_rho;
   if (!m.blend_slices) {  // the nearest corner alone
     const int k = m.nearest_theta(wo.x, wo.y, wo.z);
-    add_component(m, k * m.phi_slices + (tp < 0.5 ? j0 : j1), 1.0, cos_phi, sin_phi, &mix);
+    add_component(m, k * m.phi_slices + (tp < 0.5 ? j0 : j1), 1.0, cos_phi, sin_phi, side, &mix);
     return mix;
   }
 
@@ -135,10 +135,10 @@ void add_component(const Material::State& m, int index, double w, double cos_phi
   double t = tx - k;
   if (k >= last) k = last, t = 0;  // beyond the last slice: use it alone
   const int k1 = std::min(k + 1, last);
-  add_component(m, k * m.phi_slices + j0, (1 - t) * (1 - tp), cos_phi, sin_phi, &mix);
-  add_component(m, k1 * m.phi_slices + j0, t * (1 - tp), cos_phi, sin_phi, &mix);
-  add_component(m, k * m.phi_slices + j1, (1 - t) * tp, cos_phi, sin_phi, &mix);
-  add_component(m, k1 * m.phi_slices + j1, t * tp, cos_phi, sin_phi, &mix);
+  add_component(m, k * m.phi_slices + j0, (1 - t) * (1 - tp), cos_phi, sin_phi, side, &mix);
+  add_component(m, k1 * m.phi_slices + j0, t * (1 - tp), cos_phi, sin_phi, side, &mix);
+  add_component(m, k * m.phi_slices + j1, (1 - t) * tp, cos_phi, sin_phi, side, &mix);
+  add_component(m, k1 * m.phi_slices + j1, t * tp, cos_phi, sin_phi, side, &mix);
   double total = 0;
   for (int c = 0; c < mix.count; ++c) total += mix.weight[c];
   const double inv_total = 1 / total;

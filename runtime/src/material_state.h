@@ -38,20 +38,19 @@ struct SliceState {
 };
 
 // Up to four slices (two elevations × two azimuths) whose mixture serves one wo, each with the
-// rotation about the normal that carries the slice's incident azimuth onto wo's.
-// With `mirrored`, the slices serve the mirror image of wo across the material's symmetry
-// axis: directions cross that mirror on the way in and out.
+// map about the normal that carries the slice's incident azimuth onto wo's. Where the slices
+// serve the mirror image of wo across the material's symmetry axis, directions cross that
+// mirror on the way in and out, and the map includes it.
 // Only the first `count` entries are set: filling all four cost 1 % of a sample (blue Ward).
 struct SliceMixture {
   int count = 0;
-  bool mirrored = false;
   int slice[4];
   double weight[4];
   // Row-major 2 × 2 maps of (x, y) from each slice's frame to the caller's: the turn onto wo's
-  // azimuth, then the mirror where `mirrored`. Both are orthogonal, so the transpose maps back.
-  // One product a direction either way, in place of a branch on `mirrored` (which changes from
-  // sample to sample) and a rotation: brushed Ward–Dür 210–212 → 200–202 ns a sample, blue Ward
-  // 159 → 152 (3 and 2 interleaved runs, CPU 1).
+  // azimuth, then the mirror where the mixture serves the image. Both are orthogonal, so the
+  // transpose maps back. One product a direction either way, in place of a branch on the
+  // mirror (which changes from sample to sample) and a rotation: brushed Ward–Dür 210–212 →
+  // 200–202 ns a sample, blue Ward 159 → 152 (3 and 2 interleaved runs, CPU 1).
   double to_caller[4][4];
 };
 
@@ -69,10 +68,9 @@ struct Material::State {
   // The nearest azimuth without an angle, where the symmetry is a half turn and a mirror.
   bool half_turn_mirror = false;
   detail::NearestAzimuth nearest_phi;
-  // The symmetry axis: its azimuth reduced into (−period, period) for the hot path, and the mirror
-  // across it. The reciprocals of the period and of the slice step: products, not divisions,
-  // place wo's azimuth.
-  double phi_origin = 0, mirror_cos2 = 1, mirror_sin2 = 0;
+  // The symmetry axis' azimuth, reduced into (−period, period) for the hot path. The reciprocals
+  // of the period and of the slice step: products, not divisions, place wo's azimuth.
+  double phi_origin = 0;
   double inv_phi_period = 0, inv_phi_step = 0;
   std::vector<detail::SliceState> slices;
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back

@@ -20,7 +20,8 @@ class NearestAzimuth {
   // it serves the direction's mirror image across the axis.
   int operator()(double x, double y, bool* mirrored) const {
     double a = x * cos_ + y * sin_, b = y * cos_ - x * sin_;
-    if (b < 0) a = -a, b = -b;  // the half turn
+    const double turn = std::copysign(1.0, b);  // the half turn where b < 0, without a branch
+    a *= turn, b *= turn;
     *mirrored = a < 0;
     a = std::fabs(a);
     int j = 0;
