@@ -21,8 +21,10 @@ TEST(SliceSampler, PickedLeavesGetTheirShareAndHandOnAUniform) {
   const std::vector<double> weights = {1.0, 3.0, 0.5, 2.0, 0.0, 1.5, 4.0};
   const auto n = static_cast<std::uint32_t>(weights.size());
   std::vector<fb::Leaf> leaves(n);
+  std::vector<std::uint64_t> parts(n);
+  quantize_weights(weights.data(), n, parts.data());
   std::vector<AliasSlot> slots(n);
-  AliasTableBuilder().build(weights.data(), n, slots.data());
+  AliasTableBuilder().build(parts.data(), n, slots.data());
   SliceState slice;
   slice.leaves = leaves.data();
   slice.alias = slots.data();
@@ -41,10 +43,8 @@ TEST(SliceSampler, PickedLeavesGetTheirShareAndHandOnAUniform) {
     ++picks[index];
     ++bins[index][static_cast<int>(rest * kBins)];
   }
-  double total = 0;
-  for (double w : weights) total += w;
   for (std::uint32_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(double(picks[i]) / kPoints, weights[i] / total, 1e-6) << "leaf " << i;  // float column shares
+    EXPECT_NEAR(double(picks[i]) / kPoints, double(parts[i]) / (n * kSlotParts), 1e-6) << "leaf " << i;
     for (int b = 0; b < kBins; ++b)
       EXPECT_NEAR(bins[i][b], picks[i] / double(kBins), 0.01 * picks[i] / kBins + 1) << "leaf " << i << " bin " << b;
   }

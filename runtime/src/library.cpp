@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <string>
 
@@ -45,7 +46,8 @@ std::string verify_slice(const fb::Slice& s) {
   const auto* leaves = s.leaves();
   if (nodes == nullptr || nodes->size() == 0) return "has no quadtree nodes";
   if (leaves == nullptr || leaves->size() == 0) return "has no leaves";
-  if (leaves->size() >= kLeafLinkBit) return "has too many leaves";
+  if (leaves->size() > detail::kMaxAliasIndices)
+    return "has " + std::to_string(leaves->size()) + " leaves, more than a slice samples (" + std::to_string(detail::kMaxAliasIndices) + ")";
   const fb::SliceHalf half = s.half();
   if (half > fb::SliceHalf::MAX) return "has an unknown half";
   if (!std::isfinite(s.theta()) || s.theta() < 0 || s.theta() >= 1.5707964f) return "has an incident elevation out of [0, 90°)";
@@ -81,26 +83,60 @@ std::string verify_slice(const fb::Slice& s) {
   return {};
 }
 
-// Every slice's alias table, from the leaves' volumes as stored; the sum of those volumes is
-// the envelope the file records, up to the order of summation.
+// The float at or above x (a bound may round up, never down).
+float float_at_least(double x) {
+  const float f = static_cast<float>(x);
+  return double(f) >= x ? f : std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
+// Every slice's leaves as sampling picks them, and their alias table. The leaves are sorted by
+// volume, largest first: picks ∝ volume then mostly read a few cache lines at the front (in a
+// brushed Ward–Dür, 16 % of the leaves take 90 % of the picks). The table gives leaf i exactly
+// parts_i / (n · 65536); bound_i becomes parts_i · c / area_i, with c the least factor at which
+// no bound falls below the stored one, so that pick probability and area · bound stay in one
+// ratio (up to rounding the bound up to a float) and the samples stay exactly ∝ g. That raises
+// the mean trials by at most 1/65535. The stored leaves and envelope stay as they are, for
+// the batch's stratified pass and for the figures a file reports.
 std::string build_alias_tables(Material::State* st) {
   std::size_t total = 0;
   for (const detail::SliceState& ss : st->slices) total += ss.leaf_count;
   st->alias.resize(total);
-  std::vector<double> volume;
+  st->sampled_leaves.resize(total);
+  std::vector<double> volume, sorted;
+  std::vector<std::uint32_t> order;
+  std::vector<std::uint64_t> parts;
   detail::AliasTableBuilder builder;
   std::size_t at = 0;
   for (std::size_t i = 0; i < st->slices.size(); ++i) {
     detail::SliceState& ss = st->slices[i];
-    volume.resize(ss.leaf_count);
+    const std::uint32_t n = ss.leaf_count;
+    volume.resize(n);
     double sum = 0;
-    for (std::uint32_t k = 0; k < ss.leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.leaves[k]);
+    for (std::uint32_t k = 0; k < n; ++k) sum += volume[k] = fb::leaf_volume(ss.stored_leaves[k]);
     ss.stored_envelope = sum;
     const double whole = ss.fold_x + ss.fold_y > 0 ? 2 * sum : sum;  // a half's mirror has the same volume
     if (!(std::fabs(whole - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
-    builder.build(volume.data(), ss.leaf_count, &st->alias[at]);
+    order.resize(n);
+    for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return volume[a] > volume[b]; });
+    sorted.resize(n);
+    for (std::uint32_t k = 0; k < n; ++k) sorted[k] = volume[order[k]];
+    parts.resize(n);
+    detail::quantize_weights(sorted.data(), n, parts.data());
+    double c = 0;
+    for (std::uint32_t k = 0; k < n; ++k)
+      if (parts[k] > 0) c = std::max(c, sorted[k] / double(parts[k]));
+    fb::Leaf* out = &st->sampled_leaves[at];
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const fb::Leaf& leaf = ss.stored_leaves[order[k]];
+      const float bound = parts[k] > 0 ? float_at_least(double(parts[k]) * c / fb::leaf_area(leaf)) : 0.0f;
+      if (!std::isfinite(bound)) return "slice " + std::to_string(i) + " leaf " + std::to_string(order[k]) + " has a bound too large to sample";
+      out[k] = fb::Leaf(leaf.x0(), leaf.y0(), leaf.width(), leaf.height(), bound);
+    }
+    builder.build(parts.data(), n, &st->alias[at]);
+    ss.leaves = out;
     ss.alias = &st->alias[at];
-    at += ss.leaf_count;
+    at += n;
   }
   return {};
 }
@@ -156,7 +192,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.integral = s->integral();
     ss.envelope = s->envelope();
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
-    ss.leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
+    ss.stored_leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
     ss.leaf_count = s->leaves()->size();
     ss.map = static_cast<DiskMap>(set->disk_map());
     ss.fold_x = s->half() == fb::SliceHalf::left ? 1.0 : 0.0;

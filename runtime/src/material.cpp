@@ -379,7 +379,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
       const double stride = s.stored_envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
       for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
-        const fb::Leaf& leaf = s.leaves[i];
+        const fb::Leaf& leaf = s.stored_leaves[i];
         running += fb::leaf_volume(leaf);
         for (; next_at < running; next_at += stride) {
           double px, py;

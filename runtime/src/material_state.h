@@ -31,6 +31,9 @@ struct SliceState {
   // (fold_y = 1) on a coin; both 0 for a whole one. Numbers, not a flag: the trial applies
   // them without a branch that would mispredict on every other coin.
   double fold_x = 0, fold_y = 0;
+  const fb::Leaf* stored_leaves = nullptr;  // as the file stores them (the batch's stratified pass)
+  // The leaves as sampling picks them (Material::State::sampled_leaves): largest volume first,
+  // bounds matched to the alias table's integer shares (library.cpp, build_alias_tables).
   const fb::Leaf* leaves = nullptr;
   const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
   std::uint32_t leaf_count = 0;
@@ -74,6 +77,7 @@ struct Material::State {
   double inv_phi_period = 0, inv_phi_step = 0;
   std::vector<detail::SliceState> slices;
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
+  std::vector<fb::Leaf> sampled_leaves;   // every slice's SliceState::leaves, back to back
   std::vector<BrdfModel::Incident> incidents;  // one a slice where the model keeps one (SliceState::incident)
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;

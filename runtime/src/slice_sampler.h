@@ -41,13 +41,13 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const std::uint32_t i = pick_slot(s, u);
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
   // Leaf i is the likelier pick: fetching it alongside slot i turns two dependent cache misses
-  // into one where they are out of cache (then 5 MB of slots and leaves for a brushed Ward–Dür:
-  // −8 % a sample, interleaved runs; no change for an isotropic Ward).
+  // into one where they are out of cache (then 5 MB of slots and leaves for a brushed Ward–Dür,
+  // in 8-byte slots: −8 % a sample, interleaved runs; no change for an isotropic Ward).
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(&s.leaves[i]);
 #endif
   const AliasSlot& slot = s.alias[i];
-  const double q = slot.probability;
+  const double q = slot.keep * (1.0 / kSlotParts);  // exact
   if (frac < q) {
     *u_rest = std::min(frac / q, 0x1.fffffffffffffp-1);
     return s.leaves[i];
