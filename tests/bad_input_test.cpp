@@ -270,6 +270,42 @@ TEST(BadBakedFile, TamperedLeavesAreRejectedNamingMaterialSliceAndLeaf) {
   EXPECT_NE(bound.find("slice 2 has an envelope that does not match its leaves"), std::string::npos) << bound;
 }
 
+// A slice with more leaves than the alias table's 16-bit indices reach (the compiler's depth
+// limit of 8 allows 4^8 = 65536) is rejected at open, naming the count, rather than sampled
+// from a table whose indices wrapped. The same section with 65536 leaves gets past that check
+// (and fails on its tree), so the limit is where it says.
+TEST(BadBakedFile, ASliceWithMoreLeavesThanAnAliasTableIndexesIsRejected) {
+  TempDir dir;
+  Library lib;
+  ASSERT_NO_FATAL_FAILURE(open_baked(dir, analytic_catalogue()[0].json, R"({"slices": 1})", &lib));
+  const Material& m = lib.material(0);
+  const auto* d = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
+  auto open_error = [&](std::size_t leaf_count) {
+    flatbuffers::FlatBufferBuilder b;
+    const std::vector<fb::Node> nodes(1, fb::Node(fb::kLeafLinkBit));
+    const std::vector<fb::Leaf> leaves(leaf_count, fb::Leaf(0, 0, 0, 0, 1.0f));
+    const auto slice = fb::CreateSlice(b, 0.0f, 0.0f, 0.5, double(leaf_count) * 0x1p-30, b.CreateVectorOfStructs(nodes),
+                                       b.CreateVectorOfStructs(leaves));
+    const fb::BakeSettings& set = *d->settings();
+    const auto settings = fb::CreateBakeSettings(b, 1, 1, set.phi_period(), set.max_depth(), set.n_max(),
+                                                 set.image_resolution(), set.disk_map());
+    const auto coefficients = b.CreateVector(d->coefficients()->data(), d->coefficients()->size());
+    b.Finish(fb::CreateMaterialData(b, b.CreateString(d->name()->str()), d->model(), coefficients, 0, settings,
+                                    b.CreateVector(&slice, 1)));
+    const std::string path = dir.path("leaves.brdfbake");
+    write_single_section_file(path, m, std::vector<std::uint8_t>(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize()));
+    Library t;
+    std::string error;
+    EXPECT_FALSE(t.open(path, &error));
+    return error;
+  };
+  const std::string over = open_error(65537);
+  EXPECT_NE(over.find("slice 0 has 65537 leaves, more than a slice samples (65536)"), std::string::npos) << over;
+  EXPECT_NE(over.find(std::string(m.name())), std::string::npos) << over;
+  const std::string at = open_error(65536);
+  EXPECT_EQ(at.find("more than a slice samples"), std::string::npos) << at;
+}
+
 // A half slice (fb::SliceHalf) whose tree or leaves break its layout: sampling would mirror
 // leaves onto ones it already has (a dropped child that is a real node, a leaf across the axis)
 // or leave a side without trials.
