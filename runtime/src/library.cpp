@@ -12,6 +12,7 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <utility>
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/runtime.h"
@@ -89,7 +90,28 @@ float float_at_least(double x) {
   return double(f) >= x ? f : std::nextafter(f, std::numeric_limits<float>::infinity());
 }
 
-// Every slice's leaves as sampling picks them, and their alias table. The leaves are sorted by
+// The leaves' indices heaviest first, by classes of volume: class c holds the volumes whose
+// binary exponent is c below the largest one's (the last class the rest, zero included), each
+// class in file order. A counting sort: linear, deterministic, and for the cache as good as a
+// full sort, which made opening a brushed Ward–Dür 2.5× slower.
+void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_t>* order) {
+  constexpr int kClasses = 32;
+  auto exponent = [](double v) {  // of a finite v ≥ 0 (verified): 0 for zero and subnormals
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    return static_cast<int>(bits >> 52);
+  };
+  int top = 0;
+  for (double v : volume) top = std::max(top, exponent(v));
+  auto class_of = [&](double v) { return exponent(v) == 0 ? kClasses - 1 : std::min(top - exponent(v), kClasses - 1); };
+  std::uint32_t start[kClasses + 1] = {};
+  for (double v : volume) ++start[class_of(v) + 1];
+  for (int c = 0; c < kClasses; ++c) start[c + 1] += start[c];
+  order->resize(volume.size());
+  for (std::uint32_t k = 0; k < volume.size(); ++k) (*order)[start[class_of(volume[k])]++] = k;
+}
+
+// Every slice's leaves as sampling picks them, and their alias table. The leaves are ordered by
 // volume, largest first: picks ∝ volume then mostly read a few cache lines at the front (in a
 // brushed Ward–Dür, 16 % of the leaves take 90 % of the picks). The table gives leaf i exactly
 // parts_i / (n · 65536); bound_i becomes parts_i · c / area_i, with c the least factor at which
@@ -116,9 +138,7 @@ std::string build_alias_tables(Material::State* st) {
     ss.stored_envelope = sum;
     const double whole = ss.fold_x + ss.fold_y > 0 ? 2 * sum : sum;  // a half's mirror has the same volume
     if (!(std::fabs(whole - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
-    order.resize(n);
-    for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return volume[a] > volume[b]; });
+    order_by_volume(volume, &order);
     sorted.resize(n);
     for (std::uint32_t k = 0; k < n; ++k) sorted[k] = volume[order[k]];
     parts.resize(n);

@@ -16,29 +16,32 @@ namespace brdfbake {
 
 namespace detail {
 
-// Constants of one slice, computed once at open so the hot path only multiplies.
-struct SliceState {
-  Dir wo;                    // the slice's incident direction
+// Constants of one slice, computed once at open so the hot path only multiplies. Two cache
+// lines: what the slice choice and a trial's pick read first come first.
+struct alignas(64) SliceState {
+  const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
+  // The leaves as sampling picks them (Material::State::sampled_leaves): largest volume first,
+  // bounds matched to the alias table's integer shares (library.cpp, build_alias_tables).
+  const fb::Leaf* leaves = nullptr;
+  std::uint32_t leaf_count = 0;
+  DiskMap map = DiskMap::projected;
+  double cos_phi = 1, sin_phi = 0;
+  double integral = 0;
+  // A half slice (fb::SliceHalf) mirrors a trial's point across x = 0 (fold_x = 1) or y = 0
+  // (fold_y = 1) on a coin; both 0 for a whole one. Numbers, not a flag: the trial applies
+  // them without a branch that would mispredict on every other coin.
+  double fold_x = 0, fold_y = 0;
+  Dir wo;  // the slice's incident direction
   // What f computes from wo alone, for models that keep it (BrdfModel::has_incident), in
   // Material::State::incidents; else null and f takes wo. Every trial evaluates f against its
   // slice's wo: Poulin–Fournier's arcs seen from wo were an arctangent, an arcsine and a
   // square root of every trial.
   const BrdfModel::Incident* incident = nullptr;
-  double cos_phi = 1, sin_phi = 0;
-  double integral = 0, inv_integral = 0, envelope = 0;
+  double inv_integral = 0, envelope = 0;
   double stored_envelope = 0;  // Σ V of the stored leaves: envelope, or half of it for a half
-  // A half slice (fb::SliceHalf) mirrors a trial's point across x = 0 (fold_x = 1) or y = 0
-  // (fold_y = 1) on a coin; both 0 for a whole one. Numbers, not a flag: the trial applies
-  // them without a branch that would mispredict on every other coin.
-  double fold_x = 0, fold_y = 0;
   const fb::Leaf* stored_leaves = nullptr;  // as the file stores them (the batch's stratified pass)
-  // The leaves as sampling picks them (Material::State::sampled_leaves): largest volume first,
-  // bounds matched to the alias table's integer shares (library.cpp, build_alias_tables).
-  const fb::Leaf* leaves = nullptr;
-  const AliasSlot* alias = nullptr;  // one slot a leaf, in Material::State::alias
-  std::uint32_t leaf_count = 0;
-  DiskMap map = DiskMap::projected;
 };
+static_assert(sizeof(SliceState) == 128, "two cache lines");
 
 // Up to four slices (two elevations × two azimuths) whose mixture serves one wo, each with the
 // map about the normal that carries the slice's incident azimuth onto wo's. Where the slices
