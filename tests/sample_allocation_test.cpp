@@ -23,7 +23,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-// The nothrow forms too (std::stable_sort's buffer, at open, takes them): counted, and freed by
+// The nothrow forms too (libstdc++'s temporary buffers take them): counted, and freed by
 // the same free() as the rest, so that no allocation is freed by a function it did not come from.
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   ++g_allocations;
