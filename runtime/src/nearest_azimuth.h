@@ -19,7 +19,8 @@ class NearestAzimuth {
   // Index of the nearest stored azimuth for the direction (x, y, ·); *mirrored says whether
   // it serves the direction's mirror image across the axis.
   int operator()(double x, double y, bool* mirrored) const {
-    double a = x * cos_ + y * sin_, b = y * cos_ - x * sin_;
+    double a = x, b = y;  // an axis at azimuth 0 (every model's tangent x) needs no turn
+    if (turned_) a = x * cos_ + y * sin_, b = y * cos_ - x * sin_;
     const double turn = std::copysign(1.0, b);  // the half turn where b < 0, without a branch
     a *= turn, b *= turn;
     *mirrored = a < 0;
@@ -34,6 +35,7 @@ class NearestAzimuth {
     double cos, sin;
   };
   double cos_ = 1, sin_ = 0;
+  bool turned_ = false;  // origin ≠ 0
   std::vector<Midpoint> midpoints_;
 };
 
