@@ -91,8 +91,8 @@ float float_at_least(double x) {
 }
 
 // The leaves' indices heaviest first, by classes of volume: class c holds the volumes whose
-// binary exponent is c below the largest one's (the last class the rest, zero included), each
-// class in file order. A counting sort: linear, deterministic, and for the cache as good as a
+// binary exponent is c below the largest one's (the last class the rest), each class in file
+// order, and the zero volumes after them all. A counting sort: linear, deterministic, and for the cache as good as a
 // full sort, which made opening a brushed Ward–Dür 2.5× slower.
 void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_t>* order) {
   constexpr int kClasses = 32;
@@ -103,10 +103,13 @@ void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_
   };
   int top = 0;
   for (double v : volume) top = std::max(top, exponent(v));
-  auto class_of = [&](double v) { return exponent(v) == 0 ? kClasses - 1 : std::min(top - exponent(v), kClasses - 1); };
-  std::uint32_t start[kClasses + 1] = {};
+  auto class_of = [&](double v) {
+    if (!(v > 0)) return kClasses;  // zero volumes last, after every class
+    return exponent(v) == 0 ? kClasses - 1 : std::min(top - exponent(v), kClasses - 1);
+  };
+  std::uint32_t start[kClasses + 2] = {};
   for (double v : volume) ++start[class_of(v) + 1];
-  for (int c = 0; c < kClasses; ++c) start[c + 1] += start[c];
+  for (int c = 0; c <= kClasses; ++c) start[c + 1] += start[c];
   order->resize(volume.size());
   for (std::uint32_t k = 0; k < volume.size(); ++k) (*order)[start[class_of(volume[k])]++] = k;
 }
@@ -120,8 +123,15 @@ void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_
 // the mean trials by at most 1/65535. The stored leaves and envelope stay as they are, for
 // the batch's stratified pass and for the figures a file reports.
 std::string build_alias_tables(Material::State* st) {
+  // Leaves without volume (the slivers standing for squares off the disk: 14 % of a brushed
+  // Ward–Dür's) are never picked, so sampling leaves them out, and its slots with them.
+  auto picked = [](const detail::SliceState& ss) {
+    std::uint32_t with_volume = 0;
+    for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) with_volume += ss.stored_leaves[k].bound() > 0;
+    return with_volume > 0 ? with_volume : ss.stored_leaf_count;
+  };
   std::size_t total = 0;
-  for (const detail::SliceState& ss : st->slices) total += ss.leaf_count;
+  for (detail::SliceState& ss : st->slices) total += ss.leaf_count = picked(ss);
   st->alias.resize(total);
   st->sampled_leaves.resize(total);
   std::vector<double> volume, sorted;
@@ -131,14 +141,15 @@ std::string build_alias_tables(Material::State* st) {
   std::size_t at = 0;
   for (std::size_t i = 0; i < st->slices.size(); ++i) {
     detail::SliceState& ss = st->slices[i];
-    const std::uint32_t n = ss.leaf_count;
-    volume.resize(n);
+    volume.resize(ss.stored_leaf_count);
     double sum = 0;
-    for (std::uint32_t k = 0; k < n; ++k) sum += volume[k] = fb::leaf_volume(ss.stored_leaves[k]);
+    for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.stored_leaves[k]);
     ss.stored_envelope = sum;
     const double whole = ss.fold_x + ss.fold_y > 0 ? 2 * sum : sum;  // a half's mirror has the same volume
-    if (!(std::fabs(whole - ss.envelope) <= 1e-9 * ss.envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
+    const double envelope = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i))->envelope();
+    if (!(std::fabs(whole - envelope) <= 1e-9 * envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
     order_by_volume(volume, &order);
+    const std::uint32_t n = ss.leaf_count;  // the first n of `order`: the leaves with volume
     sorted.resize(n);
     for (std::uint32_t k = 0; k < n; ++k) sorted[k] = volume[order[k]];
     parts.resize(n);
@@ -210,10 +221,9 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
     ss.sin_phi = incident.sin_phi;
     ss.wo = incident.wo;
     ss.integral = s->integral();
-    ss.envelope = s->envelope();
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
     ss.stored_leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
-    ss.leaf_count = s->leaves()->size();
+    ss.stored_leaf_count = s->leaves()->size();
     ss.map = static_cast<DiskMap>(set->disk_map());
     ss.fold_x = s->half() == fb::SliceHalf::left ? 1.0 : 0.0;
     ss.fold_y = s->half() == fb::SliceHalf::lower ? 1.0 : 0.0;

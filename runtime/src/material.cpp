@@ -369,7 +369,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     BsdfSample* slot = out + filled;
     std::size_t made = 0, accepted = 0;
 
-    const double expected_rate = s.integral / s.envelope;  // acceptances per trial
+    const double expected_rate = s.integral / (s.stored_envelope * (1 + s.fold_x + s.fold_y));  // acceptances per trial
     const double target = share - 4.0 * std::sqrt(double(share));
     // Not where a sample's mean trials exceed kMaxTrials (only a damaged file's integral does
     // that): the pass would spend target / rate trials (a flipped integral of 1e-300 made it
@@ -378,7 +378,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
       const double trials = std::floor(target / expected_rate);
       const double stride = s.stored_envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
-      for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
+      for (std::uint32_t i = 0; i < s.stored_leaf_count; ++i) {
         const fb::Leaf& leaf = s.stored_leaves[i];
         running += fb::leaf_volume(leaf);
         for (; next_at < running; next_at += stride) {

@@ -23,7 +23,7 @@ struct alignas(64) SliceState {
   // The leaves as sampling picks them (Material::State::sampled_leaves): largest volume first,
   // bounds matched to the alias table's integer shares (library.cpp, build_alias_tables).
   const fb::Leaf* leaves = nullptr;
-  std::uint32_t leaf_count = 0;
+  std::uint32_t leaf_count = 0;  // of those: the stored leaves with volume (all, if none has)
   DiskMap map = DiskMap::projected;
   double cos_phi = 1, sin_phi = 0;
   double integral = 0;
@@ -37,9 +37,10 @@ struct alignas(64) SliceState {
   // slice's wo: Poulin–Fournier's arcs seen from wo were an arctangent, an arcsine and a
   // square root of every trial.
   const BrdfModel::Incident* incident = nullptr;
-  double inv_integral = 0, envelope = 0;
-  double stored_envelope = 0;  // Σ V of the stored leaves: envelope, or half of it for a half
+  double inv_integral = 0;
+  double stored_envelope = 0;  // Σ V of the stored leaves: the envelope, or half of it for a half
   const fb::Leaf* stored_leaves = nullptr;  // as the file stores them (the batch's stratified pass)
+  std::uint32_t stored_leaf_count = 0;
 };
 static_assert(sizeof(SliceState) == 128, "two cache lines");
 
