@@ -92,8 +92,8 @@ float float_at_least(double x) {
 
 // The leaves' indices heaviest first, by classes of volume: class c holds the volumes whose
 // binary exponent is c below the largest one's (the last class the rest), each class in file
-// order, and the zero volumes after them all. A counting sort: linear, deterministic, and for the cache as good as a
-// full sort, which made opening a brushed Ward–Dür 2.5× slower.
+// order, and the zero volumes after them all. A counting sort: linear, deterministic, and for
+// the cache as good as a full sort, which made opening a brushed Ward–Dür 2.5× slower.
 void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_t>* order) {
   constexpr int kClasses = 32;
   auto exponent = [](double v) {  // of a finite v ≥ 0 (verified): 0 for zero and subnormals
