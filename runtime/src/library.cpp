@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <new>
 #include <string>
 #include <utility>
@@ -84,10 +83,18 @@ std::string verify_slice(const fb::Slice& s) {
   return {};
 }
 
-// The float at or above x (a bound may round up, never down).
+// The float at or above x ≥ 0 (a bound may round up, never down): where the conversion rounded
+// down, the next float up, one step of its bits (std::nextafter was a quarter of the open's
+// table building).
 float float_at_least(double x) {
-  const float f = static_cast<float>(x);
-  return double(f) >= x ? f : std::nextafter(f, std::numeric_limits<float>::infinity());
+  float f = static_cast<float>(x);
+  if (double(f) < x) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    ++bits;
+    std::memcpy(&f, &bits, sizeof f);
+  }
+  return f;
 }
 
 // The leaves' indices heaviest first, by classes of volume: class c holds the volumes whose
