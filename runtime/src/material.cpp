@@ -235,9 +235,9 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
 // given and its height comes from `next`; every later trial draws its leaf, point and height
 // from `next`, in that order. Returns the trial count, or 0 when it gave up.
 // Each trial draws the next trial's leaf uniform before it evaluates f and starts fetching
-// that leaf's alias slot: in an anisotropic material's megabytes of tables the slot is an L3
-// miss, which then overlaps this trial's f instead of starting the next trial. An accepted
-// sample has drawn one uniform it did not use.
+// that leaf's alias slot: in an anisotropic material's megabytes of tables the slot is often a
+// cache miss, which then overlaps this trial's f instead of starting the next trial. An
+// accepted sample has drawn one uniform it did not use.
 template <class Next>
 int sample_component(const Material::State& m, const SliceMixture& mix, int c, double u_leaf, double u_y, Next&& next,
                      Candidate* out) {
