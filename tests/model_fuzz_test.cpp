@@ -17,6 +17,7 @@
 #include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
+#include "quadtree_builder.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -116,6 +117,8 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
     const auto map = static_cast<DiskMap>(data->settings()->disk_map());
     for (const fb::Slice* s : *data->slices()) {
       const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
+      // A slice stored black (compiler::kLeastPeak) bounds nothing; g must be below that there.
+      const bool black = s->envelope() == 0;
       for (const fb::Leaf* leaf : *s->leaves())
         for (int k = 0; k < 16; ++k) {
           double px, py;
@@ -126,8 +129,9 @@ TEST_P(Fuzz, ParametersAtTheirRangesEndsKeepEveryBound) {
           fb::at_point_and_mirror(s->half(), px, py, [&](double x, double y) {  // a half's mirror too
             const Dir d = disk_to_direction(map, x, y);
             const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
-            EXPECT_LE(g, double(leaf->bound())) << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << x
-                                                << ", " << y << ")";
+            EXPECT_LE(g, black ? compiler::kLeastPeak : double(leaf->bound()))
+                << entry_named(entries, m.name()) << " θ " << s->theta() << " φ " << s->phi() << " at (" << x << ", " << y
+                << ")" << (black ? " (a slice stored black)" : "");
           });
           if (HasFailure()) return;
         }
@@ -203,6 +207,33 @@ TEST(FuzzCutLobes, ExponentsBelowOneAreRejected) {
       EXPECT_NE(std::string(e.what()).find("out of range [1,"), std::string::npos) << e.what();
     }
   }
+}
+
+// Lafortune lobes whose g at normal incidence stays below compiler::kLeastPeak everywhere (the
+// range-ends test above drew it with another seed): the θ 0 slice is stored black, and g there,
+// positive but astronomically small at one of the lobes' edges, is below that threshold, so the
+// range-ends test's probes compare it with the threshold, not with the black leaf's bound 0.
+TEST(FuzzLafortune, ASliceStoredBlackHasGBelowTheLeastPeak) {
+  const std::string entry =
+      R"({"name": "lafortune_12", "model": "lafortune", "params": {"rho_d": 0, "lobes": [)"
+      R"({"cx": 0.26982918404974043, "cy": 0.39065889129415154, "cz": 0.2567748399451375, "n": 92.008601293886173, "rho_s": 7.3142858008728711}, )"
+      R"({"cx": 0.74745820323005319, "cy": -0.47322704899124801, "cz": -1.3479616544209421, "n": 4.9568051758419012, "rho_s": 1174.7066553285183}, )"
+      R"({"cx": -1.2174340125638992, "cy": -0.34295266005210578, "cz": -1.0855494509451091, "n": 1, "rho_s": 363.25565691938232}]}})";
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({entry}, R"({"slices": 4, "phi_slices": 2})")));
+  const Material& m = lib->material(0);
+  const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
+  const auto map = static_cast<DiskMap>(data->settings()->disk_map());
+  const fb::Slice* s = data->slices()->Get(0);
+  ASSERT_EQ(s->theta(), 0.0f);
+  EXPECT_EQ(s->envelope(), 0.0);
+  EXPECT_EQ(s->integral(), 0.0);
+  const Dir wo = fb::slice_incident(s->theta(), s->phi()).wo;
+  const Dir d = disk_to_direction(map, -0.10935881035402417, 0.70998890185728669);
+  const double g = disk_function_value(map, d, m.brdf().eval_luminance(d, wo));
+  EXPECT_GT(g, 0.0);
+  EXPECT_LT(g, compiler::kLeastPeak);
+  EXPECT_GT(data->slices()->Get(data->slices()->size() - 1)->envelope(), 0.0);  // not all of it black
 }
 
 TEST(FuzzLafortune, ALobeWhosePeakOverflowsIsRejectedNamingTheLobe) {

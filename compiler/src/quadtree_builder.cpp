@@ -24,11 +24,6 @@ constexpr int kDenseProbesPerLeaf = 512;  // when a first probe exceeds the imag
 constexpr int kDenseClimbSteps = 512;     // followed by a longer search from the best one
 constexpr double kProbeRaise = 1.1;       // the bound then becomes 1.1 × the largest probe
 constexpr double kAlbedoCrossCheck = 0.01;   // quadrature vs image: beyond this, a thorough rerun
-// A slice whose g stays below this everywhere is stored black (no leaf is picked, sample()
-// reports a zero albedo): its bounds would be floats within a few powers of two of the smallest
-// normal one (1.2e-38), where 8 significant bits are no longer kept and a Lafortune lobe of
-// albedo 5e-57 baked with 1e26 mean trials.
-constexpr double kLeastPeak = 1e-30;
 
 struct PendingNode {
   std::uint32_t index;

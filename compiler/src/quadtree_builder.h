@@ -23,6 +23,12 @@ struct BuiltSlice {
   bool below_least_peak = false;        // g > 0 somewhere but below 1e-30 everywhere: stored black
 };
 
+// A slice whose g stays below this everywhere is stored black (no leaf is picked, sample()
+// reports a zero albedo): its bounds would be floats within a few powers of two of the smallest
+// normal one (1.2e-38), where 8 significant bits are no longer kept and a Lafortune lobe of
+// albedo 5e-57 baked with 1e26 mean trials.
+constexpr double kLeastPeak = 1e-30;
+
 // Builds the slice for incident direction (theta, phi). `seed` drives the bound probes.
 BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap map, const BakeSettings& settings,
                        std::uint64_t seed, const std::string& label);
