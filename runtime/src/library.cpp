@@ -152,9 +152,8 @@ std::string build_alias_tables(Material::State* st) {
     double sum = 0;
     for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.stored_leaves[k]);
     ss.stored_envelope = sum;
-    const double whole = ss.fold_x + ss.fold_y > 0 ? 2 * sum : sum;  // a half's mirror has the same volume
     const double envelope = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i))->envelope();
-    if (!(std::fabs(whole - envelope) <= 1e-9 * envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
+    if (!(std::fabs(ss.envelope() - envelope) <= 1e-9 * envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
     order_by_volume(volume, &order);
     const std::uint32_t n = ss.leaf_count;  // the first n of `order`: the leaves with volume
     sorted.resize(n);

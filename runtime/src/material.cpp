@@ -369,7 +369,7 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     BsdfSample* slot = out + filled;
     std::size_t made = 0, accepted = 0;
 
-    const double expected_rate = s.integral / (s.stored_envelope * (1 + s.fold_x + s.fold_y));  // acceptances per trial
+    const double expected_rate = s.integral / s.envelope();  // acceptances per trial
     const double target = share - 4.0 * std::sqrt(double(share));
     // Not where a sample's mean trials exceed kMaxTrials (only a damaged file's integral does
     // that): the pass would spend target / rate trials (a flipped integral of 1e-300 made it

@@ -41,6 +41,8 @@ struct alignas(64) SliceState {
   double stored_envelope = 0;  // Σ V of the stored leaves: the envelope, or half of it for a half
   const fb::Leaf* stored_leaves = nullptr;  // as the file stores them (the batch's stratified pass)
   std::uint32_t stored_leaf_count = 0;
+  // Σ V over the whole disk, as the file records it: a half's mirror has the same volume.
+  double envelope() const { return stored_envelope * (1 + fold_x + fold_y); }
 };
 static_assert(sizeof(SliceState) == 128, "two cache lines");
 
