@@ -1,19 +1,22 @@
 # The offline compiler: material library parsing, quadtree building, file writing; and the
 # `brdfbake` command line.
+# Sources by stage of the bake pipeline: library/ parses the material library, model/ holds
+# what only the bake asks of a model, image/ evaluates a slice, albedo/ normalises it, tree/
+# builds its quadtree, output/ writes the file, pipeline/ runs the stages over a thread pool.
 add_library(brdfbake_compiler
-  src/albedo_quadrature.cpp
-  src/bake.cpp
-  src/baked_file_writer.cpp
-  src/evaluation_image.cpp
-  src/half_vector_albedo.cpp
-  src/axial_albedo.cpp
-  src/cross_section_kinks.cpp
-  src/material_library.cpp
-  src/merl_file.cpp
-  src/model_parameters.cpp
-  src/quadtree_builder.cpp
-  src/random_material.cpp
-  src/thread_pool.cpp)
+  src/library/material_library.cpp
+  src/library/merl_file.cpp
+  src/library/model_parameters.cpp
+  src/library/random_material.cpp
+  src/model/cross_section_kinks.cpp
+  src/image/evaluation_image.cpp
+  src/albedo/albedo_quadrature.cpp
+  src/albedo/axial_albedo.cpp
+  src/albedo/half_vector_albedo.cpp
+  src/tree/quadtree_builder.cpp
+  src/output/baked_file_writer.cpp
+  src/pipeline/bake.cpp
+  src/pipeline/thread_pool.cpp)
 add_library(brdfbake::compiler ALIAS brdfbake_compiler)
 target_include_directories(brdfbake_compiler
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -19,6 +19,7 @@ add_executable(brdfbake_tests
   evaluation_image_test.cpp
   material_library_test.cpp
   merl_test.cpp
+  model_id_test.cpp
   model_stress_test.cpp
   model_fuzz_test.cpp
   nearest_azimuth_test.cpp
@@ -29,6 +30,7 @@ add_executable(brdfbake_tests
   quadtree_bounds_test.cpp
   quadtree_builder_test.cpp
   rgb_luminance_test.cpp
+  runtime_header_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp
   chi_square.cpp

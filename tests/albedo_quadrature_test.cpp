@@ -9,9 +9,9 @@
 
 #include <cmath>
 
-#include "albedo_quadrature.h"
-#include "evaluation_image.h"
-#include "half_vector_albedo.h"
+#include "albedo/albedo_quadrature.h"
+#include "image/evaluation_image.h"
+#include "albedo/half_vector_albedo.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -89,7 +89,7 @@ TEST(AlbedoQuadrature, ALobeNarrowerThanACellIsIntegratedOverTheHalfVector) {
 TEST(AlbedoQuadrature, TheImageFindsANarrowAnisotropicLobeBetweenTheNodesOfGrazingRings) {
   // Ward–Dür αx 0.01, αy 0.3 at θ 60°, φ 45°: the thin lobe crosses the rings obliquely and
   // without the image the rings returned 0.5025175, 3.9e-3 below the integral. (A bake now
-  // takes the half-vector rule for this crest, αx < Ward::kRidgeAlpha; the rings still serve
+  // takes the half-vector rule for this crest, αx < Ward::kCrestAlpha; the rings still serve
   // other narrow anisotropic lobes, and this is the case that shows their guidance.)
   const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})");
   const BrdfModel& brdf = material->brdf;

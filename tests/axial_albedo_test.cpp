@@ -7,10 +7,11 @@
 
 #include <cmath>
 
-#include "albedo_quadrature.h"
-#include "axial_albedo.h"
-#include "evaluation_image.h"
-#include "half_vector_albedo.h"
+#include "albedo/albedo_quadrature.h"
+#include "albedo/axial_albedo.h"
+#include "image/evaluation_image.h"
+#include "albedo/half_vector_albedo.h"
+#include "model/bake_model.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -23,7 +24,7 @@ TEST(AxialAlbedo, MatchesABruteForceWhereRingsAboutTheNormalWereHigh) {
   const auto material = parse_material(
       R"({"name": "m", "model": "poulin_fournier", "params": {"kd": 0.05, "ks": 0.95, "n": 10000, "spacing": 1, "height": 0}})");
   const BrdfModel& brdf = material->brdf;
-  ASSERT_TRUE(brdf.cross_section_axis(nullptr));
+  ASSERT_TRUE(compiler::cross_section_axis(brdf, nullptr));
   const Dir wo = incident_dir(80, 112.5);
   constexpr int kN = 1000;
   double brute = 0;
@@ -49,7 +50,7 @@ TEST(AxialAlbedo, AgreesWithTheThoroughRingAndHalfVectorRules) {
     const auto material = parse_material(entry);
     const BrdfModel& brdf = material->brdf;
     double axis[2];
-    ASSERT_TRUE(brdf.cross_section_axis(axis));
+    ASSERT_TRUE(compiler::cross_section_axis(brdf, axis));
     const double across_deg = std::atan2(axis[1], axis[0]) * 180 / kPi + 90;  // wo across the axis
     for (const auto& [theta, phi] : {std::pair{0.0, 0.0}, {45.0, 0.0}, {80.0, 60.0}, {89.9, 150.0}, {60.0, across_deg}}) {
       const Dir wo = incident_dir(theta, phi);

@@ -15,7 +15,7 @@
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/models/merl.h"
-#include "quadtree_builder.h"
+#include "tree/quadtree_builder.h"
 #include "test_support.h"
 
 namespace brdfbake::test {

@@ -7,6 +7,7 @@
 
 #include "brdfbake/random.h"
 #include "chi_square.h"
+#include "model/bake_model.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -111,8 +112,8 @@ TEST_P(CrestChiSquare, SamplesFollowThePdfAlongItsCrests) {
   TempDir dir;
   const auto lib = open_library(bake_json(dir, library_json({c.json})));
   const Material& m = *lib->find(c.name);
-  double axes[models::kMaxRidgeAxes][2];
-  const int count = m.brdf().ridge_axes(axes);
+  double axes[compiler::kMaxCrestAxes][2];
+  const int count = compiler::crest_axes(m.brdf(), axes);
   ASSERT_GT(count, 0) << c.name;
   const int nt = m.theta_slices(), np = m.phi_slices();
   const int slices[kCrestSlices] = {0 * np + np / 2, (nt / 3) * np + np - 1, (nt - 2) * np + np / 3};

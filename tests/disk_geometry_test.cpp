@@ -5,7 +5,7 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
-#include "disk_geometry.h"
+#include "image/disk_geometry.h"
 #include "test_support.h"
 
 namespace brdfbake::compiler {

@@ -3,7 +3,7 @@
 // spacing is refined to the fine grid, evaluated where the coarse one does not resolve g
 // (compared with the fine image through copies of the node tables: an older image of the
 // thread cannot be read). Either way a node's bound covers g over its square, also
-// across a ridge narrower than a cell of the fine grid.
+// across a crest narrower than a cell of the fine grid.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,14 +12,15 @@
 #include <vector>
 
 #include "brdfbake/random.h"
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
+#include "model/bake_model.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
 namespace {
 
 constexpr int kDepth = 5;
-constexpr const char* kThinRidge =
+constexpr const char* kThinCrest =
     R"({"name": "m", "model": "ward", "params": {"rho_d": 0.05, "rho_s": 0.5, "alpha_x": 0.01, "alpha_y": 0.3, "variant": "duer"}})";
 
 struct Slice {
@@ -110,12 +111,12 @@ double node_peak(const Slice& s, int ix, int iy, int scan, int depth = kDepth) {
   return peak;
 }
 
-// A lobe as narrow as the coarse spacing, or a ridge, refines the image to the fine grid, whose
+// A lobe as narrow as the coarse spacing, or a crest, refines the image to the fine grid, whose
 // vertices are evaluated where the coarse grid does not resolve g or the sparse grid's
 // interpolation missed it, and interpolated elsewhere: fewer evaluations than the fine image
 // built directly (measured: 0.39× and 0.45×), its integral within 1e-3 of that image's (3.3e-5,
 // 1.0e-5), its bounds no looser than 1 % over all (+0.001 %), and every node's bound covering g
-// on a 33² grid of the node. Among them, the thin ridge's node (13, 24): at 38°, φ 67.5° it runs
+// on a 33² grid of the node. Among them, the thin crest's node (13, 24): at 38°, φ 67.5° it runs
 // between two columns of the coarse grid, where no coarse vertex bends and only the
 // interpolation miss shows it; without that, the node's bound was 6.7 % under g there.
 TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
@@ -125,7 +126,7 @@ TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
     double theta, phi;
   };
   for (const Case& c : {Case{R"({"name": "m", "model": "blinn", "params": {"kd": 0.2, "ks": 0.8, "n": 10000}})", 40, 30},
-                        Case{kThinRidge, 38, 67.5}}) {
+                        Case{kThinCrest, 38, 67.5}}) {
     const Slice s = make_slice(c.material, c.theta, c.phi);
     const Nodes direct = nodes_of(compiler::EvaluationImage(s.brdf(), s.wo, s.map(), fine, "m"));
     const Nodes image = nodes_of(adaptive_image(s));
@@ -146,11 +147,11 @@ TEST(EvaluationImage, RefinesTheGridWhereALobeIsAsNarrowAsItsSpacing) {
   }
 }
 
-TEST(EvaluationImage, BoundsTheCrestOfARidgeNarrowerThanACell) {
+TEST(EvaluationImage, BoundsACrestNarrowerThanACell) {
   // Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° (a slice of a 90 × 5 bake): near (−0.285, −0.375)
-  // the ridge is 1.5 cells of the 256 grid wide and its crest 35 % above the vertices beside
+  // the crest is 1.5 cells of the 256 grid wide and its crest 35 % above the vertices beside
   // it. Corner max plus curvature margin bounded node (11, 10) by 19.59; g reaches 20.80.
-  const Slice s = make_slice(kThinRidge, 84, 67.5);
+  const Slice s = make_slice(kThinCrest, 84, 67.5);
   const compiler::EvaluationImage image = adaptive_image(s);
   for (int iy = 9; iy <= 11; ++iy)
     for (int ix = 10; ix <= 12; ++ix) {
@@ -325,7 +326,7 @@ TEST(EvaluationImage, BuildsASliceSymmetricAboutXFromOneHalf) {
     ASSERT_EQ(half.resolution, whole.resolution) << entry;
     // Schlick's crest h.x = 0 lies on the mirror line x = 0 itself: its search (the edges of
     // every cell it crosses) has no mirror half to skip, and is 2/3 of that image.
-    EXPECT_LT(half.evaluations, (s.brdf().has_ridge() ? 0.8 : 0.65) * whole.evaluations) << entry;
+    EXPECT_LT(half.evaluations, (compiler::has_crest(s.brdf()) ? 0.8 : 0.65) * whole.evaluations) << entry;
     for (std::size_t n = 0; n < half.bound.size(); ++n) {
       ASSERT_NEAR(half.bound[n], whole.bound[n], 1e-9 * whole.bound[n] + 1e-300) << entry << " node " << n;
       ASSERT_NEAR(half.integral[n], whole.integral[n], 1e-9 * whole.integral[n] + 1e-300) << entry << " node " << n;

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "gauss_kronrod.h"
+#include "albedo/gauss_kronrod.h"
 
 namespace brdfbake::test {
 namespace {

@@ -1,14 +1,15 @@
 // The albedo over half vectors: for Schlick's anisotropy at small p (a crest along h.x = 0 that
 // narrows to nothing at the mirror direction) it must match a brute-force sum that follows the
-// crest; for models without a ridge it must agree with the ring quadrature, an independent
+// crest; for models without a crest it must agree with the ring quadrature, an independent
 // method in other coordinates, and with Lambert's closed form.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "albedo_quadrature.h"
-#include "evaluation_image.h"
-#include "half_vector_albedo.h"
+#include "albedo/albedo_quadrature.h"
+#include "image/evaluation_image.h"
+#include "albedo/half_vector_albedo.h"
+#include "model/bake_model.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -35,7 +36,7 @@ double albedo_by_half_vector_midpoints(const BrdfModel& brdf, const Dir& wo, int
 TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
   const auto material = parse_material(R"({"name": "m", "model": "schlick_single", "params": {"c": 0.2, "r": 0.05, "p": 0.02}})");
   const BrdfModel& brdf = material->brdf;
-  ASSERT_TRUE(brdf.has_ridge());
+  ASSERT_TRUE(compiler::has_crest(brdf));
   // Rings about the normal overestimated the first by 1.1 % (0.1043657 against 0.1032726)
   // and underestimated the second by 4.5e-4. The brute force is within 7e-6 at n = 600.
   for (const auto& [theta, phi] : {std::pair{60.0, 90.0}, std::pair{60.0, 45.0}, std::pair{30.0, 90.0}}) {
@@ -58,7 +59,7 @@ TEST(HalfVectorAlbedo, FollowsSchlicksAnisotropyCrestToTheMirrorDirection) {
 TEST(HalfVectorAlbedo, CrowdsItsNodesAtACrestOnACut) {
   const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})");
   const BrdfModel& brdf = material->brdf;
-  ASSERT_TRUE(brdf.has_ridge());
+  ASSERT_TRUE(compiler::has_crest(brdf));
   for (const auto& [theta, phi] : {std::pair{20.0, 90.0}, std::pair{40.0, 90.0}, std::pair{40.0, 0.0}}) {
     const Dir wo = incident_dir(theta, phi);
     std::uint64_t cost = 0;
@@ -105,7 +106,7 @@ TEST(HalfVectorAlbedo, TakesOverFromRingsWhereALobeIsSqueezedAgainstTheHorizon) 
   }
 }
 
-TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoRidge) {
+TEST(HalfVectorAlbedo, AgreesWithTheRingQuadratureWhereThereIsNoCrest) {
   const char* entries[] = {
       R"({"name": "m", "model": "cook_torrance", "params": {"kd": 0, "ks": 1, "m": 0.02, "n": 1.5}})",
       R"({"name": "m", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.5, "alpha_x": 0.05}})",

@@ -17,7 +17,7 @@
 #include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
-#include "quadtree_builder.h"
+#include "tree/quadtree_builder.h"
 #include "test_support.h"
 
 namespace brdfbake::test {

@@ -10,6 +10,7 @@
 
 #include "brdfbake/models/poulin_fournier.h"
 #include "brdfbake/random.h"
+#include "model/bake_model.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -301,12 +302,12 @@ TEST(PoulinFournier, ASectionedIncidentGivesTheSameValues) {
     const auto material = parse_material(entry);
     const BrdfModel& brdf = material->brdf;
     double axis[2];
-    ASSERT_TRUE(brdf.cross_section_axis(axis));
+    ASSERT_TRUE(compiler::cross_section_axis(brdf, axis));
     for (int k = 0; k < 200; ++k) {
       const Dir wo = random_upper_direction(rng, 0.02);
       const BrdfModel::Incident incident = brdf.incident(wo);
       const double psi = kPi * (rng.next_double() - 0.5);
-      const BrdfModel::Incident at_psi = brdf.cross_section_incident(incident, psi);
+      const BrdfModel::Incident at_psi = compiler::cross_section_incident(brdf, incident, psi);
       for (int j = 0; j < 20; ++j) {
         const double lambda = 0.999 * kPi * (rng.next_double() - 0.5), cl = std::cos(lambda), sl = std::sin(lambda);
         const double across = cl * std::sin(psi);

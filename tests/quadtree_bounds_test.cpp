@@ -133,7 +133,7 @@ const std::vector<CatalogueEntry>& horizon_catalogue() {
   return all;
 }
 
-// Ward crests a little wider than Ward::kRidgeAlpha's first value (0.01), found by a random
+// Ward crests a little wider than Ward::kCrestAlpha's first value (0.01), found by a random
 // campaign (48 probes a leaf): αy 0.0105 left g 6–13 % over leaf bounds at 13°, αy 0.020 2.8 %
 // (each at its own slices, depth and n_max, as the campaign drew them).
 const std::vector<CatalogueEntry>& narrow_crest_catalogue() {

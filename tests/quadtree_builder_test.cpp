@@ -9,9 +9,10 @@
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
-#include "albedo_quadrature.h"
-#include "evaluation_image.h"
-#include "quadtree_builder.h"
+#include "albedo/albedo_quadrature.h"
+#include "image/evaluation_image.h"
+#include "model/bake_model.h"
+#include "tree/quadtree_builder.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -121,7 +122,7 @@ TEST(QuadtreeBuilder, AShallowTreesBoundsComeFromTheDefaultImage) {
 // triggered on 21 of 54 slices of an 18 × 5 bake).
 TEST(QuadtreeBuilder, ACrestSliceKeepsTheHalfVectorFirstPass) {
   const auto material = parse_material(R"({"name": "m", "model": "ward", "params": {"rho_d": 0.2, "rho_s": 0.7, "alpha_x": 0.001, "alpha_y": 0.5}})");
-  ASSERT_TRUE(material->brdf.has_ridge());
+  ASSERT_TRUE(compiler::has_crest(material->brdf));
   compiler::BakeSettings settings;
   for (const int t : {4, 8, 12}) {
     const float theta = compiler::slice_theta(t, 18), phi = float(kPi / 2);

@@ -148,7 +148,7 @@ const std::vector<CatalogueEntry>& stress_catalogue() {
   return all;
 }
 
-// Crests thinner than the evaluation image's spacing (ridge_axis): along h.x = 0, along h.y = 0,
+// Crests thinner than the evaluation image's spacing (crest_axis): along h.x = 0, along h.y = 0,
 // both at once in different channels, Ashikhmin–Shirley's and Poulin–Fournier's streak along
 // the cylinders.
 const std::vector<CatalogueEntry>& crest_catalogue() {

@@ -30,8 +30,10 @@ struct SampleArgs {
 };
 int run_sample(const SampleArgs& args);
 
-// Lists the models, their parameters, defaults and valid ranges.
+// Lists the models, their parameters, defaults and valid ranges; or, as Markdown, the table
+// README.md holds (a test compares the two).
 int run_models();
+int run_models_markdown();
 
 // Where bake records the time it took per material (kept out of the baked file, which must be
 // byte-identical across runs): "<file>.timings.json".

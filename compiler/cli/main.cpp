@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
   s->add_option("--seed", sample.seed, "Random seed (same seed, same rows)")->check(not_negative);
   s->add_flag("--blend", sample.blend, "Serve a direction between slices by the blend of its neighbours (default: the nearest slice)");
 
+  bool markdown = false;
   auto* models = app.add_subcommand("models", "List the models, their parameters, defaults and valid ranges");
+  models->add_flag("--markdown", markdown, "Print README.md's model table (Markdown) instead");
 
   try {
     app.parse(argc, argv);
@@ -66,7 +68,7 @@ int main(int argc, char** argv) {
     if (*b) return run_bake(bake);
     if (*i) return run_inspect(inspect);
     if (*s) return run_sample(sample);
-    if (*models) return run_models();
+    if (*models) return markdown ? run_models_markdown() : run_models();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake: error: %s\n", e.what());
     return 1;

@@ -24,6 +24,18 @@
 
 namespace brdfbake {
 
+// ModelId (model_id.h) and the schema's Model enum must name every model alike, so that a
+// model added to one and not the other does not build rather than misnumber files.
+#define BRDFBAKE_SAME_MODEL_ID(name) static_assert(int(ModelId::name) == int(fb::Model::name), #name);
+BRDFBAKE_SAME_MODEL_ID(lambert) BRDFBAKE_SAME_MODEL_ID(lewis) BRDFBAKE_SAME_MODEL_ID(blinn)
+BRDFBAKE_SAME_MODEL_ID(ward) BRDFBAKE_SAME_MODEL_ID(cook_torrance) BRDFBAKE_SAME_MODEL_ID(merl)
+BRDFBAKE_SAME_MODEL_ID(ashikhmin_shirley) BRDFBAKE_SAME_MODEL_ID(beard_maxwell) BRDFBAKE_SAME_MODEL_ID(coupled)
+BRDFBAKE_SAME_MODEL_ID(htsg) BRDFBAKE_SAME_MODEL_ID(lafortune) BRDFBAKE_SAME_MODEL_ID(minnaert)
+BRDFBAKE_SAME_MODEL_ID(oren_nayar) BRDFBAKE_SAME_MODEL_ID(phong) BRDFBAKE_SAME_MODEL_ID(poulin_fournier)
+BRDFBAKE_SAME_MODEL_ID(schlick_single) BRDFBAKE_SAME_MODEL_ID(schlick_double) BRDFBAKE_SAME_MODEL_ID(strauss)
+#undef BRDFBAKE_SAME_MODEL_ID
+static_assert(int(fb::Model::MAX) + 1 == kModelCount, "ModelId and fb::Model hold different counts of models");
+
 struct Library::Impl {
   std::string path;
   detail::MappedFile file;

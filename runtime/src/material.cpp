@@ -88,8 +88,8 @@ void azimuth_weights(const Material::State& m, const Dir& wo, int* j0, int* j1, 
 // across the axis at angle o after the turn onto the image's azimuth 2o − φ lands it at
 // 2o − (2o − φ − φ_s) = φ + φ_s, whatever o is. The second column is the first turned a quarter,
 // and reversed by a mirror. So one sign does what a branch on the mirror did (it mispredicted on
-// every other wo, before the first leaf could be fetched), and wo itself is never mirrored:
-// brushed Ward–Dür 184–187 → 172–178 ns a sample (3 interleaved runs, CPU 1).
+// every other wo, before the first leaf could be fetched), and wo itself is never mirrored
+// (docs/performance.md).
 void add_component(const Material::State& m, int index, double w, double cos_phi, double sin_phi, double side,
                    SliceMixture* mix) {
   const SliceState& s = m.slices[index];

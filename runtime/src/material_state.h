@@ -7,6 +7,7 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
+#include "brdfbake/models.h"
 #include "brdfbake/runtime.h"
 #include "alias_table.h"
 #include "nearest_azimuth.h"
@@ -58,8 +59,7 @@ struct SliceMixture {
   // Row-major 2 × 2 maps of (x, y) from each slice's frame to the caller's: the turn onto wo's
   // azimuth, then the mirror where the mixture serves the image. Both are orthogonal, so the
   // transpose maps back. One product a direction either way, in place of a branch on the
-  // mirror (which changes from sample to sample) and a rotation: brushed Ward–Dür 210–212 →
-  // 200–202 ns a sample, blue Ward 159 → 152 (3 and 2 interleaved runs, CPU 1).
+  // mirror (which changes from sample to sample) and a rotation (docs/performance.md).
   double to_caller[4][4];
 };
 

@@ -4,8 +4,8 @@
 // (x, y) is turned by −origin into (a, b); a half turn, a symmetry, brings b ≥ 0; where a < 0
 // the mirror image across the axis serves it, at the angle α = atan2(b, |a|) ∈ [0, π/2] either
 // way. j counts the midpoints m_k = (k + ½)Δ below α: α > m_k ⇔ b cos m_k > |a| sin m_k. The
-// general path (an arctangent, then the period reduced) made a brushed Ward–Dür sample 6–8 ns
-// dearer, on the way to its first leaf.
+// general path (an arctangent, then the period reduced) lies on the way to the first leaf
+// (docs/performance.md).
 #pragma once
 
 #include <cmath>

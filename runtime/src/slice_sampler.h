@@ -42,9 +42,7 @@ inline const fb::Leaf& pick_leaf(const SliceState& s, double u, double* u_rest) 
   const double frac = std::min(scaled - i, 0x1.fffffffffffffp-1);
   // Leaf i is the pick of a whole column and of the own part of the others: fetching it
   // alongside slot i turns two dependent cache misses into one where they are out of cache
-  // (then 5 MB of slots and leaves for a brushed Ward–Dür, in 8-byte slots: −8 % a sample,
-  // interleaved runs; no change for an isotropic Ward; dropping it with the leaves ordered by
-  // volume: within ±1 ns).
+  // (docs/performance.md, "Sampling memory").
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(&s.leaves[i]);
 #endif

@@ -1,9 +1,11 @@
 // The BRDF models brdfbake can bake, behind one value type. Header-only: the compiler builds
 // the quadtrees from these evaluators and the runtime evaluates the same code while sampling.
 // Adding a model: a header in models/ (a struct with kCoefficients, load() and eval()), an
-// enum value here and in schema/baked_library.fbs, a member and a case in BrdfModel::visit,
-// and its parameter table in compiler/src/model_parameters.cpp. A model that computes part of f
-// from wo alone may also declare an Incident (see HasIncident), listed in BrdfModel::Incident.
+// enum value in model_id.h and in schema/baked_library.fbs (a static_assert in the runtime
+// ties the two), a member and a case in BrdfModel::visit_member, and its parameter table in
+// compiler/src/library/model_parameters.cpp. A model that computes part of f from wo alone may
+// also declare an Incident (see HasIncident), listed in BrdfModel::Incident. What only the bake
+// asks of a model (crests, horizon bounds, cross sections) is in compiler/src/model/bake_model.h.
 //
 // Colour: a model's coefficients are one block per channel, one block (grey) or three (RGB),
 // each evaluated by the same scalar code; the sampler follows the luminance of f.
@@ -33,17 +35,10 @@
 #include "brdfbake/models/schlick.h"
 #include "brdfbake/models/strauss.h"
 #include "brdfbake/models/ward.h"
+#include "brdfbake/model_id.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake {
-
-// Model ids; the values are those of the file format (brdfbake::fb::Model).
-enum class ModelId : std::uint8_t {
-  lambert = 0, lewis = 1, blinn = 2, ward = 3, cook_torrance = 4, merl = 5,
-  ashikhmin_shirley = 6, beard_maxwell = 7, coupled = 8, htsg = 9, lafortune = 10, minnaert = 11,
-  oren_nayar = 12, phong = 13, poulin_fournier = 14, schlick_single = 15, schlick_double = 16, strauss = 17
-};
-inline constexpr int kModelCount = 18;
 
 namespace models {
 
@@ -59,46 +54,6 @@ template <class M, class = void>
 struct HasAnisotropic : std::false_type {};
 template <class M>
 struct HasAnisotropic<M, std::void_t<decltype(std::declval<const M&>().anisotropic())>> : std::true_type {};
-
-// Models of a surface of parallel grooves or cylinders declare cross_section_axis(): f depends
-// on wi through its angle about that axis in the surface (Poulin–Fournier: its shadows kink f
-// along the great circles through the axis), and the bake integrates its albedo about it. Such
-// a surface is its own mirror image across the cross-section plane: f is unchanged when both
-// directions are reflected across it.
-template <class M, class = void>
-struct HasCrossSectionAxis : std::false_type {};
-template <class M>
-struct HasCrossSectionAxis<M, std::void_t<decltype(std::declval<const M&>().cross_section_axis(nullptr))>> : std::true_type {};
-
-// Models whose lobe can be a crest thinner than any grid declare ridge_axis(axis): true, with
-// the unit vector a in the surface plane, when the crest is the half vectors with h·a = 0
-// (Schlick's anisotropy and Ward with αx ≪ αy: a = x; Poulin–Fournier's streak: a = the
-// cylinders' axis). The bake's bounds look for it where (wi + wo)·a changes sign, and albedos
-// are integrated over h (or about the cylinders' axis).
-template <class M, class = void>
-struct HasRidge : std::false_type {};
-template <class M>
-struct HasRidge<M, std::void_t<decltype(std::declval<const M&>().ridge_axis(nullptr))>> : std::true_type {};
-
-// Models whose lobe can be confined to a band along the horizon thinner than any grid declare
-// hugs_horizon() (whether it can, for these coefficients) and horizon_sup(wo, φ0, φ1, z0, z1,
-// times_cos): an upper bound of f, or of f cos θi, over the wi of azimuth in [φ0, φ1] and cos θ
-// in [z0, z1]. The bake bounds the cells along the disk's rim with it (Lafortune lobes with
-// cz < 0; Strauss, whose Fresnel and shadowing terms make a peak within a degree of the horizon).
-template <class M, class = void>
-struct HasHorizonBand : std::false_type {};
-template <class M>
-struct HasHorizonBand<M, std::void_t<decltype(std::declval<const M&>().horizon_sup(Dir{}, 0.0, 0.0, 0.0, 0.0, true))>> : std::true_type {};
-
-// The crests of a material: up to one axis a channel (ridge_axes), and a function of (wi, wo)
-// whose zero set is all of them: wi + wo = 2 (h·wi) h, so (wi + wo)·a has the sign of h·a, and
-// the product over the axes changes sign wherever one factor does.
-inline constexpr int kMaxRidgeAxes = 3;
-inline double ridge_side(const double (*axes)[2], int count, const Dir& wi, const Dir& wo) {
-  double r = 1.0;
-  for (int j = 0; j < count; ++j) r *= (wi.x + wo.x) * axes[j][0] + (wi.y + wo.y) * axes[j][1];
-  return r;
-}
 
 // Models that compute part of f from wo alone declare a struct Incident, incident(wo) and
 // eval(wi, wo, incident): callers evaluating many wi against one wo (a bake's slice) compute it once.
@@ -207,38 +162,6 @@ struct Channels {
     }
     return grey.load(mixed);
   }
-  // The crests of all channels: their distinct axes into axes[0, kMaxRidgeAxes), and how many.
-  int ridge_axes(double (*axes)[2]) const {
-    int found = 0;
-    if constexpr (HasRidge<M>::value) {
-      for (int k = 0; k < count; ++k) {
-        double a[2];
-        if (!channel[k].ridge_axis(a)) continue;
-        bool known = false;
-        for (int j = 0; j < found; ++j) known = known || (axes[j][0] == a[0] && axes[j][1] == a[1]);
-        if (!known) axes[found][0] = a[0], axes[found][1] = a[1], ++found;
-      }
-    }
-    return found;
-  }
-  bool hugs_horizon() const {
-    if constexpr (HasHorizonBand<M>::value) {
-      for (int k = 0; k < count; ++k)
-        if (channel[k].hugs_horizon()) return true;
-    }
-    return false;
-  }
-  // The luminance's bound from the channels' (its weights are positive).
-  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
-    if constexpr (HasHorizonBand<M>::value) {
-      auto sup = [&](const M& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1, times_cos); };
-      if (count == 1) return sup(channel[0]);
-      if (single_luminance) return sup(grey);
-      return brdfbake::luminance(sup(channel[0]), sup(channel[1]), sup(channel[2]));
-    } else {
-      return 0.0;
-    }
-  }
   bool anisotropic() const {
     if constexpr (HasAnisotropic<M>::value) {
       for (int k = 0; k < count; ++k)
@@ -255,47 +178,6 @@ struct Channels {
       return !anisotropic();
     }
   }
-  // The channels' common axis (x, y in the surface), when every channel has the same one.
-  bool cross_section_axis(double* axis) const {
-    if constexpr (HasCrossSectionAxis<M>::value) {
-      double first[2], other[2];
-      if (!channel[0].cross_section_axis(first)) return false;
-      for (int k = 1; k < count; ++k)
-        if (!channel[k].cross_section_axis(other) || other[0] != first[0] || other[1] != first[1]) return false;
-      if (axis != nullptr) axis[0] = first[0], axis[1] = first[1];
-      return true;
-    } else {
-      return false;
-    }
-  }
-  // `in` restricted to wi of cross-section angle psi (M::sectioned), for every channel.
-  Incident sectioned(const Incident& in, double psi) const {
-    Incident out = in;
-    if constexpr (HasCrossSectionAxis<M>::value) {
-      for (int k = 0; k < count; ++k) out.channel[k] = channel[k].sectioned(in.channel[k], psi);
-      if (single_luminance) out.grey = grey.sectioned(in.grey, psi);
-    }
-    return out;
-  }
-  // The channels' regimes (M::section_regime) mixed into one code that changes where any does.
-  unsigned cross_section_regime(double psi, const Incident& in) const {
-    return mixed_code(in, [psi](const auto& m, const auto& data) { return m.section_regime(psi, data); });
-  }
-  // The same for where the channels' narrow lobes step (M::section_lobe_regime).
-  unsigned cross_section_lobe_regime(double psi, const Incident& in) const {
-    return mixed_code(in, [psi](const auto& m, const auto& data) { return m.section_lobe_regime(psi, data); });
-  }
-
- private:
-  // code(channel, its incident) of every channel, mixed into one that changes where any does.
-  template <class Code>
-  unsigned mixed_code(const Incident& in, Code&& code) const {
-    unsigned mixed = 0;
-    if constexpr (HasCrossSectionAxis<M>::value) {
-      for (int k = 0; k < count; ++k) mixed = mixed * 0x9E3779B1u ^ code(channel[k], in.channel[k]);
-    }
-    return mixed;
-  }
 };
 
 // The measured table is RGB by itself.
@@ -306,10 +188,6 @@ struct MerlChannels {
   Rgb rgb(const Dir& wi, const Dir& wo) const { return table.eval_rgb(wi, wo); }
   bool anisotropic() const { return false; }
   bool mirror_y() const { return false; }  // a measured table's noise is not symmetric
-  int ridge_axes(double (*)[2]) const { return 0; }
-  bool cross_section_axis(double*) const { return false; }
-  bool hugs_horizon() const { return false; }
-  double horizon_sup(const Dir&, double, double, double, double, bool) const { return 0.0; }
 };
 
 }  // namespace models
@@ -320,7 +198,7 @@ class BrdfModel {
  private:
   // Calls fn with the member of the model named by id_ (const or not, as self is).
   template <class Self, class Fn>
-  static decltype(auto) visit(Self& self, Fn&& fn) {
+  static decltype(auto) visit_member(Self& self, Fn&& fn) {
     switch (self.id_) {
       case ModelId::lambert: return fn(self.lambert_);
       case ModelId::lewis: return fn(self.lewis_);
@@ -343,65 +221,43 @@ class BrdfModel {
     }
     return fn(self.lambert_);
   }
+
  public:
   BrdfModel() = default;
+
+  // Calls fn with this material's channels: a models::Channels<M> for the model M it names, or
+  // models::MerlChannels. How a tool asks a model for what BrdfModel does not forward.
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) const {
+    return visit_member(*this, std::forward<Fn>(fn));
+  }
 
   // Builds the model from the coefficient vector stored in a baked file (layout documented in
   // each models/*.h). Returns false when the count or a value does not fit the model.
   static bool from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb, BrdfModel* out);
 
   ModelId id() const { return id_; }
-  // Measured data: f is piecewise constant over its bins (bounds and quadrature treat it so).
-  bool piecewise_constant() const { return id_ == ModelId::merl; }
-  // For the bake: f kinks along the ring cos θi = cos θo (Ashikhmin–Shirley divides by
-  // max(cos θi, cos θo)), where a tent's top can lie between any grid's vertices.
-  bool kinks_at_equal_elevation() const { return id_ == ModelId::ashikhmin_shirley; }
-  // The table of a measured material (whose bins bound the bake's cells), else nullptr.
-  const models::Merl* measured_table() const { return id_ == ModelId::merl ? &merl_.table : nullptr; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
   bool anisotropic() const {
-    return visit(*this, [](const auto& m) { return m.anisotropic(); });
+    return visit_member(*this, [](const auto& m) { return m.anisotropic(); });
   }
   // True when f is unchanged by the mirror y → −y of both directions: every analytic isotropic
   // model, and the anisotropic ones whose tangent is the x axis. Measured tables are not assumed to be.
   // Every such model here is unchanged by a half turn too, hence also by the mirror x → −x.
   bool mirror_symmetric() const {
-    return visit(*this, [](const auto& m) { return m.mirror_y(); });
+    return visit_member(*this, [](const auto& m) { return m.mirror_y(); });
   }
   // Whether incident() keeps anything beyond wo itself (HTSG, Oren–Nayar, Poulin–Fournier):
   // only then is an Incident worth its bytes to a caller that evaluates many wi against one wo.
   bool has_incident() const {
-    return visit(*this, [](const auto& m) { return std::decay_t<decltype(m)>::kHasIncident; });
-  }
-  // For the bake: whether f depends on wi through its angle about an axis in the surface
-  // (parallel cylinders); if so, the axis as (x, y) in `axis` (may be null).
-  bool cross_section_axis(double* axis) const {
-    return visit(*this, [&](const auto& m) { return m.cross_section_axis(axis); });
-  }
-  // For the bake: the axes of f's crests narrower than any grid (HasRidge; ridge_side gives
-  // the function whose zero set they are), into axes[0, kMaxRidgeAxes), and how many.
-  int ridge_axes(double (*axes)[2]) const {
-    return visit(*this, [&](const auto& m) { return m.ridge_axes(axes); });
-  }
-  // For the bake: whether a lobe can hug the horizon more tightly than any grid, and then an
-  // upper bound of the luminance f (times cos θi if times_cos) over the wi of azimuth in
-  // [phi0, phi1] and cos θ in [z0, z1].
-  bool hugs_horizon() const {
-    return visit(*this, [](const auto& m) { return m.hugs_horizon(); });
-  }
-  double horizon_sup(const Dir& wo, double phi0, double phi1, double z0, double z1, bool times_cos) const {
-    return visit(*this, [&](const auto& m) { return m.horizon_sup(wo, phi0, phi1, z0, z1, times_cos); });
-  }
-  bool has_ridge() const {
-    double axes[models::kMaxRidgeAxes][2];
-    return ridge_axes(axes) > 0;
+    return visit_member(*this, [](const auto& m) { return std::decay_t<decltype(m)>::kHasIncident; });
   }
   // f_r(wi, wo) (RGB) and its luminance, the function the sampler follows. Zero below the horizon.
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
-    return visit(*this, [&](const auto& m) { return m.rgb(wi, wo); });
+    return visit_member(*this, [&](const auto& m) { return m.rgb(wi, wo); });
   }
   double eval_luminance(const Dir& wi, const Dir& wo) const {
-    return visit(*this, [&](const auto& m) { return m.luminance(wi, wo); });
+    return visit_member(*this, [&](const auto& m) { return m.luminance(wi, wo); });
   }
 
   // f_r(·, wo) for one fixed wo: what the model computes from wo alone, computed once
@@ -411,6 +267,18 @@ class BrdfModel {
   class Incident {
    public:
     const Dir& wo() const { return wo_; }
+    // The model's own part, of type C::Incident for the channels C that made it, or nullptr.
+    template <class T>
+    const T* data() const {
+      return std::get_if<T>(&data_);
+    }
+    // The same Incident with its model's part replaced (by data of the type data() returned).
+    template <class T>
+    Incident with_data(const T& data) const {
+      Incident out = *this;
+      out.data_ = data;
+      return out;
+    }
 
    private:
     friend class BrdfModel;
@@ -422,13 +290,13 @@ class BrdfModel {
   Incident incident(const Dir& wo) const {
     Incident in;
     in.wo_ = wo;
-    visit(*this, [&](const auto& m) {
+    visit_member(*this, [&](const auto& m) {
       if constexpr (std::decay_t<decltype(m)>::kHasIncident) in.data_ = m.incident(wo);
     });
     return in;
   }
   double eval_luminance(const Dir& wi, const Incident& in) const {
-    return visit(*this, [&](const auto& m) {
+    return visit_member(*this, [&](const auto& m) {
       using C = std::decay_t<decltype(m)>;
       if constexpr (C::kHasIncident) {
         if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return m.luminance(wi, in.wo_, *data);
@@ -436,21 +304,8 @@ class BrdfModel {
       return m.luminance(wi, in.wo_);
     });
   }
-  // For the bake, with a cross-section axis: a code for the expression f(·, in.wo()) follows
-  // along the line of wi at angle psi about the axis; where it changes, f kinks along that line.
-  unsigned cross_section_regime(double psi, const Incident& in) const;
-  // The same for where a lobe narrower than any grid steps as its centre crosses an end of the
-  // lit and seen cylinder arc (constant 0 for broader lobes): f steps along those lines of ψ.
-  unsigned cross_section_lobe_regime(double psi, const Incident& in) const;
-  // `in` for wi at angle psi about the axis only (what f takes from psi, computed once): the
-  // same values as `in` for those wi, to rounding. Without an axis, `in` itself.
-  Incident cross_section_incident(const Incident& in, double psi) const;
 
  private:
-  // code(channels, their Incident) for the model `in` was made for; 0 where it has none.
-  template <class Code>
-  unsigned incident_code(const Incident& in, Code&& code) const;
-
   ModelId id_ = ModelId::lambert;
   // One member per model (only the one named by id_ is meaningful): a few kilobytes,
   // trivially copyable, and no dispatch beyond the switch above.
@@ -474,36 +329,6 @@ class BrdfModel {
   models::Channels<models::Strauss> strauss_;
 };
 
-template <class Code>
-unsigned BrdfModel::incident_code(const Incident& in, Code&& code) const {
-  return visit(*this, [&](const auto& m) -> unsigned {
-    using C = std::decay_t<decltype(m)>;
-    if constexpr (C::kHasIncident) {
-      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) return code(m, *data);
-    }
-    return 0;
-  });
-}
-
-inline unsigned BrdfModel::cross_section_regime(double psi, const Incident& in) const {
-  return incident_code(in, [psi](const auto& m, const auto& data) { return m.cross_section_regime(psi, data); });
-}
-
-inline unsigned BrdfModel::cross_section_lobe_regime(double psi, const Incident& in) const {
-  return incident_code(in, [psi](const auto& m, const auto& data) { return m.cross_section_lobe_regime(psi, data); });
-}
-
-inline BrdfModel::Incident BrdfModel::cross_section_incident(const Incident& in, double psi) const {
-  Incident out = in;
-  visit(*this, [&](const auto& m) {
-    using C = std::decay_t<decltype(m)>;
-    if constexpr (C::kHasIncident) {
-      if (const auto* data = std::get_if<typename C::Incident>(&in.data_)) out.data_ = m.sectioned(*data, psi);
-    }
-  });
-  return out;
-}
-
 inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,
                                          BrdfModel* out) {
   if (static_cast<int>(id) >= kModelCount) return false;
@@ -516,7 +341,7 @@ inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_
     ok = n == 0 && measured_rgb != nullptr;
     m.merl_.table = models::Merl{measured_rgb};
   } else {
-    ok = visit(m, [&](auto& channels) {
+    ok = visit_member(m, [&](auto& channels) {
       if constexpr (std::is_same_v<std::decay_t<decltype(channels)>, models::MerlChannels>) {
         return false;
       } else {

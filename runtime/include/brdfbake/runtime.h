@@ -13,10 +13,12 @@
 #include <string_view>
 #include <vector>
 
-#include "brdfbake/models.h"
+#include "brdfbake/model_id.h"
 #include "brdfbake/vec.h"
 
 namespace brdfbake {
+
+class BrdfModel;  // brdfbake/models.h: the evaluators, for tools that call them directly
 
 // The format version this runtime reads; files of another version are refused at open.
 inline constexpr std::uint32_t kFormatVersion = 5;
@@ -86,6 +88,7 @@ class Material {
 
   std::string_view name() const noexcept;
   ModelId model() const noexcept;
+  // The material's BRDF itself (include brdfbake/models.h to call it).
   const BrdfModel& brdf() const noexcept;
   std::uint64_t content_hash() const noexcept;
   std::size_t slice_count() const noexcept;

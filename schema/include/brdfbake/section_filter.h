@@ -15,8 +15,8 @@
 //   tree the compiler writes but a half's two mirror links.
 // - Byte planes: links as 4 planes; leaves as their 8 rectangle bytes, then the bounds as 4
 //   planes, most significant first; a measured table's floats as 4 planes.
-// Brushed Ward–Dür (450 quadtrees) at level 6: 139.8 KB unfiltered, 113.5 KB with the last two
-// steps, 74.4 KB with all three; the example library's file 262.0 → 214.4 → 142.1 KB.
+// Together they take the brushed Ward–Dür example to about half its unfiltered size after zstd
+// (docs/performance.md).
 // Every step is a bijection on any bytes (residuals modulo 2^16, 2^32 or 2^31 under the kept
 // leaf bit, a zigzag, permutations; a leaf's square comes from the links alone, both directions
 // read the slice below decoded, and the restore undoes the leaves' steps in the reverse order),
@@ -164,8 +164,7 @@ inline std::uint32_t unzigzag_high(std::uint32_t v) {
 
 // A bound predicted from the bounds one and two elevations below at the same point, b1 and b2
 // (0: none): a positive float's bits grow like its logarithm, so 2 b1 − b2 carries on the
-// change of log M from one elevation to the next (brushed Ward–Dür 82.9 → 74.4 KB, copper
-// 11.7 → 10.2 KB; b1 alone where there is no b2).
+// change of log M from one elevation to the next (b1 alone where there is no b2).
 inline std::uint32_t extrapolated(std::uint32_t b1, std::uint32_t b2) { return b1 != 0 && b2 != 0 ? 2 * b1 - b2 : b1; }
 
 // The tree step on the natural layout of the arrays: each leaf a node reaches gets its
@@ -216,8 +215,7 @@ inline void arrays(const Arrays& a, const Arrays* const below[2], bool forward, 
 // writes did to the structure is for the second verification to judge.
 inline void filter_section(MaterialData* d, bool forward) {
   // A measured table's floats as 4 byte planes: their sign-and-exponent bytes and high
-  // mantissas are alike from bin to bin where their low bytes are noise (the synthetic MERL
-  // table, 3 % bin noise: 13.8 → 11.5 MB; with 0.1 %: 12.2 → 8.6 MB).
+  // mantissas are alike from bin to bin where their low bytes are noise (docs/performance.md).
   std::uint8_t* table = nullptr;
   std::size_t table_count = 0;
   if (auto* t = d->mutable_measured_rgb()) table = reinterpret_cast<std::uint8_t*>(t->Data()), table_count = t->size();

@@ -31,6 +31,10 @@ struct ModelTable {
   std::vector<NumericParameter> numeric;
   std::vector<TextParameter> text;
   std::vector<NumericParameter> lobe;       // lafortune: the fields of each entry of "lobes"
+  // Whether its albedo stays at or below 1 over its whole parameter range, with the measured
+  // worst case where it does not (README.md's model table; tests/energy_test.cpp checks the
+  // models said to conserve).
+  std::string energy;
 };
 
 // Every model, in the order `brdfbake models` lists them.

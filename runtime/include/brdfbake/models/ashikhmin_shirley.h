@@ -26,17 +26,17 @@ struct AshikhminShirley {
   }
   bool anisotropic() const { return nu != nv; }
   bool mirror_y() const { return true; }  // h.y enters squared
-  // One exponent above kRidgeExponent and the other at most a quarter of it: the lobe is a crest
-  // along h.y = 0 (nv the larger) or h.x = 0, as Ward's below Ward::kRidgeAlpha (e ≈ 2/α²):
+  // One exponent above kCrestExponent and the other at most a quarter of it: the lobe is a crest
+  // along h.y = 0 (nv the larger) or h.x = 0, as Ward's below Ward::kCrestAlpha (e ≈ 2/α²):
   // nu 1, nv 10⁶ had probes 9 600× over a leaf bound at 87°. With 2·10⁴ here (Ward's old 0.01),
   // random materials with the larger exponent in [2 000, 20 000] (48 probes a leaf) had a leaf
   // bound under g in 3 of 150 (the larger 1.1·10⁴–1.7·10⁴: 0.6–12 %); with 2·10³, none of 450
   // (150 of them with the larger in [10³, 2·10³], treated as before).
-  static constexpr double kRidgeExponent = 2e3;
-  bool ridge_axis(double* axis) const {
+  static constexpr double kCrestExponent = 2e3;
+  bool crest_axis(double* axis) const {
     const double lo = std::min(nu, nv), hi = std::max(nu, nv);
     if (axis != nullptr) axis[0] = nv > nu ? 0 : 1, axis[1] = nv > nu ? 1 : 0;
-    return hi > kRidgeExponent && hi >= 4 * lo;
+    return hi > kCrestExponent && hi >= 4 * lo;
   }
   double eval(const Dir& wi, const Dir& wo) const {
     const double ci = wi.z, co = wo.z;

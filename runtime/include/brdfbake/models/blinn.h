@@ -1,4 +1,6 @@
-// Blinn 1977, normalised Blinn–Phong: f = kd/π + ks (n+8)/(8π) (n·h)^n, h = normalize(wi+wo).
+// Blinn 1977, Blinn–Phong: f = kd/π + ks (n+8)/(8π) (n·h)^n, h = normalize(wi+wo). The
+// factor (n+8)/(8π) normalises it only approximately: with ks 1 the albedo reaches 1.018 at
+// n 100 and 1.075 at n 10, so the model is not energy conserving.
 // Coefficients: [kd, ks, n].
 #pragma once
 #include <cmath>

@@ -1,4 +1,7 @@
-// Cook–Torrance 1982: f = kd/π + ks · F(cd) D(h) G / (4 ci co), Beckmann D of roughness m,
+// Cook–Torrance 1982 in the normalisation of Walter et al. 2007: f = kd/π + ks · F(cd) D(h) G /
+// (4 ci co), with the Beckmann D = exp(−tan²θh/m²)/(π m² cos⁴θh) of roughness m, which
+// integrates to 1 over projected half vectors. The 1982 paper writes F D G/(π ci co) with a D
+// without π, which is 4× this; this form keeps ks 1, f0 1 at an albedo ≤ 1 (tests/energy_test.cpp).
 // V-cavity G = min(1, 2 ch co/cd, 2 ch ci/cd), F the unpolarised dielectric Fresnel of index
 // eta, or Schlick's F_s(f0, cd) when f0 was given.
 // Coefficients: [kd, ks, m, eta, f0, use_f0 (0 or 1)].

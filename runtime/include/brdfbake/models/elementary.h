@@ -61,11 +61,9 @@ struct LobePower {
 // cos x = 2 cos²(x/2) − 1, each of which at most quadruples an absolute error (< 3e-14 in
 // all). Always both doublings: choosing by |x| mispredicted (the Lambert part's arguments
 // vary per evaluation), and a fixed sequence lets a quadrature's nodes run side by side
-// (cos_doubled_twice, vectorised). Every coefficient is a constant multiplier: the last
-// written y / 14! was a division a call, 7 % of Poulin–Fournier's evaluation time. Both are
-// always inlined: once a lobe rule's loops unrolled, GCC called them out of line a node (15 %
-// of the paper shape's bake in the two); inlined, 1.994–2.043 → 1.913–2.002 s (4 interleaved
-// runs in a slow phase), the same bytes.
+// (cos_doubled_twice, vectorised). Every coefficient is a constant multiplier (a division by
+// 14! was 7 % of Poulin–Fournier's evaluation time), and both are always inlined: once a lobe
+// rule's loops unrolled, GCC called them out of line at every node (docs/performance.md).
 [[gnu::always_inline]] inline double cos_doubled_twice(double x) {  // |x| ≤ 3.2, unchecked
   const double h = 0.25 * x, y = h * h;
   const double c = 1 + y * (-1.0 / 2 + y * (1.0 / 24 + y * (-1.0 / 720 + y * (1.0 / 40320 + y * (-1.0 / 3628800 + y * (1.0 / 479001600 - y * (1.0 / 87178291200.0)))))));
@@ -77,8 +75,7 @@ struct LobePower {
 
 // std::exp(x) bit for bit, but 0 without a call below −746, where e^x rounds to 0 anyway and
 // libm takes its underflow path (errno, a second call): a glossy lobe's far tail, which is
-// many of a slice's directions. Brushed Ward–Dür's bake −7 % (0.59–0.60 → 0.53–0.57 s, one
-// thread, interleaved runs); samples unchanged within the benchmark's noise.
+// many of a slice's directions (docs/performance.md).
 inline double exp_or_zero(double x) { return x < -746.0 ? 0.0 : std::exp(x); }
 
 // e^x for x ≤ 0, inline and without errno, overflow or NaN-to-0 handling (0 below −708,

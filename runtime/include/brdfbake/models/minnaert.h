@@ -1,5 +1,8 @@
 // Minnaert 1941: f = rho/π (ci co)^(k−1). k = 1 is Lambert; k < 1 grows without bound at the
 // horizon; on the equal-area disk the sampled 2 ci f ∝ ci^k stays bounded for every k ≥ 0.
+// rho is a scale, not a reflectance: the albedo is 2 rho co^(k−1)/(k + 1), rho itself only at
+// k = 1 (rho 1, k 0.7: 1.18 at normal incidence, 2.45 at 85°), so the model conserves energy
+// only where that stays ≤ 1.
 // Coefficients: [rho, k].
 #pragma once
 #include <cmath>

@@ -59,14 +59,13 @@ struct PoulinFournier {
     return anisotropic();
   }
   // Every cylinder normal is across the axis, so each point's lobe peaks where wi·t = −wo·t:
-  // the highlight is a streak along h·t = 0, as thin as the lobe. Beyond kRidgeExponent it is
+  // the highlight is a streak along h·t = 0, as thin as the lobe. Beyond kCrestExponent it is
   // thinner than the bake's grids (n 10⁶: probes 7 900× over a leaf bound at 81°). With 2·10⁴
   // here, a campaign with n in [2·10³, 3·10⁴] (48 probes a leaf) found n 2 022 with g 0.8 % over
-  // a bound at normal incidence; 500 is about Ward::kRidgeAlpha's width for a Phong lobe
-  // (n ≈ 1/(2α²)): none of 100 with n in [500, 3·10⁴] over since; an n 1 000 shape's 90 × 5
-  // bake 5.1 → 6.8 s (one thread), its bytes unchanged.
-  static constexpr double kRidgeExponent = 500;
-  bool ridge_axis(double* axis) const { return ks > 0 && n > kRidgeExponent && cross_section_axis(axis); }
+  // a bound at normal incidence; 500 is about Ward::kCrestAlpha's width for a Phong lobe
+  // (n ≈ 1/(2α²)): none of 100 with n in [500, 3·10⁴] over since (docs/accuracy.md).
+  static constexpr double kCrestExponent = 500;
+  bool crest_axis(double* axis) const { return ks > 0 && n > kCrestExponent && cross_section_axis(axis); }
 
   struct Interval {
     double lo, hi;
@@ -171,7 +170,7 @@ struct PoulinFournier {
   // threshold, 3000, let a campaign find n 2 256 (RGB spacing 14–93, height −0.47) with g 4 %
   // over a leaf bound at 10°, where g falls 0.037 → 0.006 within 0.002 of the disk; at 1000 none
   // of 200 such random materials, 150 with n in [1000, 3000] and 150 in [400, 1000] (48 probes
-  // a leaf) is over, and that band's bakes take ~1.6× (an n 2 022 material 0.44 → 0.83 s).
+  // a leaf) is over (docs/accuracy.md).
   static constexpr double kNarrowLobeExponent = 1000;
   unsigned section_lobe_regime(double psi, const Incident& o) const {
     if (!(ks > 0 && n > kNarrowLobeExponent)) return 0;
@@ -185,8 +184,8 @@ struct PoulinFournier {
   // The neighbour's shadow ends it at ψ ± asin(reach) on psi's side, but only where that edge
   // falls inside wo's arc: asin(reach) < E, E the gap from ψ to the end of wo's arc on that side,
   // is reach < sin E for |E| < π/2 (sin E and cos E from the ends' kept cosines and sines), holds
-  // for any E ≥ π/2 and never for E ≤ −π/2. The arcsine is skipped where it cannot matter: it
-  // was ~16 ns of an evaluation's ~120.
+  // for any E ≥ π/2 and never for E ≤ −π/2. The arcsine, a seventh of an evaluation, is skipped
+  // where it cannot matter.
   Interval lit_and_seen(double psi, double cos_psi, double sin_psi, double length, const Incident& o) const {
     Interval r{std::max(psi - kPi / 2, o.arc.lo), std::min(psi + kPi / 2, o.arc.hi)};
     const double reach = period * (cos_psi / length) - 1;  // arc_lit's, to the bit
@@ -248,8 +247,7 @@ struct PoulinFournier {
     }
     // The arc's lobe is left out where all it could add is below 2^-60 of the rest, which it
     // would not move by more than an ulp: away from the streak r^n is that small along the whole
-    // arc. In the paper shape's bake 21 % of the lobes have peak^n < 1e-12; skipping them took
-    // it from 1.51–1.53 to 1.47–1.48 s (one core, 4 interleaved runs), the same bytes.
+    // arc. In the paper shape's bake 21 % of the lobes have peak^n < 1e-12 (docs/performance.md).
     double lobe = 0;
     if (arc && lobe_norm > 0) {
       const double negligible = 0x1p-60 * (lambert + floor_part) / lobe_norm;
@@ -282,8 +280,7 @@ struct PoulinFournier {
     // and r = A cos 2δ + B: the integrand depends on cos 2δ alone (one cosine a node), and when
     // both inner pieces lie within [lo, hi] they are mirror images, evaluated once.
     // A rule's nodes go through each step together (the powers' squarings side by side). The
-    // count is a constant of each call site (8, 6, 5, 3), so every loop below unrolls: the
-    // paper shape's bake 1.665–1.678 → 1.607–1.616 s (4 interleaved runs), the same bytes.
+    // count is a constant of each call site (8, 6, 5, 3), so every loop below unrolls.
     auto nodes = [&](auto count_constant, const double* at, const double* weight, double scale) {
       constexpr int count = decltype(count_constant)::value;
       // Every node is within |2δ| ≤ π (inside the lobe's support) up to rounding, checked once

@@ -6,8 +6,8 @@
 //   G(v) = v / (r − r v + v),   S(u) = c + (1 − c)(1 − u)^5,  u = cd.
 // single: f = S(cd) D;  double: f = S(cd) D + (1 − S(cd)) S2(cd) D2 (upper c, r, p over lower
 // c2, r2, p2). G(v)/v = 1/(r − r v + v) is used directly: finite at the horizon.
-// With p < 1, A(w) is a ridge along w = 0 (h.x = 0) whose width shrinks to nothing at h = n:
-// ridge_axis() tells the bake where that ridge lies, so that bounds look there.
+// With p < 1, A(w) is a crest along w = 0 (h.x = 0) whose width shrinks to nothing at h = n:
+// crest_axis() tells the bake where that crest lies, so that bounds look there.
 // Coefficients: single [c, r, p]; double [c, r, p, c2, r2, p2].
 #pragma once
 #include <cmath>
@@ -50,7 +50,7 @@ struct SchlickSingle {
   }
   bool anisotropic() const { return upper.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  bool ridge_axis(double* axis) const {  // the crest h.x = 0
+  bool crest_axis(double* axis) const {  // the crest h.x = 0
     if (axis != nullptr) axis[0] = 1, axis[1] = 0;
     return anisotropic();
   }
@@ -72,7 +72,7 @@ struct SchlickDouble {
   }
   bool anisotropic() const { return upper.p != 1 || lower.p != 1; }
   bool mirror_y() const { return true; }  // w depends on h.y² only
-  bool ridge_axis(double* axis) const {  // the crest h.x = 0
+  bool crest_axis(double* axis) const {  // the crest h.x = 0
     if (axis != nullptr) axis[0] = 1, axis[1] = 0;
     return anisotropic();
   }

@@ -33,7 +33,7 @@ struct Ward {
   }
   bool anisotropic() const { return alpha_x != alpha_y; }
   bool mirror_y() const { return true; }  // h.y enters squared
-  // With one α below kRidgeAlpha and the other at least twice it, the lobe is a crest along
+  // With one α below kCrestAlpha and the other at least twice it, the lobe is a crest along
   // h.x = 0 (αx the smaller) or h.y = 0, thinner than the bake's grids: αx 0.003, αy 0.5 had
   // probes 16 % over a leaf bound at 75°, αx 0.001 2 600× at 87°, where the crest ran between
   // the vertices of the evaluation image and the probes of the leaves. Wider crests still slip
@@ -41,13 +41,13 @@ struct Ward {
   // had a leaf bound under g for αy 0.0105 (6–13 %), 0.014–0.017 (0.1–0.4 %) and 0.020–0.024
   // (0.25–2.8 %), 5 of 600 with the smaller α drawn from [0.01, 0.1]; with 0.03, none of 1 200
   // (800 of them with it in [0.03, 0.1], treated as before). The crest rules cost such a bake
-  // ~2.5× (αx 0.02, αy 0.3, 90 × 5: 1.5 → 3.8 s, one thread).
+  // ~2.5× its time (docs/performance.md).
   // A spot (both small) is the mirror direction's, which the bake looks at anyway.
-  static constexpr double kRidgeAlpha = 0.03;
-  bool ridge_axis(double* axis) const {
+  static constexpr double kCrestAlpha = 0.03;
+  bool crest_axis(double* axis) const {
     const double lo = std::fmin(alpha_x, alpha_y), hi = std::fmax(alpha_x, alpha_y);
     if (axis != nullptr) axis[0] = alpha_x < alpha_y ? 1 : 0, axis[1] = alpha_x < alpha_y ? 0 : 1;
-    return lo < kRidgeAlpha && hi >= 2 * lo;
+    return lo < kCrestAlpha && hi >= 2 * lo;
   }
 
   double eval(const Dir& wi, const Dir& wo) const {

@@ -1,5 +1,5 @@
 // The directional albedo over the half vector, for what rings about the normal cannot follow:
-// a ridge (Schlick's anisotropy at small p, a crest along h.x = 0 whose width in wi shrinks
+// a crest (Schlick's anisotropy at small p, a crest along h.x = 0 whose width in wi shrinks
 // to nothing at the mirror direction, where its lobe peaks: rings overestimated such an albedo
 // by 1.1 % at p 0.02, r 0.05, 60°) and a lobe squeezed against the horizon at grazing wo. In
 // half-vector coordinates the crest is the fixed azimuths φh = ±π/2 and a lobe about h = n
@@ -10,7 +10,7 @@
 #include <cstdint>
 
 #include "brdfbake/models.h"
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
 
 namespace brdfbake::compiler {
 

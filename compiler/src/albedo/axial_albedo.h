@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "brdfbake/models.h"
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
 
 namespace brdfbake::compiler {
 

@@ -1,4 +1,4 @@
-#include "quadtree_builder.h"
+#include "tree/quadtree_builder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include "brdfbake/slice_half.h"
 #include "brdfbake/slice_incident.h"
 #include "brdfbake/random.h"
-#include "albedo_quadrature.h"
-#include "disk_geometry.h"
-#include "evaluation_image.h"
+#include "albedo/albedo_quadrature.h"
+#include "image/disk_geometry.h"
+#include "image/evaluation_image.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -32,8 +32,8 @@ struct PendingNode {
 
 // The float a leaf stores for bound v: never below v, and with 8 significant bits (bfloat16's
 // precision, steps of 0.8 % at most), so that the low 16 bits of every stored bound are zero and
-// zstd squeezes them out: the example library's file 753 → 383 KB (each material 3–73 % smaller,
-// brushed Ward–Dür 321 → 163 KB) for −0.4 … +0.35 % mean trials. A bound that would round up
+// zstd squeezes them out: about half the file, mean trials within a fraction of a per cent
+// (docs/performance.md). A bound that would round up
 // past the largest float keeps full precision instead.
 float stored_bound(double v) {
   float f = static_cast<float>(v);
@@ -125,7 +125,7 @@ double probed_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, 
     const double py = y0 + rng.next_double() * height;
     try_point(px, py);
   };
-  // Local search from the best point so far: it follows g uphill to a narrow peak or ridge
+  // Local search from the best point so far: it follows g uphill to a narrow peak or crest
   // (Schlick's anisotropy at small p) that random points step over. A compass search: the
   // eight axis and diagonal directions in turn, from the last that climbed, moving on the first
   // that does and halving the step when none does; a point outside the leaf costs its step.

@@ -1,4 +1,4 @@
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,9 @@
 
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/disk_map.h"
-#include "cross_section_kinks.h"
-#include "disk_geometry.h"
+#include "model/bake_model.h"
+#include "model/cross_section_kinks.h"
+#include "image/disk_geometry.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -69,7 +70,7 @@ double measured_disk_value(const models::Merl& table, const BrdfModel::Incident&
 // Scratch reused by every image a thread builds: slices are built back to back, and fresh
 // multi-megabyte vectors per slice cost more in page faults than the evaluations.
 struct Scratch {
-  std::vector<double> vertices, curvature, concavity, bound, integral, ridge_side, shared_edge, predicted;
+  std::vector<double> vertices, curvature, concavity, bound, integral, crest_side, shared_edge, predicted;
   std::vector<int> shared_edge_row;
   std::vector<std::uint64_t> kink_sides;
   std::vector<unsigned char> known, vertex_known, refine, crest_cell;
@@ -91,18 +92,17 @@ void pull_inside_rim(DiskMap map, double* px, double* py) {
   }
 }
 // A cell's bound is its corners' max plus a margin from the second differences, which assumes
-// g is resolved: a lobe or ridge about as narrow as the spacing bends more between the vertices
+// g is resolved: a lobe or crest about as narrow as the spacing bends more between the vertices
 // than they show. The measure here: the margin a vertex's concavity would give, as a share of
 // the largest value around it. A cell where it exceeds kUnresolvedCell at a corner takes the
-// max over a subgrid (as rim cells do): Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° has a ridge
+// max over a subgrid (as rim cells do): Ward–Dür αx 0.01, αy 0.3 at 84°, φ 67.5° has a crest
 // 1.5 cells wide on the 256 grid whose crest, 35 % above the vertices beside it, left a leaf
 // bound 1.1 % under g. A coarse grid where it exceeds kUnresolvedGrid at any vertex where g
-// matters (its 3×3 neighbourhood reaches kNegligible of the peak) is refined: the same ridge on
+// matters (its 3×3 neighbourhood reaches kNegligible of the peak) is refined: the same crest on
 // a 128 grid, subgrids or not, left leaf bounds 2e-3 under g. On 128 grids the measure's
 // largest value a slice is 0.009 (median), 0.033 (90th percentile) over the paper's models
 // without Poulin–Fournier, whose shadows near the rim give 0.064 and 0.107; such slices keep
-// the coarse grid, their bent cells subgridded (Poulin–Fournier's bake −14 %; no probe over a
-// bound: 59 stress materials at 90 slices, 256 random probes a leaf).
+// the coarse grid, their bent cells subgridded (no probe over a bound since: docs/accuracy.md).
 constexpr double kUnresolvedCell = 0.05;
 constexpr double kUnresolvedGrid = 0.15;
 constexpr double kNegligible = 0.01;
@@ -179,7 +179,7 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
     }
 }
 
-// The curvature test above is blind to a ridge that runs between a grid's vertices (both
+// The curvature test above is blind to a crest that runs between a grid's vertices (both
 // sides show its flanks, neither bends): Ward–Dür αx 0.01, αy 0.3 at 38°, φ 67.5° has one
 // nearly along a column of the 128 grid, at 0.02 % of the slice's peak, which fine vertices
 // interpolated from that grid left up to 16 % above its cells' bounds. What the fine grid's
@@ -189,7 +189,7 @@ void mark_unresolved(const At& at, int side, std::vector<unsigned char>* refine)
 // hold where g is small too). 1 %, the bounds' relative margin: the fine grid is interpolated
 // only where even the sparse one was within it. Over the stress catalogue at 90 slices that
 // left the mean trials of every material within +0.04 % of the full grid's and no probe over a
-// bound (32 a leaf), for 14 % fewer evaluations; 10 % left a ridge's cells 2.8 % under it.
+// bound (32 a leaf), for 14 % fewer evaluations; 10 % left a crest's cells 2.8 % under it.
 constexpr double kInterpolationMiss = 0.01;
 template <class At>
 void mark_interpolation_misses(const At& at, const std::vector<double>& predicted, int side, int last_row,
@@ -308,19 +308,16 @@ void mark_kink_misses(const At& at, int side, int last_row, double h, const Kink
     }
 }
 
-// Subgrid steps across a cell. With 4 (a 5×5 subgrid) the stress catalogue's 59 materials saw
-// no rim cell raised by it above its corners and margin, yet it was ~40 % of every image's
-// evaluations; with 2 their 90-slice bakes took 0.92× the evaluations (the paper models 0.84×,
-// Poulin–Fournier 0.80×), mean trials within −0.04 … +0.05 % (the coarser subgrid's margin is
-// 4× larger), and 256 random probes a leaf at 90 and 45 slices found none over a bound.
+// Subgrid steps across a cell: 2, a 3×3 subgrid with a margin 4× a 5×5 one's. A 5×5 subgrid
+// never raised a rim cell of the stress catalogue above its corners and margin, at ~40 % of
+// every image's evaluations (docs/performance.md, "Bounds" in docs/accuracy.md).
 constexpr int kSubgrid = 2;
 constexpr int kMirrorRing = 32;
-// Golden-section steps along an edge of a cell a crest crosses (raise_along_ridge): the
+// Golden-section steps along an edge of a cell a crest crosses (raise_along_crest): the
 // bracket shrinks to 0.618^32 ≈ 2e-7 of the edge.
 constexpr int kCrestSearchSteps = 32;
 // The same for a narrow lobe's step: 0.618^16 ≈ 5e-4 of the edge (4e-6 of the disk on the 256
-// grid), well inside the 3e-3 wide rise of the step raise_along_ridge describes; 32 steps
-// took that material's bake to 74.6 M evaluations against 57.2 M.
+// grid), well inside the 3e-3 wide rise of the step raise_along_crest describes.
 constexpr int kStepSearchSteps = 16;
 
 // The largest value of g on [0, 1] a golden-section search finds from `start`: each step probes
@@ -379,9 +376,7 @@ const GridGeometry& grid_geometry(int res) {
 // from the same image as the paper's default depth 5: with 8 cells per finest leaf (a 64 grid
 // at depth 3, 32 where that resolved g) the stress catalogue at 45 slices had leaves up to 31 %
 // under g (Ward–Dür αx 0.01) and 2.2 % (Strauss at 78°), the probes of leaves an
-// eighth of the disk wide missing it; from 128 cells up none (64 probes a leaf). With 256 the
-// catalogue at depth 3 takes 0.95× the evaluations (fewer leaves need dense probing) and 0.98×
-// the trials, at depth 4 1.08× and 0.92×; depths 0–4 show no probe over a bound.
+// eighth of the disk wide missing it; from 128 cells up none (docs/accuracy.md).
 int EvaluationImage::resolution_for(int max_depth) { return std::max(256, 4 << max_depth); }
 int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(resolution_for(max_depth) / 2, 4 << max_depth); }
 
@@ -395,11 +390,8 @@ int EvaluationImage::coarsest_resolution_for(int max_depth) { return std::max(re
 // coarse grid then resolves g (resolves()) the image stays at it; otherwise the image is the full
 // grid, built the same way one level up: every coarse vertex evaluated, the fine ones where the
 // coarse grid does not resolve g or the sparse grid's interpolation missed it
-// (mark_interpolation_misses), interpolated in the others; nothing is evaluated twice. The coarse
-// grid made the paper's models' bakes ~38 % faster; the sparse level then took their image
-// evaluations a slice from 9.4 k to 5.5 k; the partial full grid took the stress catalogue's
-// evaluations at 90 slices 14 % lower (brushed Ward–Dür's 43 full-grid slices: 2.04 M → 0.89 M
-// image evaluations).
+// (mark_interpolation_misses), interpolated in the others; nothing is evaluated twice. What
+// each level saves: docs/performance.md, "Image resolution".
 void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool mirrored, bool try_coarse) {
   const int fine = res_, n = fine + 1;
@@ -410,7 +402,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   known.assign(std::size_t(n) * n, 0);
   evaluations_ = 0;
   const int rows = mirrored ? fine / 2 + 1 : n;
-  const models::Merl* table = brdf.measured_table();
+  const models::Merl* table = compiler::measured_table(brdf);
   if (table) scratch.bins.assign(std::size_t(n) * n, models::MerlBin{});
   // Vertex (i, j) unless known. Only vertices within one step of a cell that meets the disk are
   // ever read (cell corners, their neighbours for the curvature, the neighbour max of measured
@@ -445,7 +437,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   if (try_coarse) {
     KinkPlanes planes;
     double axis[2];
-    if (brdf.cross_section_axis(axis)) {
+    if (compiler::cross_section_axis(brdf, axis)) {
       planes.tx = axis[0], planes.ty = axis[1];
       kinks_ = compiler::cross_section_kinks(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset);
       for (double psi : kinks_) {
@@ -494,7 +486,7 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
         v[std::size_t(j) * (coarse + 1) + i] = 0.0;
         v[std::size_t(2 * j) * n + 2 * i] = g;
       }
-    // The same step one level up (where a coarse grid fails it is mostly over a ridge or a lobe
+    // The same step one level up (where a coarse grid fails it is mostly over a crest or a lobe
     // squeezed against the rim, a few of its cells), with what the sparse grid's interpolation
     // would have given each coarse vertex kept to measure its miss.
     std::vector<double>& predicted = scratch.predicted;
@@ -526,80 +518,62 @@ void EvaluationImage::evaluate_vertices(const BrdfModel& brdf, const BrdfModel::
   vertex_known.assign(std::size_t(n) * n, 1);
 }
 
+// Subgrid points on a cell's edge are shared with the neighbour across it and its corners are
+// vertices: each is evaluated once. Cells go row by row, so a cell finds its lower edge among
+// the upper edges of the row below (shared_edge, on the subgrid's columns, valid where
+// shared_edge_row names this row) and its left edge in the cell before it (left_edge).
+struct EvaluationImage::SubgridEdges {
+  std::vector<double>& shared_edge;
+  std::vector<int>& shared_edge_row;
+  double left_edge[kSubgrid + 1] = {};
+  int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
+};
+
 EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap map, int resolution, const std::string& label,
                                  int coarsest)
     : generation_(++newest_image), res_(resolution), map_(map), vertices_(scratch.vertices), bound_(scratch.bound),
       integral_(scratch.integral) {
-  const bool piecewise_constant = brdf.piecewise_constant();
-  const models::Merl* table = brdf.measured_table();
   const BrdfModel::Incident incident = brdf.incident(wo);  // what f computes from wo alone, once
   // A slice symmetric about x = 0 is built transposed, g(y, x) on the grid, which makes it
   // symmetric about y = 0 like the others: vertex rows, then cell rows, mirror. Its tables are
   // transposed back before anything else reads them.
   transposed_ = slice_mirrored_x(brdf, wo);
   const bool mirrored = slice_mirrored(brdf, wo) || transposed_;
-  evaluate_vertices(brdf, incident, map, label, mirrored, !piecewise_constant && 2 * coarsest == resolution);
-  const int n = res_ + 1;
-  const double h = 2.0 / res_;
-  std::vector<double>& v = scratch.vertices;
-  // Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the ring albedo of anisotropic
-  // models asks for it (not the axial one of parallel cylinders).
-  const bool rings_ask = brdf.anisotropic() && !brdf.cross_section_axis(nullptr);
+  evaluate_vertices(brdf, incident, map, label, mirrored, !piecewise_constant(brdf) && 2 * coarsest == resolution);
+  record_radial_peaks(brdf);
+  measure_curvature(mirrored);
+  allocate_levels();
+  bound_cells(brdf, incident, map, label, mirrored);
+  if (transposed_) transpose_level_zero();
+  // Features narrower than the grid, each raising the cells it crosses.
+  raise_around_points(brdf, incident, map, label);
+  if (kinks_at_equal_elevation(brdf)) raise_along_equal_elevation(brdf, incident, map, label);
+  if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
+  if (has_crest(brdf)) raise_along_crest(brdf, incident, map, label, true, {}, kCrestSearchSteps);
+  if (cross_section_axis(brdf, nullptr)) {
+    const std::vector<double> steps = cross_section_lobe_steps(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset);
+    if (!steps.empty()) raise_along_crest(brdf, incident, map, label, false, steps, kStepSearchSteps);
+  }
+  if (hugs_horizon(brdf)) raise_near_horizon(brdf, incident.wo());
+  build_pyramid();
+}
+
+// Bands of h/2 over radius [0, 1 + 2h), for ring_peak: only the ring albedo of anisotropic
+// models asks for it (not the axial one of parallel cylinders).
+void EvaluationImage::record_radial_peaks(const BrdfModel& brdf) {
+  const std::vector<double>& v = scratch.vertices;
+  const bool rings_ask = brdf.anisotropic() && !compiler::cross_section_axis(brdf, nullptr);
   radial_peak_.assign(rings_ask ? std::size_t(res_ + 4) : 0, 0.0);
   if (!radial_peak_.empty()) {
     const std::vector<std::uint16_t>& band = grid_geometry(res_).band;
     for (std::size_t k = 0; k < band.size(); ++k)
       if (band[k] != kBeyondRim) radial_peak_[band[k]] = std::max(radial_peak_[band[k]], v[k]);
   }
-  auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
-  const std::vector<unsigned char>& vertex_known = scratch.vertex_known;
-  auto known_vertex = [&](int i, int j) { return vertex_known[std::size_t(j) * n + i] != 0; };
-  // Subgrid points on a cell's edge are shared with the neighbour across it and its corners are
-  // vertices: each is evaluated once. Cells go row by row, so a cell finds its lower edge among
-  // the upper edges of the row below (shared_edge, on the subgrid's columns, valid where
-  // shared_edge_row names this row) and its left edge in the cell before it (left_edge).
-  std::vector<double>& shared_edge = scratch.shared_edge;
-  std::vector<int>& shared_edge_row = scratch.shared_edge_row;
-  shared_edge.assign(std::size_t(kSubgrid) * res_ + 1, 0.0);
-  shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
-  double left_edge[kSubgrid + 1] = {};
-  int left_edge_cell = -1;  // i + res · j of the cell whose right edge left_edge holds
-  const double rim2 = rim_radius(map) * rim_radius(map);
-  auto subgrid_bound = [&](int i, int j, double curv) {
-    // A cell cut by the rim sees continued values at its outer corners, which say nothing of
-    // a peak just inside the rim (a grazing lobe), and an unresolved cell's corners say little
-    // of its crest: take the max over a 3×3 grid of its points inside the disk (edges too: a
-    // crest rising across the cell peaks on one), with the curvature term of that 2× finer
-    // spacing.
-    // Positions from the subgrid's own integer coordinates: a shared point (a vertex too) is
-    // the same double in every cell, inside the rim for all or none.
-    const double step = h / kSubgrid;
-    const bool left_known = left_edge_cell == i - 1 + res_ * j;
-    double m = 0;
-    for (int b2 = 0; b2 <= kSubgrid; ++b2)
-      for (int a2 = 0; a2 <= kSubgrid; ++a2) {
-        const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
-        if (px * px + py * py >= rim2) continue;
-        const std::size_t column = std::size_t(kSubgrid) * i + a2;
-        double g;
-        if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid) && known_vertex(i + a2 / kSubgrid, j + b2 / kSubgrid)) {
-          g = at(i + a2 / kSubgrid, j + b2 / kSubgrid);  // inside the rim: the vertex itself
-        } else if (b2 == 0 && shared_edge_row[column] == j) {
-          g = shared_edge[column];
-        } else if (a2 == 0 && left_known) {
-          g = left_edge[b2];
-        } else {
-          g = grid_value(brdf, incident, map, px, py, label);
-          ++evaluations_;
-        }
-        if (b2 == kSubgrid) shared_edge[column] = g, shared_edge_row[column] = j + 1;
-        if (a2 == kSubgrid) left_edge[b2] = g;
-        m = std::max(m, g);
-      }
-    left_edge_cell = i + res_ * j;
-    return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
-  };
+}
 
+void EvaluationImage::measure_curvature(bool mirrored) {
+  const int n = res_ + 1;
+  const std::vector<double>& v = scratch.vertices;
   // Per interior vertex, from its second differences: their sizes (the bound's margin) and how
   // far they bend down (concavity(), whether the margin can be trusted). The vertices on the
   // square's edge keep 0: every cell they corner is cut by the rim and takes its subgrid anyway.
@@ -608,9 +582,7 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   curvature.assign(std::size_t(n) * n, 0.0);
   concave_at.assign(std::size_t(n) * n, 0.0);
   // A mirrored image's cells above the middle copy those below, so only vertex rows up to the
-  // middle are ever read. With the same cut in resolves(), the paper's 14 models other than
-  // HTSG and Poulin–Fournier bake in 1.16–1.19 s instead of 1.22–1.23 s (one thread,
-  // interleaved runs), byte for byte the same files.
+  // middle are ever read (resolves() makes the same cut; docs/performance.md).
   const int rows_read = mirrored ? res_ / 2 + 1 : res_;
   for (int j = 1; j < rows_read; ++j)
     for (int i = 1; i < res_; ++i) {
@@ -619,7 +591,10 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       curvature[k] = std::fabs(dx) + std::fabs(dy);
       concave_at[k] = bends_down(dx, dy);
     }
+}
 
+// The offsets of every level of the pyramid; level 0 zeroed for bound_cells.
+void EvaluationImage::allocate_levels() {
   levels_ = 0;
   while ((res_ >> levels_) > 1) ++levels_;
   level_offset_.resize(levels_ + 1);
@@ -627,7 +602,24 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
   for (int l = 0; l <= levels_; ++l) level_offset_[l] = total, total += std::size_t(res_ >> l) * (res_ >> l);
   bound_.assign(total, 0.0);
   integral_.assign(total, 0.0);
+}
 
+// Level 0: each cell's bound (corner max + curvature margin, or its subgrid's max where the
+// corners cannot be trusted; measured data: its bins too) and integral (trapezoid rule).
+void EvaluationImage::bound_cells(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                  const std::string& label, bool mirrored) {
+  const bool piecewise_constant = compiler::piecewise_constant(brdf);
+  const models::Merl* table = compiler::measured_table(brdf);
+  const int n = res_ + 1;
+  const double h = 2.0 / res_;
+  const std::vector<double>& v = scratch.vertices;
+  const std::vector<double>& curvature = scratch.curvature;
+  const std::vector<double>& concave_at = scratch.concavity;
+  auto at = [&](int i, int j) { return v[std::size_t(std::clamp(j, 0, res_)) * n + std::clamp(i, 0, res_)]; };
+  const std::vector<unsigned char>& vertex_known = scratch.vertex_known;
+  SubgridEdges edges{scratch.shared_edge, scratch.shared_edge_row};
+  edges.shared_edge.assign(std::size_t(kSubgrid) * res_ + 1, 0.0);
+  edges.shared_edge_row.assign(std::size_t(kSubgrid) * res_ + 1, -1);
   const std::vector<double>& cell_area = grid_geometry(res_).cell_area;
   for (int j = 0; j < res_; ++j) {
     if (mirrored && j >= res_ / 2) {  // cell row j mirrors row res − 1 − j
@@ -660,22 +652,56 @@ EvaluationImage::EvaluationImage(const BrdfModel& brdf, const Dir& wo, DiskMap m
       const double margin = (interpolated ? 2 : 1) * kCurvatureFactor * curv;
       double bound = std::max(neighbour_max, corner_max + margin);
       const bool unresolved = !piecewise_constant && kCurvatureFactor * concave > kUnresolvedCell * corner_max;
-      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(i, j, curv));
+      if (area < h * h || unresolved) bound = std::max(bound, subgrid_bound(brdf, incident, map, label, i, j, curv, &edges));
       if (table) bound = std::max(bound, bin_bound(*table, i, j));
       bound_[c] = kRelativeMargin * bound;
       integral_[c] = area * 0.25 * sum;  // trapezoid rule on the part of the cell inside the disk
     }
   }
-  if (transposed_) transpose_level_zero();
-  raise_around_points(brdf, incident, map, label);
-  if (brdf.kinks_at_equal_elevation()) raise_along_equal_elevation(brdf, incident, map, label);
-  if (map == DiskMap::projected) raise_grazing_band(brdf, incident, label);
-  const std::vector<double> steps = brdf.cross_section_axis(nullptr)
-                                        ? cross_section_lobe_steps(brdf, incident, -kPi / 2 + kKinkInset, kPi / 2 - kKinkInset)
-                                        : std::vector<double>{};
-  if (brdf.has_ridge()) raise_along_ridge(brdf, incident, map, label, true, {}, kCrestSearchSteps);
-  if (!steps.empty()) raise_along_ridge(brdf, incident, map, label, false, steps, kStepSearchSteps);
-  if (brdf.hugs_horizon()) raise_near_horizon(brdf, incident.wo());
+}
+
+// A cell cut by the rim sees continued values at its outer corners, which say nothing of a peak
+// just inside the rim (a grazing lobe), and an unresolved cell's corners say little of its
+// crest: take the max over a 3×3 grid of its points inside the disk (edges too: a crest rising
+// across the cell peaks on one), with the curvature term of that 2× finer spacing.
+// Positions from the subgrid's own integer coordinates: a shared point (a vertex too) is the
+// same double in every cell, inside the rim for all or none.
+double EvaluationImage::subgrid_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+                                      const std::string& label, int i, int j, double curv, SubgridEdges* edges) {
+  const int n = res_ + 1;
+  const double h = 2.0 / res_, step = h / kSubgrid;
+  const double rim2 = rim_radius(map) * rim_radius(map);
+  const std::vector<double>& v = scratch.vertices;
+  const std::vector<unsigned char>& vertex_known = scratch.vertex_known;
+  const bool left_known = edges->left_edge_cell == i - 1 + res_ * j;
+  double m = 0;
+  for (int b2 = 0; b2 <= kSubgrid; ++b2)
+    for (int a2 = 0; a2 <= kSubgrid; ++a2) {
+      const double px = -1 + (kSubgrid * i + a2) * step, py = -1 + (kSubgrid * j + b2) * step;
+      if (px * px + py * py >= rim2) continue;
+      const std::size_t column = std::size_t(kSubgrid) * i + a2;
+      const int vi = i + a2 / kSubgrid, vj = j + b2 / kSubgrid;
+      double g;
+      if ((a2 == 0 || a2 == kSubgrid) && (b2 == 0 || b2 == kSubgrid) && vertex_known[std::size_t(vj) * n + vi]) {
+        g = v[std::size_t(vj) * n + vi];  // inside the rim: the vertex itself
+      } else if (b2 == 0 && edges->shared_edge_row[column] == j) {
+        g = edges->shared_edge[column];
+      } else if (a2 == 0 && left_known) {
+        g = edges->left_edge[b2];
+      } else {
+        g = grid_value(brdf, incident, map, px, py, label);
+        ++evaluations_;
+      }
+      if (b2 == kSubgrid) edges->shared_edge[column] = g, edges->shared_edge_row[column] = j + 1;
+      if (a2 == kSubgrid) edges->left_edge[b2] = g;
+      m = std::max(m, g);
+    }
+  edges->left_edge_cell = i + res_ * j;
+  return m + kCurvatureFactor * curv / (kSubgrid * kSubgrid);
+}
+
+// Levels 1 and up: each cell the max bound and summed integral of its four children.
+void EvaluationImage::build_pyramid() {
   for (int l = 1; l <= levels_; ++l) {
     const int side = res_ >> l, child_side = res_ >> (l - 1);
     for (int y = 0; y < side; ++y)
@@ -747,8 +773,7 @@ double EvaluationImage::grid_value(const BrdfModel& brdf, const BrdfModel::Incid
 
 void EvaluationImage::transpose_level_zero() {
   // In tiles of 16 × 16: swapping along whole rows walked down a column of the other side, a
-  // cache line a swap. Brushed Ward–Dür's images (a fifth of its slices, at φ = 90°, transpose)
-  // 0.249–0.257 → 0.225–0.244 s, its bake 0.452–0.460 → 0.447–0.452 s (one core, interleaved).
+  // cache line a swap (docs/performance.md).
   auto transpose = [](auto& t, int side) {
     constexpr int kTile = 16;
     for (int j0 = 0; j0 < side; j0 += kTile)
@@ -880,8 +905,8 @@ void EvaluationImage::raise_near_horizon(const BrdfModel& brdf, const Dir& wo) {
         for (double& p : phi) p += p < 0 ? 2 * kPi : 0;  // the cell straddles φ = ±π
       const double phi0 = *std::min_element(phi, phi + 4), phi1 = *std::max_element(phi, phi + 4);
       auto box_bound = [&](double lo, double hi) {
-        return kRelativeMargin * (map_ == DiskMap::projected ? brdf.horizon_sup(wo, phi0, phi1, lo, hi, false)
-                                                             : 2 * brdf.horizon_sup(wo, phi0, phi1, lo, hi, true));
+        return kRelativeMargin * (map_ == DiskMap::projected ? compiler::horizon_sup(brdf, wo, phi0, phi1, lo, hi, false)
+                                                             : 2 * compiler::horizon_sup(brdf, wo, phi0, phi1, lo, hi, true));
       };
       // Layer by layer from the top; a box's bound is above those of the layers it holds, so
       // once the rest of the box's is below the bound so far (the cell's own included), no
@@ -910,8 +935,8 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
   if (b > 0) b = std::max(b, g);  // cells outside the disk stay empty
 }
 
-// A ridge (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
-// ridge_side() of the model's crest axes changes sign along a cell edge, the crest crosses it,
+// A crest (Schlick's anisotropy at small p) can pass between the vertices of a cell: where
+// crest_side() of the model's crest axes changes sign along a cell edge, the crest crosses it,
 // and the peak of g along that edge bounds the cells on both sides. So does the peak along
 // every other edge of the cells it crosses: a crest running close beside an edge without
 // crossing it lifts g there between its vertices (Ashikhmin–Shirley nu 0.03, nv 10⁶ at 41.5°:
@@ -919,7 +944,7 @@ void EvaluationImage::raise_cell(int i, int j, double g) {
 // same, its plane's side a factor of the product whose sign is watched: along the edge of a
 // rim cell it runs almost along, Poulin–Fournier n 10⁴, spacing 10, height 0.29 at 20° rose to
 // 0.0193 between vertices of 0.0081 and 0.0094, 4.5 % above the leaf's bound.
-void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
+void EvaluationImage::raise_along_crest(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map,
                                         const std::string& label, bool crests, const std::vector<double>& steps,
                                         int search_steps) {
   const Dir& wo = incident.wo();
@@ -929,29 +954,29 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
     *px = -1 + i * h, *py = -1 + j * h;
     pull_inside_rim(map, px, py);
   };
-  double axes[models::kMaxRidgeAxes][2];
-  const int axis_count = crests ? brdf.ridge_axes(axes) : 0;
+  double axes[compiler::kMaxCrestAxes][2];
+  const int axis_count = crests ? compiler::crest_axes(brdf, axes) : 0;
   KinkPlanes planes;  // the step planes, whose sides multiply the crests' as theirs do
   double axis[2] = {1, 0};
-  brdf.cross_section_axis(axis);
+  compiler::cross_section_axis(brdf, axis);
   planes.tx = axis[0], planes.ty = axis[1];
   for (double psi : steps) planes.cos_k.push_back(std::cos(psi)), planes.sin_k.push_back(std::sin(psi));
-  auto ridge = [&](double px, double py) {
+  auto crest = [&](double px, double py) {
     const Dir w = disk_to_direction(map, px, py);
-    double r = models::ridge_side(axes, axis_count, w, wo);
+    double r = compiler::crest_side(axes, axis_count, w, wo);
     if (planes.cos_k.empty()) return r;  // the crests' pass
     double u, z;
     cross_section_components(planes, w, &u, &z);
     for (std::size_t k = 0; k < planes.cos_k.size(); ++k) r *= kink_side(u, z, planes.cos_k[k], planes.sin_k[k]);
     return r;
   };
-  std::vector<double>& side = scratch.ridge_side;
+  std::vector<double>& side = scratch.crest_side;
   side.resize(std::size_t(n) * n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       double px, py;
       vertex(i, j, &px, &py);
-      side[std::size_t(j) * n + i] = ridge(px, py);
+      side[std::size_t(j) * n + i] = crest(px, py);
     }
   auto crosses = [&](int i0, int j0, int i1, int j1) {
     return (side[std::size_t(j0) * n + i0] < 0) != (side[std::size_t(j1) * n + i1] < 0);
@@ -974,7 +999,7 @@ void EvaluationImage::raise_along_ridge(const BrdfModel& brdf, const BrdfModel::
       const bool negative_at_0 = side[std::size_t(j0) * n + i0] < 0;
       for (int k = 0; k < 40; ++k) {
         const double t = 0.5 * (lo + hi);
-        if ((ridge(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == negative_at_0) lo = t; else hi = t;
+        if ((crest(ax + t * (bx - ax), ay + t * (by - ay)) < 0) == negative_at_0) lo = t; else hi = t;
       }
     }
     return kRelativeMargin * golden_peak(g_at, 0.5 * (lo + hi), search_steps);

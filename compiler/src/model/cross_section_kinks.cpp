@@ -1,4 +1,5 @@
-#include "cross_section_kinks.h"
+#include "model/cross_section_kinks.h"
+#include "model/bake_model.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -32,11 +33,11 @@ std::vector<double> regime_changes(Regime&& regime, double from, double to) {
 }  // namespace
 
 std::vector<double> cross_section_kinks(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to) {
-  return regime_changes([&](double psi) { return brdf.cross_section_regime(psi, incident); }, from, to);
+  return regime_changes([&](double psi) { return compiler::cross_section_regime(brdf, psi, incident); }, from, to);
 }
 
 std::vector<double> cross_section_lobe_steps(const BrdfModel& brdf, const BrdfModel::Incident& incident, double from, double to) {
-  return regime_changes([&](double psi) { return brdf.cross_section_lobe_regime(psi, incident); }, from, to);
+  return regime_changes([&](double psi) { return compiler::cross_section_lobe_regime(brdf, psi, incident); }, from, to);
 }
 
 }  // namespace brdfbake::compiler

@@ -1,13 +1,14 @@
-#include "albedo_quadrature.h"
+#include "albedo/albedo_quadrature.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "brdfbake/models/gauss_legendre.h"
-#include "axial_albedo.h"
-#include "gauss_kronrod.h"
-#include "half_vector_albedo.h"
+#include "albedo/axial_albedo.h"
+#include "albedo/gauss_kronrod.h"
+#include "albedo/half_vector_albedo.h"
+#include "model/bake_model.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -22,8 +23,7 @@ constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform 
 // model's albedo table when it was linear in cos θ): at 1e-5 a few slices came out 1.9e-5 off.
 // At 3e-6, over the stress catalogue (θo 0°…88° at 9 angles, every azimuth slice, production
 // images) against the thorough half-vector rule: largest error 1.0e-5 (Ward–Dür αx 0.01 at 7°),
-// no other slice over 5e-6, with 0.30× the evaluations of the fixed radii (largest 3.1e-5,
-// Ward–Dür αx 0.01 at 45°; 14 slices over 5e-6).
+// no other slice over 5e-6, for a third of the fixed radii's evaluations (docs/accuracy.md).
 constexpr double kAdaptiveTolerance = 3e-6;
 constexpr int kFirstRadialPanels = 2;
 constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
@@ -76,8 +76,8 @@ thread_local std::vector<Ring> scratch_rings;
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
   // Parallel cylinders' kinks are lines about their axis (rings crossed them at every radius).
-  if (brdf.cross_section_axis(nullptr)) return axial_albedo(brdf, wo, thorough, evaluations, image);
-  // Over the half vector a ridge keeps its width, and so does a lobe squeezed against the
+  if (compiler::cross_section_axis(brdf, nullptr)) return axial_albedo(brdf, wo, thorough, evaluations, image);
+  // Over the half vector a crest keeps its width, and so does a lobe squeezed against the
   // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
   // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.
   // The thorough pass (a bake's rerun where the first pass and the image disagree) takes it
@@ -88,23 +88,23 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // Cook–Torrance with m 0.001 in one channel 3.7 % high at 71°. Such a lobe is one a cell
   // cannot hold: its peak bound times a cell's area exceeds kSpikeShare of the rings' albedo
   // (m 0.002: 7 at 57°, 270 at 88°; that RGB material 0.64–2.5).
-  const bool analytic = !brdf.piecewise_constant();
-  if (brdf.has_ridge() || (analytic && (thorough || 2 * wo.z < kMinCrowd)))
+  const bool analytic = !compiler::piecewise_constant(brdf);
+  if (compiler::has_crest(brdf) || (analytic && (thorough || 2 * wo.z < kMinCrowd)))
     return half_vector_albedo(brdf, wo, thorough, evaluations, image);
   const double rings = ring_albedo(brdf, wo, thorough, evaluations, image);
   const bool spike = analytic && image != nullptr && image->peak_cell_mass() > kSpikeShare * rings;
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 
-// A crest thinner than the image's cells (BrdfModel::has_ridge) leaves the image's integral no
+// A crest thinner than the image's cells (BrdfModel::has_crest) leaves the image's integral no
 // check on the half-vector rule, which follows the crest: over 24 random crest materials (Ward,
 // Ashikhmin–Shirley, Schlick; 481 slices of 10 × 4) its first pass was within 1.4e-5 of the
 // thorough rule, to which the image's disagreement had sent 44 of 54 slices of
 // Ashikhmin–Shirley nu 1, nv 10⁶ (half its bake's evaluations). Poulin–Fournier's streak, on the
 // axial rule, keeps the check: that rule's first pass was 8e-5 off.
 bool image_checks_albedo(const BrdfModel& brdf) {
-  const bool crest_over_half_vectors = brdf.has_ridge() && !brdf.cross_section_axis(nullptr);
-  return !brdf.piecewise_constant() && !crest_over_half_vectors;
+  const bool crest_over_half_vectors = compiler::has_crest(brdf) && !compiler::cross_section_axis(brdf, nullptr);
+  return !compiler::piecewise_constant(brdf) && !crest_over_half_vectors;
 }
 
 namespace {
@@ -296,7 +296,7 @@ double rough_radii(Rings& rings, const Dir& wo) {
 
 double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   Rings rings(brdf, wo, thorough, image);
-  const bool measured = brdf.piecewise_constant();
+  const bool measured = compiler::piecewise_constant(brdf);
   double albedo = 0;
   if (measured || thorough) {
     albedo = fixed_radii(rings, wo, measured, thorough ? kThoroughTolerance : kTolerance);

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "brdfbake/models.h"
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
 
 namespace brdfbake::compiler {
 
@@ -24,7 +24,7 @@ double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uin
                    const EvaluationImage* image = nullptr);
 
 // The albedo by the rule that suits the model and wo: about the cylinders' axis for models with
-// one (axial_albedo.h); over the half vector for models with a ridge and for analytic models at
+// one (axial_albedo.h); over the half vector for models with a crest and for analytic models at
 // grazing wo, 2 cos θo < 0.05 (half_vector_albedo.h); rings about the normal otherwise.
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image = nullptr);

@@ -1,4 +1,4 @@
-#include "axial_albedo.h"
+#include "albedo/axial_albedo.h"
 
 #include <algorithm>
 #include <array>
@@ -6,9 +6,10 @@
 #include <cstring>
 #include <vector>
 
-#include "cross_section_kinks.h"
-#include "evaluation_image.h"
-#include "gauss_kronrod.h"
+#include "model/bake_model.h"
+#include "model/cross_section_kinks.h"
+#include "image/evaluation_image.h"
+#include "albedo/gauss_kronrod.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -17,19 +18,15 @@ namespace {
 // each piece in a variable that crowds the nodes quadratically towards λ = −λo, where the lobes
 // peak (see axial_albedo). Cut at the kinks the outer integrand is smooth, and the K15/G7
 // estimate of the error is pessimistic: at 1e-4 the result was within 1.1e-7 of a 1e-10 run for
-// Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴), where without the cuts and the crowding a
-// 1e-5 estimate (4 outer panels) left 6.2e-6 and took 2.5× the evaluations (base shape:
-// 24 645 → 9 715 a wo; n 10⁴: 100 942 → 45 820). Against the thorough rule over those 9 shapes ×
-// 55 wo: 1e-4 within 3.3e-7 at 16 929 evaluations a wo, 3e-4 within 1.6e-6 at 14 824 (taken:
-// below the ring rule's worst, 1e-5), 1e-3 within 3.2e-5 (n 10⁴) at 12 946.
+// Poulin–Fournier over 9 shapes × 42 wo (n 5 … 10⁴). The bake asks 3e-4, within 1.6e-6 of the
+// thorough rule over 9 shapes × 55 wo, below the ring rule's worst (docs/accuracy.md).
 constexpr int kFirstInnerPanels = 2;
 constexpr int kFirstOuterPanels = 1;
 constexpr double kTolerance = 3e-4, kThoroughTolerance = 1e-7;
 // Cuts closer than this are one: rounding puts a kink of Poulin–Fournier 2e-8 from ψ = 0, and
 // the sliver between took a whole outer panel (15 inner integrals). A kink that far inside a
-// piece is invisible to its error, and a piece that narrow holds nothing: the paper's shape's
-// albedo took 0.93× the evaluations (its bake 0.967×), every result over 8 shapes × 55 wo within
-// 1.2e-13 of before.
+// piece is invisible to its error, and a piece that narrow holds nothing: merging them moved no
+// result over 8 shapes × 55 wo by more than 1.2e-13 (docs/performance.md).
 constexpr double kMinPiece = 1e-6;
 
 }  // namespace
@@ -44,7 +41,7 @@ constexpr double kMinPiece = 1e-6;
 // has f even in ψ: the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).
 double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   double axis[2] = {1, 0};
-  brdf.cross_section_axis(axis);
+  compiler::cross_section_axis(brdf, axis);
   const double tx = axis[0], ty = axis[1];
   const BrdfModel::Incident incident = brdf.incident(wo);
   const double lambda_o = std::asin(std::clamp(wo.x * tx + wo.y * ty, -1.0, 1.0));
@@ -79,7 +76,7 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   const bool across = std::fabs(lambda_o) < 1e-12;
   auto inner = [&](double psi, auto&& rule) {
     const double c = std::cos(psi), s = std::sin(psi);
-    const BrdfModel::Incident at_psi = brdf.cross_section_incident(incident, psi);
+    const BrdfModel::Incident at_psi = compiler::cross_section_incident(brdf, incident, psi);
     auto g = [&](double lambda) { return value(c, s, at_psi, lambda); };
     auto in_q = [&](auto& h, double) { return rule(h, 0.0, 1.0); };  // each piece crowded at −λo
     if (across) return 2 * crowded_at(0.0, 0.0, kPi / 2, g, in_q);
@@ -117,10 +114,8 @@ double axial_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::ui
   auto outer = [&](double psi) { return inner(psi, adaptive); };
   // The pieces that end at ψ = ±π/2 are integrated crowded towards that end (ψ = ±π/2 ∓ L s²).
   // Near the ends the lobe's centre crosses the neighbour's shadow, a steep step: of the paper
-  // shape's 2 550 pieces (90 × 5 slices), the 515 that took 3–5 K15 panels were end pieces.
-  // Crowded, its albedo took 0.93× the evaluations (3.53 → 3.30 M), and 9 shapes × 55 wo
-  // 0.97×, with the same worst error against the thorough rule (2.0e-5, n 1 000; mean
-  // 1.9e-7 → 1.8e-7).
+  // shape's 2 550 pieces (90 × 5 slices), the 515 that took 3–5 K15 panels were end pieces;
+  // crowded, they take fewer at the same worst error (docs/performance.md).
   double total = 0;
   for (int p = 0; p < pieces; ++p) {
     const double a = cuts[p], b = cuts[p + 1], piece_share = 0.25 * tolerance * (b - a) / span;

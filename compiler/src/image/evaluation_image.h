@@ -57,19 +57,30 @@ class EvaluationImage {
   double ring_peak(double z, double below) const;
 
  private:
+  // The constructor's passes, in order.
   void evaluate_vertices(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
                          bool mirrored, bool try_coarse);
+  void record_radial_peaks(const BrdfModel& brdf);  // radial_peak_, for ring_peak
+  void measure_curvature(bool mirrored);            // each vertex's second differences
+  void allocate_levels();                           // the pyramid's offsets and tables
+  // Level 0's bounds and integrals from the vertices, subgrids where they cannot be trusted.
+  void bound_cells(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
+                   bool mirrored);
+  struct SubgridEdges;
+  double subgrid_bound(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
+                       int i, int j, double curv, SubgridEdges* edges);
   // The cells around the mirror direction and around wo (retro-reflection), by g there.
   void raise_around_points(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
   // The cells the ring cos θi = cos θo crosses, by g sampled along it (BrdfModel::kinks_at_equal_elevation).
   void raise_along_equal_elevation(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
-  // The crests (BrdfModel::ridge_axes, with `crests`) or the planes ψ = steps[k] about the
+  // The crests (BrdfModel::crest_axes, with `crests`) or the planes ψ = steps[k] about the
   // cross-section axis where a narrow lobe steps (cross_section_lobe_steps): the cells they
   // cross are bounded by the peaks of g along their edges, found in `search_steps` steps.
-  void raise_along_ridge(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
+  void raise_along_crest(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,
                          bool crests, const std::vector<double>& steps, int search_steps);
   void raise_grazing_band(const BrdfModel& brdf, const BrdfModel::Incident& incident, const std::string& label);
   void raise_near_horizon(const BrdfModel& brdf, const Dir& wo);
+  void build_pyramid();  // levels 1 and up from level 0
   double bin_bound(const models::Merl& table, int i, int j) const;  // measured data: cell (i, j) by its bins
   void raise_cell(int i, int j, double g);  // bound of cell (i, j) at least g, if it is in the disk
   int cell_of(double p) const;              // the column (row) of the cell holding x (y) = p, clamped to the grid

@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "brdfbake/compiler/merl_file.h"
-#include "model_parameters.h"
+#include "library/model_parameters.h"
 
 namespace brdfbake::compiler {
 namespace {

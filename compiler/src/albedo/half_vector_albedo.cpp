@@ -1,9 +1,10 @@
-#include "half_vector_albedo.h"
+#include "albedo/half_vector_albedo.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "gauss_kronrod.h"
+#include "albedo/gauss_kronrod.h"
+#include "model/bake_model.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -68,12 +69,12 @@ double half_vector_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   //   which are cut) makes a piece's integrand a spike at its end: crowded there as at the
   //   horizon (Ward αx 0.001, αy 0.5 at 40°, φ 90° was 2.7e-4 low without; over an 18 × 5-slice
   //   bake the first pass fell up to 7.7e-4 below the thorough rule, now 1.8e-7).
-  double ridge_axes[models::kMaxRidgeAxes][2];
-  const int ridges = brdf.ridge_axes(ridge_axes);
-  const double axis_step = brdf.anisotropic() ? kPi / 2 : ridges > 0 ? kPi : 0.0;
+  double crest_axes[compiler::kMaxCrestAxes][2];
+  const int crests = compiler::crest_axes(brdf, crest_axes);
+  const double axis_step = brdf.anisotropic() ? kPi / 2 : crests > 0 ? kPi : 0.0;
   auto on_crest = [&](double phi) {  // h at azimuth φ lies on a crest: h·a = 0
-    for (int r = 0; r < ridges; ++r)
-      if (std::fabs(std::cos(phi) * ridge_axes[r][0] + std::sin(phi) * ridge_axes[r][1]) < 1e-12) return true;
+    for (int r = 0; r < crests; ++r)
+      if (std::fabs(std::cos(phi) * crest_axes[r][0] + std::sin(phi) * crest_axes[r][1]) < 1e-12) return true;
     return false;
   };
   // Every piece starts as kFirstPanels panels, a floor on the resolution: Cook–Torrance's

@@ -1,4 +1,4 @@
-#include "thread_pool.h"
+#include "pipeline/thread_pool.h"
 
 #include <algorithm>
 #include <atomic>

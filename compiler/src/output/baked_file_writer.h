@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "brdfbake/compiler/material_library.h"
-#include "quadtree_builder.h"
+#include "tree/quadtree_builder.h"
 
 namespace brdfbake::compiler {
 

@@ -1,7 +1,7 @@
 // Adaptive Gauss–Kronrod (7, 15) quadrature with global bisection (QUADPACK's QAG scheme):
 // the panel with the largest error estimate |K15 − G7| is halved until the estimates sum to
 // the tolerance. The estimate is the error of the 7-point rule while the 15-point value is
-// kept, so it is pessimistic where f is smooth and honest where it is not (a narrow ridge at
+// kept, so it is pessimistic where f is smooth and honest where it is not (a narrow crest at
 // a panel end draws the bisection towards it). Offline only: the bake's albedo rules.
 #pragma once
 

@@ -1,4 +1,4 @@
-#include "baked_file_writer.h"
+#include "output/baked_file_writer.h"
 
 #include <unistd.h>
 #include <zstd.h>
@@ -12,7 +12,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
-#include "evaluation_image.h"
+#include "image/evaluation_image.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -31,8 +31,8 @@ class Fnv1a64 {
   std::uint64_t h_ = 0xcbf29ce484222325ull;
 };
 
-// Measured on the example library (11 materials, 8.4 MB raw, bounds at bfloat16 precision):
-// level 3 gives 410 KB, 6 and 9 383 KB, 19 361 KB for +1.4 s of a 1.0 s bake (`--threads 2`).
+// On the example library level 6 is 7 % smaller than 3, 9 no smaller, and 19 6 % smaller for
+// more than the bake's own time again (docs/performance.md).
 // A measured table (megabytes of noisy floats) gets level 3.
 int compression_level(std::size_t bytes) { return bytes > (4u << 20) ? 3 : 6; }
 

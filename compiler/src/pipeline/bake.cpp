@@ -6,10 +6,10 @@
 #include <chrono>
 #include <limits>
 
-#include "baked_file_writer.h"
+#include "output/baked_file_writer.h"
 #include "brdfbake/random.h"
-#include "quadtree_builder.h"
-#include "thread_pool.h"
+#include "tree/quadtree_builder.h"
+#include "pipeline/thread_pool.h"
 
 namespace brdfbake::compiler {
 
