@@ -1,14 +1,21 @@
 cmake_minimum_required(VERSION 3.20)
 project(brdfbake VERSION 0.1.0 LANGUAGES CXX)
 
-option(BRDFBAKE_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(BRDFBAKE_BUILD_TOOLS "Build the benchmark programs in tools/" ON)
+# Tests and tools are built by default only when brdfbake is the top-level project, not when a
+# renderer pulls it in with add_subdirectory.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(BRDFBAKE_TOP_LEVEL ON)
+else()
+  set(BRDFBAKE_TOP_LEVEL OFF)
+endif()
+option(BRDFBAKE_BUILD_TESTS "Build the GoogleTest suite" ${BRDFBAKE_TOP_LEVEL})
+option(BRDFBAKE_BUILD_TOOLS "Build the benchmark programs in tools/" ${BRDFBAKE_TOP_LEVEL})
 option(BRDFBAKE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(BRDFBAKE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -37,6 +37,7 @@ add_executable(brdfbake_tests
   test_support.cpp)
 target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler GTest::gtest_main zstd::libzstd_shared brdfbake_warnings)
 target_include_directories(brdfbake_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # white-box tests of runtime parts
-target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>")
+target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>"
+                                                   BRDFBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brdfbake_tests brdfbake)
 gtest_discover_tests(brdfbake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -41,6 +41,23 @@ constexpr const char* kLibrary = R"({ "defaults": { "slices": 12 }, "materials":
   { "name": "blue-ward", "model": "ward", "params": { "rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1 } },
   { "name": "chalk", "model": "lambert", "params": { "albedo": 0.8 } } ] })";
 
+// README.md's model table is what `brdfbake models --markdown` prints, between its markers: a
+// model or parameter changed in the catalogue and not in the README fails here.
+TEST(CommandLine, TheReadmesModelTableIsWhatModelsMarkdownPrints) {
+  TempDir dir;
+  const CliRun r = brdfbake(dir, "models --markdown");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string readme = read_bytes(std::string(BRDFBAKE_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- models:begin", end = "<!-- models:end -->";
+  const std::size_t b = readme.find(begin), e = readme.find(end);
+  ASSERT_NE(b, std::string::npos) << "README.md has no " << begin;
+  ASSERT_NE(e, std::string::npos) << "README.md has no " << end;
+  const std::size_t table = readme.find('\n', b) + 1;
+  ASSERT_LE(table, e);
+  EXPECT_EQ(readme.substr(table, e - table), r.out) << "update README.md from `brdfbake models --markdown`";
+  EXPECT_GE(lines(r.out).size(), std::size_t(2 + kModelCount));
+}
+
 TEST(CommandLine, BakeInspectAndSampleFollowTheirContract) {
   TempDir dir;
   write_text(dir.path("lib.json"), kLibrary);

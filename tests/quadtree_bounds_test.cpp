@@ -121,7 +121,7 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
   EXPECT_GT(probes, 2000u * data->slices()->size());  // those near the sides fall outside the disk more often
 }
 
-// Lafortune lobes with cz < 0, alive only in a band along the horizon (BrdfModel::hugs_horizon):
+// Lafortune lobes with cz < 0, alive only in a band along the horizon (compiler::hugs_horizon):
 // the range-ends fuzzing's lobe (g 4 200× a leaf bound at cos θ 0.002 before horizon_sup), a
 // sharper one, and RGB channels with different lobes (the luminance of the channels' sups).
 const std::vector<CatalogueEntry>& horizon_catalogue() {

@@ -74,7 +74,7 @@ const std::vector<CatalogueEntry>& analytic_catalogue();
 // Every analytic model at the ends of its ranges: smooth and rough, exponents up to 10⁴,
 // Ward α = 0.01, rim-unbounded models, RGB parameters, anisotropy.
 const std::vector<CatalogueEntry>& stress_catalogue();
-// Crests thinner than the evaluation image's spacing (BrdfModel::crest_axes), all anisotropic.
+// Crests thinner than the evaluation image's spacing (compiler::crest_axes), all anisotropic.
 const std::vector<CatalogueEntry>& crest_catalogue();
 // The library JSON entries of the whole catalogue.
 std::vector<std::string> catalogue_entries();

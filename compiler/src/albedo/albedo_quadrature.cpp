@@ -96,7 +96,7 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 
-// A crest thinner than the image's cells (BrdfModel::has_crest) leaves the image's integral no
+// A crest thinner than the image's cells (compiler::has_crest) leaves the image's integral no
 // check on the half-vector rule, which follows the crest: over 24 random crest materials (Ward,
 // Ashikhmin–Shirley, Schlick; 481 slices of 10 × 4) its first pass was within 1.4e-5 of the
 // thorough rule, to which the image's disagreement had sent 44 of 54 slices of

@@ -35,7 +35,7 @@ constexpr double kMinPiece = 1e-6;
 //   wi(ψ, λ) = cos λ (sin ψ û + cos ψ n) + sin λ t,   dωi = cos λ dλ dψ,   cos θi = cos λ cos ψ,
 // over the square ψ, λ ∈ (−π/2, π/2) (the upper hemisphere). The outer integral runs over ψ,
 // cut at 0, at ±ψo (the floor's mirror direction has ψ = −ψo) and at the model's kinks
-// (BrdfModel::cross_section_regime, where its shadows and masking switch); the inner over λ, cut at
+// (compiler::cross_section_regime, where its shadows and masking switch); the inner over λ, cut at
 // −λo, where the lobes peak, and in q with λ = −λo ± L q² on either side (a lobe of width w
 // at −λo is one of width ~sqrt(w/L) in q). A slice symmetric about y = 0 (axis x, wo.y = 0)
 // has f even in ψ: the half ψ > 0, doubled; one with wo across the axis has f even in λ (below).

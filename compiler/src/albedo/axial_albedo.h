@@ -1,5 +1,5 @@
 // The directional albedo in coordinates about an axis in the surface, for models of parallel
-// cylinders (BrdfModel::cross_section_axis): wi at angle λ out of the cross-section plane and
+// cylinders (compiler::cross_section_axis): wi at angle λ out of the cross-section plane and
 // ψ within it. Their shadows and masking switch at fixed ψ, so f kinks along whole lines of
 // the (ψ, λ) square, and every lobe peaks at λ = −λo (reflection about a normal across the
 // axis keeps the component along it). Rings about the normal cross those kinks at every

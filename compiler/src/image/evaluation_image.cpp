@@ -885,7 +885,7 @@ void EvaluationImage::raise_grazing_band(const BrdfModel& brdf, const BrdfModel:
 // small), in a band a fraction of a rim cell thick whose peak g = 2 z f falls between the rim
 // cells' subgrid points: in the range-ends fuzzing 10 % over a leaf bound, and a lobe of weight
 // 1810 4 200× over at cos θ 0.002. The model bounds f over a polar box
-// (BrdfModel::horizon_sup, of f cos θ on the equal-area disk, where g = 2 cos θ f); every cell
+// (compiler::horizon_sup, of f cos θ on the equal-area disk, where g = 2 cos θ f); every cell
 // within two of the rim is raised to that bound over the box around it, cut into layers of cos θ
 // a factor kLayer apart (so that a factor of cos θ alone changes by at most that within one),
 // down to cos θ 1e-9. Strauss's Fresnel and shadowing peak there too (4.4 % over at 85.5°).

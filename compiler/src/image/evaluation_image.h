@@ -71,9 +71,9 @@ class EvaluationImage {
                        int i, int j, double curv, SubgridEdges* edges);
   // The cells around the mirror direction and around wo (retro-reflection), by g there.
   void raise_around_points(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
-  // The cells the ring cos θi = cos θo crosses, by g sampled along it (BrdfModel::kinks_at_equal_elevation).
+  // The cells the ring cos θi = cos θo crosses, by g sampled along it (compiler::kinks_at_equal_elevation).
   void raise_along_equal_elevation(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label);
-  // The crests (BrdfModel::crest_axes, with `crests`) or the planes ψ = steps[k] about the
+  // The crests (compiler::crest_axes, with `crests`) or the planes ψ = steps[k] about the
   // cross-section axis where a narrow lobe steps (cross_section_lobe_steps): the cells they
   // cross are bounded by the peaks of g along their edges, found in `search_steps` steps.
   void raise_along_crest(const BrdfModel& brdf, const BrdfModel::Incident& incident, DiskMap map, const std::string& label,

@@ -1,4 +1,4 @@
-// Where a model of parallel cylinders (BrdfModel::cross_section_axis) kinks for one wo: its
+// Where a model of parallel cylinders (compiler::cross_section_axis) kinks for one wo: its
 // shadows and masking switch at fixed angles ψ of wi about the axis, so f is smooth in wi
 // except across the planes ψ = ψ_k through the axis. The axial albedo cuts its outer integral
 // there; the evaluation image looks along them for the tents its interpolation would flatten.

@@ -1,6 +1,6 @@
 // Sups over a polar box of directions wi: azimuth in [phi0, phi1] (phi1 − phi0 ≤ π) and cos θ
 // in [z0, z1] ⊂ [0, 1]. Models whose lobes can hug the horizon bound f there with these
-// (BrdfModel::horizon_sup).
+// (compiler::horizon_sup).
 #pragma once
 #include <algorithm>
 #include <cmath>
