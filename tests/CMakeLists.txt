@@ -4,6 +4,8 @@ add_executable(brdfbake_tests
   axial_albedo_test.cpp
   gauss_kronrod_test.cpp
   half_vector_albedo_test.cpp
+  incremental_bake_test.cpp
+  integrity_test.cpp
   library_open_test.cpp
   alias_table_test.cpp
   slice_sampler_test.cpp
@@ -13,6 +15,7 @@ add_executable(brdfbake_tests
   bake_test.cpp
   chi_square_test.cpp
   coupled_test.cpp
+  diff_test.cpp
   command_line_test.cpp
   disk_geometry_test.cpp
   elementary_test.cpp
@@ -41,3 +44,9 @@ target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:br
                                                    BRDFBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brdfbake_tests brdfbake)
 gtest_discover_tests(brdfbake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The installed package from outside: install this build into a temporary prefix, then build
+# and run examples/consumer with brdfbake_bake() (Makefile and Ninja generators).
+add_test(NAME ConsumerPackage.InstallsBakesAtBuildTimeAndRebuildsOnlyWhatChanged
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/consumer_check.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ConsumerPackage.InstallsBakesAtBuildTimeAndRebuildsOnlyWhatChanged PROPERTIES TIMEOUT 600)

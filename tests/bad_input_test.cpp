@@ -9,6 +9,7 @@
 #include <zstd.h>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/checksums.h"
 #include "brdfbake/random.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/slice_half.h"
@@ -139,17 +140,22 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
   EXPECT_NE(error.find("does-not-exist"), std::string::npos);
 }
 
-// A file whose only material is `section`, as the writer lays it out: uncompressed, or the
-// bytes of a zstd frame of a section `raw_size` long once inflated.
+// A file whose only material is `section`, as the writer lays it out (its checksums made for
+// it, so that the runtime's deeper checks judge it): uncompressed, or the bytes of a zstd frame
+// of a section `raw_size` long once inflated.
 void write_single_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& section,
                                fb::Compression compression = fb::Compression::none, std::size_t raw_size = 0) {
   flatbuffers::FlatBufferBuilder b;
   b.ForceVectorAlignment(section.size(), 1, 16);
   const auto bytes = b.CreateVector(section);
   const std::size_t raw = compression == fb::Compression::none ? section.size() : raw_size;
+  const std::uint64_t checksum = fb::section_checksum(section.data(), section.size());  // damage behind sound checksums
+  fb::DirectoryChecksum directory(kFormatVersion, "test");
+  directory.add_entry(m.name(), static_cast<fb::Model>(m.model()), m.content_hash(), compression, raw, section.size(), checksum, nullptr);
   const auto entry = fb::CreateMaterialEntry(b, b.CreateString(std::string(m.name())), static_cast<fb::Model>(m.model()),
-                                             m.content_hash(), compression, raw, bytes);
-  fb::FinishSizePrefixedLibraryBuffer(b, fb::CreateLibrary(b, kFormatVersion, b.CreateString("test"), b.CreateVector(&entry, 1)));
+                                             m.content_hash(), compression, raw, bytes, nullptr, checksum);
+  fb::FinishSizePrefixedLibraryBuffer(
+      b, fb::CreateLibrary(b, kFormatVersion, b.CreateString("test"), b.CreateVector(&entry, 1), directory.digest()));
   write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
 

@@ -14,29 +14,6 @@
 namespace brdfbake::test {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs `brdfbake ARGS` with stdout and stderr captured in files of `dir`.
-CliRun brdfbake(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
-  const std::string command = std::string("\"") + BRDFBAKE_CLI + "\" " + args + " > \"" + out + "\" 2> \"" + err + "\"";
-  CliRun r;
-  r.status = std::system(command.c_str());
-  r.out = read_bytes(out);
-  r.err = read_bytes(err);
-  return r;
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 constexpr const char* kLibrary = R"({ "defaults": { "slices": 12 }, "materials": [
   { "name": "blue-ward", "model": "ward", "params": { "rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1 } },
   { "name": "chalk", "model": "lambert", "params": { "albedo": 0.8 } } ] })";

@@ -1,8 +1,11 @@
 // Library::open with OpenOptions::materials: only the materials a scene names are inflated,
-// verified and listed; the others are left as stored.
+// verified and listed; the others are left as stored. With OpenOptions::lazy, open reads the
+// directory only and a material is loaded at its first lookup, once, from any thread.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include "brdfbake/baked_library_generated.h"
 #include "test_support.h"
@@ -71,6 +74,59 @@ TEST(LibraryOpen, LeavesADamagedMaterialItWasNotAskedForAlone) {
   only.materials = {"b-ward"};
   EXPECT_TRUE(library.open(damaged, &error, only)) << error;
   EXPECT_EQ(library.size(), 1u);
+}
+
+// bytes with the middle of `name`'s section overwritten (its checksum no longer matches).
+std::string with_damaged_section(std::string bytes, const char* name) {
+  const auto* lib = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data());
+  const fb::MaterialEntry* e = lib->materials()->LookupByKey(name);
+  const auto at = static_cast<std::size_t>(e->section()->data() - reinterpret_cast<const std::uint8_t*>(bytes.data()));
+  bytes[at + e->section()->size() / 2] ^= 0x21;
+  return bytes;
+}
+
+// Lazy: the open succeeds whatever a section holds; a sound material loads at its first find()
+// and samples exactly as from an eager open; the damaged one fails its find(), naming it, and
+// every time after; eight threads looking one material up at once all get the same one.
+TEST(LibraryOpen, LazyLoadsAMaterialAtItsFirstLookupAndFailsOnlyThatLookup) {
+  TempDir dir;
+  const std::string path = bake_three(dir);
+  const std::string damaged = dir.path("damaged.brdfbake");
+  write_text(damaged, with_damaged_section(read_bytes(path), "a-chalk"));
+  Library eager, lazy;
+  std::string error;
+  EXPECT_FALSE(eager.open(damaged, &error));
+  ASSERT_TRUE(eager.open(path, &error)) << error;
+  OpenOptions options;
+  options.lazy = true;
+  ASSERT_TRUE(lazy.open(damaged, &error, options)) << error;
+  EXPECT_TRUE(lazy.lazy());
+  EXPECT_EQ(lazy.size(), 3u);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    std::string why;
+    EXPECT_EQ(lazy.find("a-chalk", &why), nullptr);
+    EXPECT_NE(why.find("a-chalk"), std::string::npos) << why;
+    EXPECT_NE(why.find("checksum"), std::string::npos) << why;
+  }
+  std::string why;
+  EXPECT_EQ(lazy.find("no-such", &why), nullptr);
+  EXPECT_NE(why.find("'no-such'"), std::string::npos) << why;
+
+  std::vector<const Material*> seen(8, nullptr);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < seen.size(); ++t) threads.emplace_back([&, t] { seen[t] = lazy.find("b-ward"); });
+  for (auto& t : threads) t.join();
+  ASSERT_NE(seen[0], nullptr);
+  for (const Material* m : seen) EXPECT_EQ(m, seen[0]);
+  const Vec3 wo = incident(35, 20);
+  for (int k = 0; k < 100; ++k) {
+    const float u0 = (k + 0.5f) / 100, u1 = float((k * 37) % 100) / 100;
+    const BsdfSample a = eager.find("b-ward")->sample(wo, u0, u1), b = seen[0]->sample(wo, u0, u1);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.wi.x, b.wi.x);
+    EXPECT_EQ(a.pdf, b.pdf);
+  }
+  EXPECT_EQ(&lazy.material(1), seen[0]);  // material(i) serves the loaded one
 }
 
 // A name the file lacks fails the open with one line naming the file and the name.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -174,6 +176,24 @@ std::string library_json(const std::vector<std::string>& entries, const std::str
   s += "\"materials\": [";
   for (std::size_t i = 0; i < entries.size(); ++i) s += (i ? ", " : "") + entries[i];
   return s + "] }";
+}
+
+CliRun brdfbake(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
+  const std::string command = std::string("\"") + BRDFBAKE_CLI + "\" " + args + " > \"" + out + "\" 2> \"" + err + "\"";
+  CliRun r;
+  const int raw = std::system(command.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_bytes(out);
+  r.err = read_bytes(err);
+  return r;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
 }
 
 }  // namespace brdfbake::test

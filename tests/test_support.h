@@ -30,6 +30,16 @@ class TempDir {
 void write_text(const std::string& path, const std::string& text);
 std::string read_bytes(const std::string& path);
 
+// The built `brdfbake` command, run as other tools run it.
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+// Runs `brdfbake ARGS` (ARGS as a shell would split them) with stdout and stderr captured in
+// files of `dir`; status is the exit code.
+CliRun brdfbake(const TempDir& dir, const std::string& args);
+std::vector<std::string> lines(const std::string& text);
+
 // Bakes `library_json` (written into `dir` as library.json) to `dir/out.brdfbake` with the
 // compiler API and returns the baked file's path.
 std::string bake_json(const TempDir& dir, const std::string& library_json, int threads = 2);

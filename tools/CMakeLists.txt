@@ -6,3 +6,7 @@ target_link_libraries(brdfbake_paper_table PRIVATE brdfbake::compiler CLI11::CLI
 # Not a benchmark: a bound campaign over random materials (see its header).
 add_executable(brdfbake_bound_campaign bound_campaign.cpp)
 target_link_libraries(brdfbake_bound_campaign PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
+add_executable(brdfbake_rebake_benchmark benchmark_rebake.cpp)
+target_link_libraries(brdfbake_rebake_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
+add_executable(brdfbake_open_benchmark benchmark_open.cpp)
+target_link_libraries(brdfbake_open_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)

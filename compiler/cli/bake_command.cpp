@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -55,27 +56,81 @@ void warn_of_slow_slices(const compiler::MaterialBakeSummary& s) {
                s.n_max, s.max_depth, loss);
 }
 
+// The materials the arguments ask for: --only, --scene, then --shard, each narrowing the last.
+std::vector<compiler::MaterialSpec> chosen_materials(const BakeArgs& args, std::vector<compiler::MaterialSpec> materials) {
+  if (!args.only.empty()) materials = compiler::select_materials(materials, args.only, args.library + ": --only");
+  if (!args.scene.empty())
+    materials = compiler::select_materials(materials, compiler::read_scene_file(args.scene), args.library + ": --scene " + args.scene);
+  if (!args.shard.empty()) {
+    int index = -1, count = 0;
+    char rest = 0;
+    if (std::sscanf(args.shard.c_str(), "%d/%d%c", &index, &count, &rest) != 2)
+      throw compiler::InputError("--shard " + args.shard + ": expected I/N, e.g. 0/4");
+    materials = compiler::shard_of(materials, index, count);
+  }
+  return materials;
+}
+
+// A path as a Make rule writes it: spaces, '#' and '\' escaped by a backslash, '$' doubled.
+std::string make_escaped(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    if (c == ' ' || c == '#' || c == '\\') out += '\\';
+    if (c == '$') out += '$';
+    out += c;
+  }
+  return out;
+}
+
+// "OUT: LIBRARY [SCENE] MEASURED...", absolute paths, written under a temporary name and renamed.
+void write_depfile(const BakeArgs& args, const std::vector<compiler::MaterialSpec>& materials) {
+  namespace fs = std::filesystem;
+  auto absolute = [](const std::string& p) { return make_escaped(fs::absolute(p).lexically_normal().string()); };
+  std::string rule = absolute(args.output) + ":";
+  std::vector<std::string> inputs = {args.library};
+  if (!args.scene.empty()) inputs.push_back(args.scene);
+  for (const auto& m : materials)
+    if (!m.measured_path.empty()) inputs.push_back(m.measured_path);
+  for (const std::string& in : inputs) rule += " \\\n  " + absolute(in);
+  const std::string tmp = args.depfile + ".tmp-" + std::to_string(::getpid());
+  std::ofstream(tmp) << rule << "\n";
+  std::error_code ec;
+  fs::rename(tmp, args.depfile, ec);
+  if (ec) throw std::runtime_error(args.depfile + ": cannot write depfile: " + ec.message());
+}
+
 }  // namespace
 
 int run_bake(const BakeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  const auto materials = compiler::load_material_library(args.library, args.overrides);
-  spdlog::info("{}: {} materials", args.library, materials.size());
+  const auto library = compiler::load_material_library(args.library, args.overrides);
+  const auto materials = chosen_materials(args, library);
+  spdlog::info("{}: {} materials, {} to bake", args.library, library.size(), materials.size());
   Progress progress;
   compiler::BakeOptions options;
   options.threads = args.threads;
   options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
-  const auto summaries = compiler::bake_library(materials, args.output, options);
+  options.warn = [](const std::string& w) { spdlog::warn("{}", w); };
+  if (!args.no_reuse) options.reuse_from = {args.reuse.empty() ? args.output : args.reuse};
+  for (const auto& m : library) options.library_names.push_back(m.name);
+  const compiler::BakeReport report = compiler::bake(materials, args.output, options);
+  const auto& summaries = report.materials;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::printf("%-24s %-14s %7s %8s %10s %7s %17s %9s\n", "material", "model", "slices", "leaves", "bytes", "trials",
               "albedo", "cpu s");
-  std::string timings = "{\n  \"materials\": {";
+  std::string timings = "{\n  \"materials\": {";  // the materials baked this time
+  std::size_t timed = 0;
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const auto& s = summaries[i];
+    if (s.reused) {
+      std::printf("%-24s %-14s %7d %8s %10zu %7s %17s %9s\n", s.name.c_str(), s.model.c_str(), s.theta_slices * s.phi_slices,
+                  "-", s.stored_bytes, "-", "reused", "-");
+      continue;
+    }
     std::printf("%-24s %-14s %7d %8zu %10zu %7.3f %8.4f..%-7.4f %9.3f\n", s.name.c_str(), s.model.c_str(),
                 s.theta_slices * s.phi_slices, s.leaves, s.stored_bytes, s.mean_trials, s.albedo_min, s.albedo_max, s.cpu_seconds);
-    timings += (i ? ",\n    " : "\n    ") + json_string(s.name) + ": " + std::to_string(s.cpu_seconds);
+    timings += (timed++ ? ",\n    " : "\n    ") + json_string(s.name) + ": " + std::to_string(s.cpu_seconds);
     if (s.slices_stored_black > 0)
       spdlog::warn("{}: {} of {} slices have f·cos below 1e-30 everywhere (beyond what float bounds keep): stored black, "
                    "sample() reports a zero albedo there",
@@ -83,8 +138,16 @@ int run_bake(const BakeArgs& args) {
     if (s.slow_slices > 0) warn_of_slow_slices(s);
   }
   timings += "\n  },\n  \"wall_seconds\": " + std::to_string(wall) + "\n}\n";
-  std::printf("wrote %s in %.2f s\n", args.output.c_str(), wall);
   std::ofstream(timings_path(args.output)) << timings;
+  if (!args.depfile.empty()) write_depfile(args, materials);
+  spdlog::info("wrote {} in {:.2f} s", args.output, wall);
+  std::printf("rebuilt %zu, reused %zu, removed %zu\n", report.rebuilt, report.reused, report.removed);
+  return 0;
+}
+
+int run_merge(const MergeArgs& args) {
+  compiler::merge_baked_files(args.inputs, args.output);
+  spdlog::info("merged {} files into {}", args.inputs.size(), args.output);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "brdfbake/compiler/material_library.h"
 
@@ -13,8 +14,35 @@ struct BakeArgs {
   std::string library, output;
   int threads = 0;
   compiler::SettingOverrides overrides;
+  std::string reuse;                  // --reuse OLD: take materials from OLD instead of OUT
+  bool no_reuse = false;              // --no-reuse: rebuild every material
+  std::vector<std::string> only;      // --only NAME,...: bake just these
+  std::string scene;                  // --scene FILE: bake just the names it lists
+  std::string shard;                  // --shard I/N: bake the I-th of N shares
+  std::string depfile;                // --depfile FILE: Make-style dependencies of OUT
 };
+// Ends its stdout with the line "rebuilt R, reused U, removed D".
 int run_bake(const BakeArgs& args);
+
+struct DiffArgs {
+  std::string a, b;
+  bool json = false;
+};
+// 0 when A and B hold the same materials with the same content, 1 when they differ (printed
+// as a table, or one JSON object); throws on an unreadable or damaged file (exit status 2).
+int run_diff(const DiffArgs& args);
+
+struct VerifyArgs {
+  std::string file;
+};
+// Exit 0 when every part of the file passes the runtime's checks; throws the error otherwise.
+int run_verify(const VerifyArgs& args);
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+};
+int run_merge(const MergeArgs& args);
 
 struct InspectArgs {
   std::string file;

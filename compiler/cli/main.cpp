@@ -36,6 +36,27 @@ int main(int argc, char** argv) {
       },
       "(1, 1000]");
   b->add_option("--n-max", bake.overrides.n_max, "Split while n_max * I / V < 1 (mean trials bound)")->check(n_max_range);
+  auto* reuse = b->add_option("--reuse", bake.reuse, "Take unchanged materials from this baked file (default: the existing output)");
+  b->add_flag("--no-reuse", bake.no_reuse, "Rebuild every material")->excludes(reuse);
+  b->add_option("--only", bake.only, "Bake just these materials (NAME[,NAME...])")->delimiter(',');
+  b->add_option("--scene", bake.scene, "Bake just the materials this file names (a JSON array, or one name a line)");
+  b->add_option("--shard", bake.shard, "Bake share I of N (I/N, 0 <= I < N); brdfbake merge joins the shares");
+  b->add_option("--depfile", bake.depfile, "Write the output's dependencies as a Make-style depfile");
+
+  MergeArgs merge;
+  auto* mg = app.add_subcommand("merge", "Join baked shards into the file one bake of them all gives");
+  mg->add_option("inputs", merge.inputs, "Baked files (shards)")->required();
+  mg->add_option("-o,--output", merge.output, "Baked file to write")->required();
+
+  DiffArgs diff;
+  auto* df = app.add_subcommand("diff", "Compare two baked files: exit 0 same, 1 different, 2 on error");
+  df->add_option("a", diff.a, "Baked file A (old)")->required();
+  df->add_option("b", diff.b, "Baked file B (new)")->required();
+  df->add_flag("--json", diff.json, "Print one JSON object instead of a table");
+
+  VerifyArgs verify;
+  auto* vf = app.add_subcommand("verify", "Check a whole baked file: exit 0 when sound, 1 with the error");
+  vf->add_option("file", verify.file, "Baked file")->required();
 
   InspectArgs inspect;
   auto* i = app.add_subcommand("inspect", "Describe a baked file, per material");
@@ -62,16 +83,20 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int status = app.exit(e);
+    return *df && status != 0 ? 2 : status;  // diff's trouble status, as diff(1)
   }
   try {
     if (*b) return run_bake(bake);
+    if (*mg) return run_merge(merge);
+    if (*vf) return run_verify(verify);
+    if (*df) return run_diff(diff);
     if (*i) return run_inspect(inspect);
     if (*s) return run_sample(sample);
     if (*models) return markdown ? run_models_markdown() : run_models();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake: error: %s\n", e.what());
-    return 1;
+    return *df ? 2 : 1;  // diff's trouble status, as diff(1)
   }
   return 1;
 }

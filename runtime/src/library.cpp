@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <string>
 #include <utility>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/checksums.h"
 #include "brdfbake/runtime.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/section_filter.h"
@@ -36,13 +38,26 @@ BRDFBAKE_SAME_MODEL_ID(schlick_single) BRDFBAKE_SAME_MODEL_ID(schlick_double) BR
 #undef BRDFBAKE_SAME_MODEL_ID
 static_assert(int(fb::Model::MAX) + 1 == kModelCount, "ModelId and fb::Model hold different counts of models");
 
+// One slot per material the Library lists, in name order. A slot is loaded (checksum, inflate,
+// verify, tables) once: at open, or with OpenOptions::lazy at its first lookup, under its
+// once_flag; after that it is only read.
+struct Library::Slot {
+  const fb::MaterialEntry* entry = nullptr;
+  std::string label;                                   // "material i 'name'"
+  std::once_flag once;
+  std::unique_ptr<std::uint64_t[]> inflated;           // a zstd section's 8-byte aligned copy
+  std::unique_ptr<Material::State> state;              // null until loaded, or if loading failed
+  std::string error;                                   // why loading failed ("" if it did not)
+};
+
 struct Library::Impl {
   std::string path;
   detail::MappedFile file;
-  std::vector<std::unique_ptr<std::uint64_t[]>> inflated;  // 8-byte aligned section copies
-  std::vector<std::unique_ptr<Material::State>> states;
-  std::vector<Material> materials;
-  std::vector<std::size_t> stored_sizes;
+  bool lazy = false;
+  SliceChoice slice_choice = SliceChoice::nearest;
+  std::size_t count = 0;
+  std::unique_ptr<Slot[]> slots;
+  std::vector<Material> materials;  // materials[i] serves slots[i] once it is loaded
 };
 
 namespace {
@@ -254,6 +269,69 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   return build_alias_tables(st);
 }
 
+// Loads one material: its section's checksum, then inflate, verify, restore and check, then
+// its tables. Returns the problem, or "" with slot->state set.
+std::string load_slot(Library::Slot* slot, SliceChoice choice) {
+  const fb::MaterialEntry* e = slot->entry;
+  const std::uint8_t* section = e->section()->data();
+  std::size_t section_size = e->section()->size();
+  if (fb::section_checksum(section, section_size) != e->section_checksum())
+    return "section checksum mismatch: the section is damaged";
+  if (e->raw_size() > kMaxSectionBytes) return "section size out of range";
+  auto st = std::make_unique<Material::State>();
+  std::uint8_t* inflated = nullptr;  // a zstd section's copy, whose quadtrees are still filtered
+  if (e->compression() == fb::Compression::zstd) {
+    const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
+    if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e->raw_size())
+      return "compressed section does not declare the promised size";
+    auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
+    const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
+    if (ZSTD_isError(got) || got != frame) return "compressed section is corrupt";
+    section = inflated = reinterpret_cast<std::uint8_t*>(buffer.get());
+    section_size = static_cast<std::size_t>(frame);
+    slot->inflated = std::move(buffer);
+  } else if (e->compression() != fb::Compression::none) {
+    return "unknown compression";
+  } else if (section_size != e->raw_size()) {
+    return "section size does not match the directory";
+  }
+  if (reinterpret_cast<std::uintptr_t>(section) % 8 != 0) return "section is misaligned";
+  flatbuffers::Verifier inner(section, section_size);
+  if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification";
+  if (inflated) {
+    fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
+    flatbuffers::Verifier restored(section, section_size);
+    if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification once its quadtrees are restored";
+  }
+  const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
+  const std::string problem = verify_material(*md, st.get());
+  if (!problem.empty()) return problem;
+  if (st->name != e->name()->str()) return "section names another material";
+  if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return "section has another model than the directory";
+  st->content_hash = e->content_hash();
+  st->blend_slices = choice == SliceChoice::blend;
+  st->section = section;
+  st->section_size = section_size;
+  slot->state = std::move(st);
+  return "";
+}
+
+std::string entry_label(flatbuffers::uoffset_t i, const fb::MaterialEntry* e) {
+  return "material " + std::to_string(i) + (e->name() ? " '" + e->name()->str() + "'" : std::string());
+}
+
+// Whether the directory's values are those its checksum was made of (entries without a name
+// or section are left to the checks that name them).
+bool directory_intact(const fb::Library& lib) {
+  fb::DirectoryChecksum sum(lib.format_version(), lib.generator() ? std::string_view(lib.generator()->c_str(), lib.generator()->size()) : std::string_view());
+  for (const fb::MaterialEntry* e : *lib.materials()) {
+    if (e->name() == nullptr || e->section() == nullptr) return true;
+    sum.add_entry(std::string_view(e->name()->c_str(), e->name()->size()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section()->size(),
+                  e->section_checksum(), e->bake_key());
+  }
+  return sum.digest() == lib.directory_checksum();
+}
+
 }  // namespace
 
 Library::Library() noexcept = default;
@@ -289,65 +367,41 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
                   std::to_string(kFormatVersion));
     if (lib->materials() == nullptr) return fail("has no material directory");
     const auto& entries = *lib->materials();
+    if (!directory_intact(*lib)) return fail("directory checksum mismatch: the file is damaged");
     std::vector<std::string> wanted = options.materials;  // sorted, to look each entry up
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
     std::vector<bool> wanted_found(wanted.size(), false);
-    impl->states.reserve(wanted.empty() ? entries.size() : wanted.size());
+    std::vector<std::pair<flatbuffers::uoffset_t, const fb::MaterialEntry*>> listed;  // (index, entry)
     for (flatbuffers::uoffset_t i = 0; i < entries.size(); ++i) {
       const fb::MaterialEntry* e = entries.Get(i);
-      const std::string label = "material " + std::to_string(i) + (e->name() ? " '" + e->name()->str() + "'" : std::string());
+      const std::string label = entry_label(i, e);
       if (e->name() == nullptr || e->section() == nullptr) return fail(label + ": entry without name or section");
       if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
+      if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
       if (!wanted.empty()) {
         const auto it = std::lower_bound(wanted.begin(), wanted.end(), e->name()->str());
         if (it == wanted.end() || *it != e->name()->str()) continue;  // not needed: left as stored
         wanted_found[std::size_t(it - wanted.begin())] = true;
       }
-      const std::uint8_t* section = e->section()->data();
-      std::size_t section_size = e->section()->size();
-      impl->stored_sizes.push_back(section_size);
-      if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
-      auto st = std::make_unique<Material::State>();
-      std::uint8_t* inflated = nullptr;  // a zstd section's copy, whose quadtrees are still filtered
-      if (e->compression() == fb::Compression::zstd) {
-        const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
-        if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e->raw_size())
-          return fail(label + ": compressed section does not declare the promised size");
-        auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
-        const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
-        if (ZSTD_isError(got) || got != frame) return fail(label + ": compressed section is corrupt");
-        section = inflated = reinterpret_cast<std::uint8_t*>(buffer.get());
-        section_size = static_cast<std::size_t>(frame);
-        impl->inflated.push_back(std::move(buffer));
-      } else if (e->compression() != fb::Compression::none) {
-        return fail(label + ": unknown compression");
-      } else if (section_size != e->raw_size()) {
-        return fail(label + ": section size does not match the directory");
-      }
-      if (reinterpret_cast<std::uintptr_t>(section) % 8 != 0) return fail(label + ": section is misaligned");
-      flatbuffers::Verifier inner(section, section_size);
-      if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification");
-      if (inflated) {
-        fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
-        flatbuffers::Verifier restored(section, section_size);
-        if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return fail(label + ": section fails FlatBuffers verification once its quadtrees are restored");
-      }
-      const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
-      problem = verify_material(*md, st.get());
-      if (!problem.empty()) return fail(label + ": " + problem);
-      if (st->name != e->name()->str()) return fail(label + ": section names another material");
-      if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return fail(label + ": section has another model than the directory");
-      st->content_hash = e->content_hash();
-      st->blend_slices = options.slice_choice == SliceChoice::blend;
-      st->section = section;
-      st->section_size = section_size;
-      impl->states.push_back(std::move(st));
+      listed.emplace_back(i, e);
     }
     for (std::size_t k = 0; k < wanted.size(); ++k)  // the first name asked for that the directory lacks
       if (!wanted_found[k]) return fail("no material '" + wanted[k] + "'");
-    impl->materials.reserve(impl->states.size());
-    for (const auto& st : impl->states) impl->materials.emplace_back(st.get());
+    impl->lazy = options.lazy;
+    impl->slice_choice = options.slice_choice;
+    impl->count = listed.size();
+    impl->slots = std::make_unique<Slot[]>(listed.size());
+    impl->materials.assign(listed.size(), Material(nullptr));
+    for (std::size_t k = 0; k < listed.size(); ++k) {
+      Slot& slot = impl->slots[k];
+      slot.entry = listed[k].second;
+      slot.label = entry_label(listed[k].first, listed[k].second);
+      if (options.lazy) continue;
+      std::call_once(slot.once, [&] { slot.error = load_slot(&slot, options.slice_choice); });
+      if (!slot.error.empty()) return fail(slot.label + ": " + slot.error);
+      impl->materials[k] = Material(slot.state.get());
+    }
     impl_ = std::move(impl);
     return true;
   } catch (const std::bad_alloc&) {
@@ -358,16 +412,49 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
   return false;
 }
 
-const Material* Library::find(std::string_view name) const noexcept {
-  if (!impl_) return nullptr;
-  const auto& ms = impl_->materials;
-  auto it = std::lower_bound(ms.begin(), ms.end(), name, [](const Material& m, std::string_view n) { return m.name() < n; });
-  return (it != ms.end() && it->name() == name) ? &*it : nullptr;
+// Slot i's material, loaded first if the library is lazy; nullptr (with *error) if it fails to.
+const Material* Library::loaded(std::size_t i, std::string* error) const noexcept {
+  Slot& slot = impl_->slots[i];
+  if (impl_->lazy) {
+    try {
+      std::call_once(slot.once, [&] {
+        slot.error = load_slot(&slot, impl_->slice_choice);
+        if (slot.error.empty()) impl_->materials[i] = Material(slot.state.get());
+      });
+    } catch (const std::bad_alloc&) {
+      slot.error = "out of memory while loading";  // call_once lets a throw try again next time
+    } catch (...) {
+      slot.error = "unexpected failure while loading";
+    }
+  }
+  if (slot.state == nullptr) {
+    if (error != nullptr) *error = impl_->path + ": " + slot.label + ": " + slot.error;
+    return nullptr;
+  }
+  return &impl_->materials[i];
 }
 
-std::size_t Library::size() const noexcept { return impl_ ? impl_->materials.size() : 0; }
-const Material& Library::material(std::size_t i) const noexcept { return impl_->materials[i]; }
+const Material* Library::find(std::string_view name, std::string* error) const noexcept {
+  if (!impl_) return nullptr;
+  const Slot* slots = impl_->slots.get();
+  const Slot* end = slots + impl_->count;
+  const Slot* it = std::lower_bound(slots, end, name, [](const Slot& s, std::string_view n) {
+    return std::string_view(s.entry->name()->c_str(), s.entry->name()->size()) < n;
+  });
+  if (it == end || std::string_view(it->entry->name()->c_str(), it->entry->name()->size()) != name) {
+    if (error != nullptr) *error = impl_->path + ": no material '" + std::string(name) + "'";
+    return nullptr;
+  }
+  return loaded(std::size_t(it - slots), error);
+}
+
+std::size_t Library::size() const noexcept { return impl_ ? impl_->count : 0; }
+const Material& Library::material(std::size_t i) const noexcept {
+  loaded(i, nullptr);
+  return impl_->materials[i];
+}
 std::size_t Library::file_size() const noexcept { return impl_ ? impl_->file.size() : 0; }
-std::size_t Library::stored_section_size(std::size_t i) const noexcept { return impl_->stored_sizes[i]; }
+std::size_t Library::stored_section_size(std::size_t i) const noexcept { return impl_->slots[i].entry->section()->size(); }
+bool Library::lazy() const noexcept { return impl_ && impl_->lazy; }
 
 }  // namespace brdfbake

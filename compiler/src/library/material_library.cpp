@@ -326,4 +326,44 @@ bool unbounded_at_rim(const BrdfModel& brdf) {
   return false;
 }
 
+std::vector<MaterialSpec> select_materials(const std::vector<MaterialSpec>& materials, const std::vector<std::string>& names,
+                                           const std::string& what) {
+  const std::set<std::string> wanted(names.begin(), names.end());
+  for (const std::string& name : wanted)
+    if (std::none_of(materials.begin(), materials.end(), [&](const MaterialSpec& m) { return m.name == name; }))
+      throw InputError(what + ": the library has no material '" + name + "'");
+  std::vector<MaterialSpec> out;
+  for (const MaterialSpec& m : materials)
+    if (wanted.count(m.name)) out.push_back(m);
+  return out;
+}
+
+std::vector<std::string> read_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const std::size_t first = s.find_first_not_of(" \t\r\n");
+  std::vector<std::string> names;
+  if (first != std::string::npos && s[first] == '[') {
+    flatbuffers::Parser parser;
+    flexbuffers::Builder fbb;
+    if (!parser.ParseFlexBuffer(s.c_str(), path.c_str(), &fbb)) throw InputError(path + ": invalid JSON: " + parser.error_);
+    const Reference root = flexbuffers::GetRoot(fbb.GetBuffer());
+    const auto list = root.AsVector();
+    for (size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].IsString()) throw InputError(path + ": entry " + std::to_string(i) + " is not a string (a material name)");
+      names.push_back(list[i].AsString().str());
+    }
+    return names;
+  }
+  std::istringstream lines(s);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+    if (a != std::string::npos) names.push_back(line.substr(a, b - a + 1));
+  }
+  return names;
+}
+
 }  // namespace brdfbake::compiler

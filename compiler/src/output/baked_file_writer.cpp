@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/checksums.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
 #include "image/evaluation_image.h"
@@ -86,6 +87,7 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   out.name = spec.name;
   out.model = spec.model;
   out.content_hash = content_hash(spec);
+  out.key = bake_key(spec);
   out.raw_size = b.GetSize();
   std::vector<std::uint8_t> filtered(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize());
   fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(filtered.data()), true);
@@ -105,13 +107,18 @@ void write_library_file(const std::string& path, std::vector<MaterialSection> se
   std::sort(sections.begin(), sections.end(), [](const auto& a, const auto& c) { return a.name < c.name; });
   flatbuffers::FlatBufferBuilder b(1 << 20);
   std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
+  fb::DirectoryChecksum directory(kFormatVersion, generator_id());
   for (const MaterialSection& s : sections) {
     b.ForceVectorAlignment(s.bytes.size(), 1, 16);  // an uncompressed section is read in place
     const auto bytes = b.CreateVector(s.bytes);
+    const fb::Hash128 key(s.key.lo, s.key.hi);
+    const fb::Compression compression = s.compressed ? fb::Compression::zstd : fb::Compression::none;
+    const std::uint64_t checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
+    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.bytes.size(), checksum, &key);
     entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash,
-                                              s.compressed ? fb::Compression::zstd : fb::Compression::none, s.raw_size, bytes));
+                                              compression, s.raw_size, bytes, &key, checksum));
   }
-  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString("brdfbake 0.1.0"), b.CreateVector(entries));
+  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator_id()), b.CreateVector(entries), directory.digest());
   fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix lets a reader detect a cut file
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());

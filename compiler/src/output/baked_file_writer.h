@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "brdfbake/compiler/material_library.h"
+#include "cache/bake_key.h"
 #include "tree/quadtree_builder.h"
 
 namespace brdfbake::compiler {
@@ -16,6 +17,7 @@ struct MaterialSection {
   std::uint64_t content_hash = 0;
   bool compressed = false;
   std::uint64_t raw_size = 0;
+  BakeKey key;                      // bake_key() of the material it was baked from
   std::vector<std::uint8_t> bytes;  // as stored in the file
 };
 
@@ -25,8 +27,9 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
 // Hash of everything that determines a material's bake (for caches and diffs).
 std::uint64_t content_hash(const MaterialSpec& spec);
 
-// Writes the library (sections sorted by name) to `path` atomically: a temporary file in the
-// same folder, then rename. Throws std::runtime_error naming the path on failure.
+// Writes the library (sections sorted by name, recorded as made by generator_id()) to `path`
+// atomically: a temporary file in the same folder, then rename. The bytes are a function of
+// the sections alone. Throws std::runtime_error naming the path on failure.
 void write_library_file(const std::string& path, std::vector<MaterialSection> sections);
 
 }  // namespace brdfbake::compiler

@@ -3,7 +3,8 @@
 // Lifetimes: a Library owns its memory-mapped file and the inflated sections; every Material
 // pointer it hands out stays valid until the Library is closed, moved from or destroyed.
 // Threads: after open() returns, every const call may run concurrently from any thread.
-// Memory: open() allocates; sample / pdf / eval / sample_batch never allocate, never throw.
+// Memory: open() allocates, and so does a lazy library's first find() of a material; sample /
+// pdf / eval / sample_batch never allocate, never throw.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +22,8 @@ namespace brdfbake {
 class BrdfModel;  // brdfbake/models.h: the evaluators, for tools that call them directly
 
 // The format version this runtime reads; files of another version are refused at open.
-inline constexpr std::uint32_t kFormatVersion = 5;
+// 6: every section and the directory carry an XXH3-64 checksum, checked as they are loaded.
+inline constexpr std::uint32_t kFormatVersion = 6;
 
 enum class SampleStatus : std::uint8_t {
   ok = 0,
@@ -72,6 +74,10 @@ struct OpenOptions {
   // others cost nothing beyond the file's directory); a name the file lacks fails the open.
   // Empty: every material.
   std::vector<std::string> materials;
+  // Lazy: open() checks the directory only; a material is checked and inflated the first time
+  // find() looks it up (thread-safe: one thread loads, the others wait), never inside sample,
+  // pdf or eval. A damaged section then fails that find(), not the open.
+  bool lazy = false;
 };
 
 // Per-slice figures, for inspection and tests.
@@ -142,17 +148,23 @@ class Library {
   bool open(const std::string& path, std::string* error, const OpenOptions& options = {}) noexcept;
   void close() noexcept;
 
-  // The material called `name`, or nullptr.
-  const Material* find(std::string_view name) const noexcept;
+  // The material called `name`, or nullptr (and, if `error` is given, one line saying why: no
+  // such material, or, lazily loaded, what is wrong with its section).
+  const Material* find(std::string_view name, std::string* error = nullptr) const noexcept;
+  // The materials listed, in name order. material(i) of a lazy library loads it; it must be one
+  // that loads (find() says), as an eager open guarantees for all.
   std::size_t size() const noexcept;
   const Material& material(std::size_t i) const noexcept;
+  bool lazy() const noexcept;
   // Size of the mapped file in bytes, and of the section material i occupies in it.
   std::size_t file_size() const noexcept;
   std::size_t stored_section_size(std::size_t i) const noexcept;
 
   struct Impl;
+  struct Slot;
 
  private:
+  const Material* loaded(std::size_t i, std::string* error) const noexcept;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -81,6 +81,15 @@ struct MaterialSpec {
 // the problem. Measured files are loaded and checked too.
 std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides);
 
+// The materials named, in the library's order. Throws InputError naming `what` (e.g.
+// "--only") and the first name the library lacks.
+std::vector<MaterialSpec> select_materials(const std::vector<MaterialSpec>& materials, const std::vector<std::string>& names,
+                                           const std::string& what);
+
+// The material names a scene file lists: a JSON array of strings, or one name a line (blank
+// lines ignored, surrounding spaces trimmed). Throws InputError naming the file and the problem.
+std::vector<std::string> read_scene_file(const std::string& path);
+
 // Evaluator of a parsed material (borrows spec.measured_rgb).
 BrdfModel make_brdf(const MaterialSpec& spec);
 

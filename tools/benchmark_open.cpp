@@ -1,0 +1,127 @@
+// Open time and resident memory of a large baked file in the runtime's three ways of loading:
+// every material (the default), OpenOptions::materials naming 10, and OpenOptions::lazy with 10
+// looked up. Each mode runs in a fresh process (this program again, with --measure), so that
+// its resident-set growth is its own; the file is baked first unless it exists.
+// Usage: brdfbake_open_benchmark [--materials N] [--file F] [--runs R]
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "brdfbake/compiler/bake.h"
+#include "brdfbake/runtime.h"
+
+using namespace brdfbake;
+
+namespace {
+
+std::string name_of(int i) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "m%04d", i);
+  return buf;
+}
+
+// Five isotropic models, parameters varying per entry, 90 slices each.
+void write_library(const std::string& path, int count) {
+  std::ofstream out(path);
+  out << "{ \"materials\": [\n";
+  for (int i = 0; i < count; ++i) {
+    const double t = i % 97;
+    char buf[256];
+    switch (i % 5) {
+      case 0: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "lambert", "params": {"albedo": %.4f}})", name_of(i).c_str(), 0.3 + 0.005 * t); break;
+      case 1: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "lewis", "params": {"kd": 0.3, "ks": 0.5, "n": %.2f}})", name_of(i).c_str(), 20 + t); break;
+      case 2: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": %.4f}})", name_of(i).c_str(), 0.05 + 0.002 * t); break;
+      case 3: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": %.4f, "f0": 0.6}})", name_of(i).c_str(), 0.1 + 0.003 * t); break;
+      default: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "blinn", "params": {"kd": 0.5, "ks": 0.3, "n": %.2f}})", name_of(i).c_str(), 10 + 2 * t);
+    }
+    out << "  " << buf << (i + 1 < count ? ",\n" : "\n");
+  }
+  out << "] }\n";
+}
+
+double resident_mb() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return double(resident) * double(::sysconf(_SC_PAGESIZE)) / (1 << 20);
+}
+
+// One mode in this process: prints "ms MB" (open plus the 10 lookups and a sample from each).
+int measure(const std::string& mode, const std::string& file, int count) {
+  std::vector<std::string> ten;
+  for (int k = 0; k < 10; ++k) ten.push_back(name_of(k * count / 10 + 3));
+  OpenOptions options;
+  if (mode == "named") options.materials = ten;
+  if (mode == "lazy") options.lazy = true;
+  const double before = resident_mb();
+  const auto start = std::chrono::steady_clock::now();
+  Library lib;
+  std::string error;
+  if (!lib.open(file, &error, options)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  float sink = 0;
+  for (const std::string& n : ten) {
+    const Material* m = lib.find(n, &error);
+    if (m == nullptr) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    sink += m->sample({0.3f, 0.1f, 0.948683f}, 0.4f, 0.6f).pdf;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%.3f %.2f %g\n", ms, resident_mb() - before, double(sink > 0));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int count = 1000, runs = 3;
+  std::string file, mode;
+  CLI::App app{"Open time and resident memory: every material, 10 named, lazy with 10 looked up"};
+  app.add_option("--materials", count, "Materials in the baked file")->check(CLI::Range(10, 100000));
+  app.add_option("--file", file, "The baked file (baked first if it does not exist)");
+  app.add_option("--runs", runs, "Processes per mode; the best is shown")->check(CLI::Range(1, 50));
+  app.add_option("--measure", mode, "(internal) measure one mode in this process");
+  CLI11_PARSE(app, argc, argv);
+  if (file.empty()) file = (std::filesystem::temp_directory_path() / ("brdfbake-open-" + std::to_string(count) + ".brdfbake")).string();
+  if (!mode.empty()) return measure(mode, file, count);
+
+  if (!std::filesystem::exists(file)) {
+    const std::string library = file + ".json";
+    write_library(library, count);
+    std::fprintf(stderr, "baking %d materials into %s ...\n", count, file.c_str());
+    compiler::bake_library(compiler::load_material_library(library, {}), file, {});
+  }
+  std::printf("file: %s, %d materials, %.1f MB\n\n", file.c_str(), count, double(std::filesystem::file_size(file)) / (1 << 20));
+  std::printf("%-34s %10s %14s\n", "mode", "open ms", "resident MB");
+  const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+  for (const char* m : {"all", "named", "lazy"}) {
+    double best_ms = 1e30, mb = 0;
+    for (int r = 0; r < runs; ++r) {
+      const std::string command = "\"" + self + "\" --measure " + m + " --file \"" + file + "\" --materials " + std::to_string(count);
+      FILE* p = ::popen(command.c_str(), "r");
+      double ms = 0, grown = 0, ok = 0;
+      if (p == nullptr || std::fscanf(p, "%lf %lf %lf", &ms, &grown, &ok) != 3 || ::pclose(p) != 0) {
+        std::fprintf(stderr, "mode %s failed\n", m);
+        return 1;
+      }
+      if (ms < best_ms) best_ms = ms, mb = grown;
+    }
+    const char* label = std::string(m) == "all" ? "every material" : std::string(m) == "named" ? "10 named (OpenOptions::materials)"
+                                                                                               : "lazy, 10 looked up";
+    std::printf("%-34s %10.2f %14.2f\n", label, best_ms, mb);
+  }
+  std::printf("\nopen ms: open() plus 10 find() and one sample each, best of %d processes; resident MB: growth of the\n"
+              "process's resident set over that (file-backed mapped pages included), in the same run.\n", runs);
+  return 0;
+}
