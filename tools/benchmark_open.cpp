@@ -8,12 +8,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "brdfbake/checksums.h"
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/runtime.h"
 
@@ -123,5 +126,19 @@ int main(int argc, char** argv) {
   }
   std::printf("\nopen ms: open() plus 10 find() and one sample each, best of %d processes; resident MB: growth of the\n"
               "process's resident set over that (file-backed mapped pages included), in the same run.\n", runs);
+
+  // What format 6's checksums add to opening every material: XXH3-64 over every byte of the file
+  // (more than open hashes: the sections and the directory's values), best of 5.
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  double best = 1e30;
+  std::uint64_t sum = 0;
+  for (int r = 0; r < 5; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    sum += fb::section_checksum(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::printf("checksums: XXH3-64 over all %.1f MB of the file in %.2f ms (%s)\n", double(bytes.size()) / (1 << 20), best,
+              sum != 0 ? "at most that much of opening every material" : "-");
   return 0;
 }

@@ -323,10 +323,11 @@ std::string entry_label(flatbuffers::uoffset_t i, const fb::MaterialEntry* e) {
 // Whether the directory's values are those its checksum was made of (entries without a name
 // or section are left to the checks that name them).
 bool directory_intact(const fb::Library& lib) {
-  fb::DirectoryChecksum sum(lib.format_version(), lib.generator() ? std::string_view(lib.generator()->c_str(), lib.generator()->size()) : std::string_view());
+  auto view = [](const flatbuffers::String* s) { return s ? std::string_view(s->c_str(), s->size()) : std::string_view(); };
+  fb::DirectoryChecksum sum(lib.format_version(), view(lib.generator()));
   for (const fb::MaterialEntry* e : *lib.materials()) {
     if (e->name() == nullptr || e->section() == nullptr) return true;
-    sum.add_entry(std::string_view(e->name()->c_str(), e->name()->size()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section()->size(),
+    sum.add_entry(view(e->name()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section()->size(),
                   e->section_checksum(), e->bake_key());
   }
   return sum.digest() == lib.directory_checksum();

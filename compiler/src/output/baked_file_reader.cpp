@@ -4,17 +4,22 @@
 #include <iterator>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/checksums.h"
 #include "brdfbake/runtime.h"
 
 namespace brdfbake::compiler {
 
 StoredLibrary read_baked_file(const std::string& path) {
-  // The runtime's open verifies the directory and inflates and checks every section; only then
-  // are the stored bytes taken as they are.
+  // The runtime's lazy open checks the header, the FlatBuffers structure, the format version
+  // and the directory's checksum; each section's checksum is checked below. Sections are not
+  // inflated: a damaged one fails its checksum, and whatever file they end up in is checked
+  // whole when the runtime opens it.
   {
     Library check;
     std::string error;
-    if (!check.open(path, &error)) throw InputError(error);
+    OpenOptions lazy;
+    lazy.lazy = true;
+    if (!check.open(path, &error, lazy)) throw InputError(error);
   }
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -34,6 +39,8 @@ StoredLibrary read_baked_file(const std::string& path) {
     s.raw_size = e->raw_size();
     if (e->bake_key() != nullptr) s.key = {e->bake_key()->lo(), e->bake_key()->hi()};
     s.bytes.assign(e->section()->begin(), e->section()->end());
+    if (fb::section_checksum(s.bytes.data(), s.bytes.size()) != e->section_checksum())
+      throw InputError(path + ": material '" + s.name + "': section checksum mismatch: the section is damaged");
     out.sections.push_back(std::move(s));
   }
   return out;

@@ -1,6 +1,7 @@
 // Reads the materials of a baked file back as the sections they were written from, for an
-// incremental bake (reuse) and for merging shards. A file is read only once the runtime's own
-// checks pass for every material in it: no damaged section is ever carried into a new file.
+// incremental bake (reuse) and for merging shards. The directory passes the runtime's checks
+// and every section its checksum before any is taken: no damaged section is carried into a new
+// file. Sections are not inflated, so reading costs the file's bytes, not an opened library's.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +19,7 @@ struct StoredLibrary {
 };
 
 // The directory of `path` and every section's stored bytes. Throws InputError naming the file
-// (and the material) when it cannot be read, is damaged, or fails the runtime's checks.
+// (and the material) when it cannot be read or is damaged.
 StoredLibrary read_baked_file(const std::string& path);
 
 }  // namespace brdfbake::compiler
