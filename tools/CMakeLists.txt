@@ -11,3 +11,6 @@ target_link_libraries(brdfbake_rebake_benchmark PRIVATE brdfbake::compiler CLI11
 add_executable(brdfbake_open_benchmark benchmark_open.cpp)
 target_link_libraries(brdfbake_open_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
 target_include_directories(brdfbake_open_benchmark SYSTEM PRIVATE ${BRDFBAKE_XXHASH_INCLUDE_DIR})
+add_executable(brdfbake_bake_memory_benchmark benchmark_bake_memory.cpp)
+target_link_libraries(brdfbake_bake_memory_benchmark PRIVATE CLI11::CLI11 brdfbake_warnings)
+add_dependencies(brdfbake_bake_memory_benchmark brdfbake)

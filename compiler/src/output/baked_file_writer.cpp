@@ -95,6 +95,7 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   const std::size_t n = ZSTD_compress(packed.data(), packed.size(), filtered.data(), filtered.size(), compression_level(filtered.size()));
   if (!ZSTD_isError(n) && n < b.GetSize() * 9 / 10) {
     packed.resize(n);
+    packed.shrink_to_fit();  // not the raw size's bound it was allocated with, for every material held
     out.bytes = std::move(packed);
     out.compressed = true;
   } else {
@@ -105,10 +106,14 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
 
 void write_library_file(const std::string& path, std::vector<MaterialSection> sections) {
   std::sort(sections.begin(), sections.end(), [](const auto& a, const auto& c) { return a.name < c.name; });
-  flatbuffers::FlatBufferBuilder b(1 << 20);
+  // Sized for everything it will hold, so that it never grows by copying; each section's bytes
+  // are released once copied in, so the bake holds the file about once.
+  std::size_t expected = 1 << 16;
+  for (const MaterialSection& s : sections) expected += s.bytes.size() + s.name.size() + 128;
+  flatbuffers::FlatBufferBuilder b(expected);
   std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
   fb::DirectoryChecksum directory(kFormatVersion, generator_id());
-  for (const MaterialSection& s : sections) {
+  for (MaterialSection& s : sections) {
     b.ForceVectorAlignment(s.bytes.size(), 1, 16);  // an uncompressed section is read in place
     const auto bytes = b.CreateVector(s.bytes);
     const fb::Hash128 key(s.key.lo, s.key.hi);
@@ -117,6 +122,7 @@ void write_library_file(const std::string& path, std::vector<MaterialSection> se
     directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.bytes.size(), checksum, &key);
     entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash,
                                               compression, s.raw_size, bytes, &key, checksum));
+    std::vector<std::uint8_t>().swap(s.bytes);
   }
   const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator_id()), b.CreateVector(entries), directory.digest());
   fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix lets a reader detect a cut file

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 
 #include "brdfbake/runtime.h"
@@ -109,89 +111,115 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
 
 namespace {
 
+// One material in flight: its evaluator and slices exist only from its first slice's job to
+// its last, which serialises it; so a bake holds the trees of the few materials the threads are
+// working on, not of the whole library.
+struct MaterialWork {
+  std::mutex mutex;                         // guards brdf's creation and slices' allocation
+  std::unique_ptr<BrdfModel> brdf;
+  std::uint64_t seed = 0;                   // content_hash(spec): the probes' seed, hashed once
+  std::vector<BuiltSlice> slices;           // theta-major, theta_slices × azimuths
+  std::vector<double> seconds;
+  std::atomic<std::size_t> remaining{0};    // slices still to build
+  MaterialSection section;
+  MaterialBakeSummary summary;
+};
+
+// Slices a material builds: every (θ, φ) but the φ > 0 copies of θ = 0, where wo is the normal
+// whatever its azimuth (one slice, stored for each azimuth).
+std::size_t built_slice_count(const MaterialSpec& spec) {
+  return std::size_t(spec.settings.theta_slices - 1) * spec.azimuths.count + 1;
+}
+
+MaterialBakeSummary summarize(const MaterialSpec& spec, const std::vector<BuiltSlice>& slices, const std::vector<double>& seconds) {
+  MaterialBakeSummary s;
+  s.name = spec.name;
+  s.model = spec.model_name;
+  s.theta_slices = spec.settings.theta_slices;
+  s.phi_slices = spec.azimuths.count;
+  s.albedo_min = std::numeric_limits<double>::infinity();
+  s.albedo_max = 0;
+  s.max_depth = spec.settings.max_depth;
+  s.n_max = spec.settings.n_max;
+  const std::size_t count = slices.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const BuiltSlice& b = slices[k];
+    s.nodes += b.nodes.size();
+    s.leaves += b.leaves.size();
+    s.evaluations += b.evaluations;
+    s.cpu_seconds += seconds[k];
+    const double trials = b.integral > 0 ? b.envelope / b.integral : 0;
+    s.mean_trials += trials / double(count);
+    s.max_trials = std::max(s.max_trials, trials);
+    s.albedo_min = std::min(s.albedo_min, b.integral);
+    s.albedo_max = std::max(s.albedo_max, b.integral);
+    s.slices_over_n_max += b.leaves_over_n_max > 0;
+    s.slices_stored_black += b.below_least_peak;
+    s.slow_slices += trials > kSlowSliceFactor * s.n_max;
+  }
+  return s;
+}
+
+// The last slice of `spec` is built: copies the normal-incidence slice to every azimuth,
+// serialises the material and frees its trees.
+void finish_material(const MaterialSpec& spec, MaterialWork* w) {
+  for (int p = 1; p < spec.azimuths.count; ++p) {
+    BuiltSlice& copy = w->slices[std::size_t(p)];
+    copy = w->slices[0];
+    copy.phi = static_cast<float>(spec.azimuths.azimuth(p));
+    copy.evaluations = 0;  // none of its own
+  }
+  w->summary = summarize(spec, w->slices, w->seconds);
+  w->section = serialize_material(spec, w->slices, w->summary.evaluations);
+  w->summary.stored_bytes = w->section.bytes.size();
+  w->summary.raw_bytes = w->section.raw_size;
+  std::vector<BuiltSlice>().swap(w->slices);
+  std::vector<double>().swap(w->seconds);
+  w->brdf.reset();
+}
+
 std::vector<MaterialBakeSummary> build_materials(const std::vector<MaterialSpec>& materials, const BakeOptions& options,
                                                  std::vector<MaterialSection>* sections) {
-  // At normal incidence (θ = 0) wo is the normal whatever the azimuth, so an anisotropic
-  // material's slices there are one slice: built once (`copy_of` names the job that builds it),
-  // stored for each azimuth.
-  constexpr std::size_t kBuilt = ~std::size_t(0);
-  struct Job {
-    std::size_t material;
-    int theta_index, phi_index;
-    std::size_t copy_of = kBuilt;
-  };
-  std::vector<Job> jobs;
-  std::vector<BrdfModel> brdfs;
-  std::vector<std::uint64_t> seeds;  // per material, from its content: probes are reproducible
-  for (std::size_t m = 0; m < materials.size(); ++m) {
-    brdfs.push_back(make_brdf(materials[m]));
-    seeds.push_back(content_hash(materials[m]));
-    for (int t = 0; t < materials[m].settings.theta_slices; ++t) {
-      const std::size_t first = jobs.size();
-      for (int p = 0; p < materials[m].azimuths.count; ++p) jobs.push_back({m, t, p, t == 0 && p > 0 ? first : kBuilt});
-    }
-  }
-  std::vector<BuiltSlice> built(jobs.size());
-  std::vector<double> seconds(jobs.size());
-  std::vector<std::size_t> to_build;
-  for (std::size_t i = 0; i < jobs.size(); ++i)
-    if (jobs[i].copy_of == kBuilt) to_build.push_back(i);
+  // Job k is a built slice; first_job[m] is material m's first (jobs run in index order, so
+  // materials finish nearly in order and few are in flight at once).
+  std::vector<std::size_t> first_job(materials.size() + 1, 0);
+  for (std::size_t m = 0; m < materials.size(); ++m) first_job[m + 1] = first_job[m] + built_slice_count(materials[m]);
+  std::unique_ptr<MaterialWork[]> work(new MaterialWork[materials.size()]);
+  for (std::size_t m = 0; m < materials.size(); ++m) work[m].remaining = built_slice_count(materials[m]);
   std::atomic<std::size_t> done{0};
-  parallel_for(to_build.size(), options.threads, [&](std::size_t k) {
-    const std::size_t i = to_build[k];
-    const Job& job = jobs[i];
-    const MaterialSpec& spec = materials[job.material];
+  const std::size_t total = first_job.back();
+  parallel_for(total, options.threads, [&](std::size_t k) {
+    const std::size_t m = std::size_t(std::upper_bound(first_job.begin(), first_job.end(), k) - first_job.begin()) - 1;
+    const MaterialSpec& spec = materials[m];
+    MaterialWork& w = work[m];
+    {
+      std::lock_guard<std::mutex> lock(w.mutex);
+      if (!w.brdf) {
+        w.brdf = std::make_unique<BrdfModel>(make_brdf(spec));
+        w.seed = content_hash(spec);
+        w.slices.resize(std::size_t(spec.settings.theta_slices) * spec.azimuths.count);
+        w.seconds.assign(w.slices.size(), 0.0);
+      }
+    }
+    // Built slice j of the material: θ 0 once (j = 0), then every azimuth of θ ≥ 1.
+    const std::size_t j = k - first_job[m];
+    const int theta_index = j == 0 ? 0 : 1 + int((j - 1) / std::size_t(spec.azimuths.count));
+    const int phi_index = j == 0 ? 0 : int((j - 1) % std::size_t(spec.azimuths.count));
+    const std::size_t slot = std::size_t(theta_index) * spec.azimuths.count + phi_index;
     const auto start = std::chrono::steady_clock::now();
-    const std::uint64_t seed = detail::mix64(seeds[job.material] ^ (std::uint64_t(job.theta_index) << 32) ^ job.phi_index);
-    built[i] = build_slice(brdfs[job.material], slice_theta(job.theta_index, spec.settings.theta_slices),
-                           static_cast<float>(spec.azimuths.azimuth(job.phi_index)), spec.disk_map, spec.settings, seed,
-                           spec.label + " slice " + std::to_string(job.theta_index * spec.azimuths.count + job.phi_index));
-    seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress) options.progress(++done, to_build.size());
+    const std::uint64_t seed = detail::mix64(w.seed ^ (std::uint64_t(theta_index) << 32) ^ phi_index);
+    w.slices[slot] = build_slice(*w.brdf, slice_theta(theta_index, spec.settings.theta_slices),
+                                 static_cast<float>(spec.azimuths.azimuth(phi_index)), spec.disk_map, spec.settings, seed,
+                                 spec.label + " slice " + std::to_string(slot));
+    w.seconds[slot] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (w.remaining.fetch_sub(1) == 1) finish_material(spec, &w);  // the last slice: every other write happened before
+    if (options.progress) options.progress(++done, total);
   });
 
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (jobs[i].copy_of == kBuilt) continue;
-    const MaterialSpec& spec = materials[jobs[i].material];
-    built[i] = built[jobs[i].copy_of];
-    built[i].phi = static_cast<float>(spec.azimuths.azimuth(jobs[i].phi_index));
-    built[i].evaluations = 0;  // none of its own
-  }
-
   std::vector<MaterialBakeSummary> summaries;
-  std::size_t cursor = 0;
-  for (const MaterialSpec& spec : materials) {
-    const std::size_t count = std::size_t(spec.settings.theta_slices) * spec.azimuths.count;
-    std::vector<BuiltSlice> slices(std::make_move_iterator(built.begin() + cursor), std::make_move_iterator(built.begin() + cursor + count));
-    MaterialBakeSummary s;
-    s.name = spec.name;
-    s.model = spec.model_name;
-    s.theta_slices = spec.settings.theta_slices;
-    s.phi_slices = spec.azimuths.count;
-    s.albedo_min = std::numeric_limits<double>::infinity();
-    s.albedo_max = 0;
-    s.max_depth = spec.settings.max_depth;
-    s.n_max = spec.settings.n_max;
-    for (std::size_t k = 0; k < count; ++k) {
-      const BuiltSlice& b = slices[k];
-      s.nodes += b.nodes.size();
-      s.leaves += b.leaves.size();
-      s.evaluations += b.evaluations;
-      s.cpu_seconds += seconds[cursor + k];
-      const double trials = b.integral > 0 ? b.envelope / b.integral : 0;
-      s.mean_trials += trials / double(count);
-      s.max_trials = std::max(s.max_trials, trials);
-      s.albedo_min = std::min(s.albedo_min, b.integral);
-      s.albedo_max = std::max(s.albedo_max, b.integral);
-      s.slices_over_n_max += b.leaves_over_n_max > 0;
-      s.slices_stored_black += b.below_least_peak;
-      s.slow_slices += trials > kSlowSliceFactor * s.n_max;
-    }
-    sections->push_back(serialize_material(spec, slices, s.evaluations));
-    s.stored_bytes = sections->back().bytes.size();
-    s.raw_bytes = sections->back().raw_size;
-    summaries.push_back(s);
-    cursor += count;
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    summaries.push_back(std::move(work[m].summary));
+    sections->push_back(std::move(work[m].section));
   }
   return summaries;
 }

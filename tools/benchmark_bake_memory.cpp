@@ -1,0 +1,96 @@
+// Peak memory of `brdfbake bake` against the size of the library: each library (five isotropic
+// models, parameters varying per entry, 90 slices) is baked by the brdfbake command next to
+// this program, in a child process whose peak resident set (getrusage's ru_maxrss) and wall
+// time are printed. A bake that holds only the materials in flight stays nearly flat.
+// Usage: brdfbake_bake_memory_benchmark [--materials N...] [--threads T]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace {
+
+void write_library(const std::string& path, int count) {
+  std::ofstream out(path);
+  out << "{ \"materials\": [\n";
+  for (int i = 0; i < count; ++i) {
+    const double t = i % 97;
+    char buf[256];
+    switch (i % 5) {
+      case 0: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "lambert", "params": {"albedo": %.4f}})", i, 0.3 + 0.005 * t); break;
+      case 1: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "lewis", "params": {"kd": 0.3, "ks": 0.5, "n": %.2f}})", i, 20 + t); break;
+      case 2: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": %.4f}})", i, 0.05 + 0.002 * t); break;
+      case 3: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": %.4f, "f0": 0.6}})", i, 0.1 + 0.003 * t); break;
+      default: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "blinn", "params": {"kd": 0.5, "ks": 0.3, "n": %.2f}})", i, 10 + 2 * t);
+    }
+    out << "  " << buf << (i + 1 < count ? ",\n" : "\n");
+  }
+  out << "] }\n";
+}
+
+struct Run {
+  double seconds = 0, peak_mb = 0;
+  bool ok = false;
+};
+
+// `brdfbake bake LIB -o OUT --no-reuse [--threads T]` in a child; its peak RSS and wall time.
+Run bake(const std::string& tool, const std::string& library, const std::string& out, int threads) {
+  std::vector<std::string> args = {tool, "bake", library, "-o", out, "--no-reuse"};
+  if (threads > 0) args.insert(args.end(), {"--threads", std::to_string(threads)});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);  // or the child, reopening stdout, writes this process's buffer again
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    ::execv(tool.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  Run r;
+  if (pid > 0 && ::wait4(pid, &status, 0, &usage) == pid) {
+    r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    r.peak_mb = double(usage.ru_maxrss) / 1024;  // kilobytes on Linux
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> counts = {1000, 5000};
+  int threads = 0;
+  CLI::App app{"Peak memory of a bake against the library's size"};
+  app.add_option("--materials", counts, "Library sizes to bake")->check(CLI::Range(1, 100000));
+  app.add_option("--threads", threads, "Bake threads (default: all cores)");
+  CLI11_PARSE(app, argc, argv);
+  const std::string tool = (std::filesystem::canonical("/proc/self/exe").parent_path() / "brdfbake").string();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("brdfbake-memory-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::printf("%10s %10s %14s %12s\n", "materials", "wall s", "peak RSS MB", "file MB");
+  for (int n : counts) {
+    const std::string library = (dir / "lib.json").string(), out = (dir / "lib.brdfbake").string();
+    write_library(library, n);
+    const Run r = bake(tool, library, out, threads);
+    if (!r.ok) {
+      std::fprintf(stderr, "the bake of %d materials failed\n", n);
+      return 1;
+    }
+    std::printf("%10d %10.1f %14.1f %12.1f\n", n, r.seconds, r.peak_mb, double(std::filesystem::file_size(out)) / (1 << 20));
+    std::fflush(stdout);
+  }
+  std::filesystem::remove_all(dir);
+  return 0;
+}
