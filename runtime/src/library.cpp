@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <mutex>
 #include <new>
 #include <string>
@@ -413,6 +414,20 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
   return false;
 }
 
+namespace {
+
+// *error = the pieces joined, or empty where memory runs out (the callers are noexcept).
+void set_error(std::string* error, std::initializer_list<std::string_view> pieces) noexcept {
+  try {
+    error->clear();
+    for (std::string_view p : pieces) error->append(p);
+  } catch (...) {
+    error->clear();
+  }
+}
+
+}  // namespace
+
 // Slot i's material, loaded first if the library is lazy; nullptr (with *error) if it fails to.
 const Material* Library::loaded(std::size_t i, std::string* error) const noexcept {
   Slot& slot = impl_->slots[i];
@@ -429,7 +444,7 @@ const Material* Library::loaded(std::size_t i, std::string* error) const noexcep
     }
   }
   if (slot.state == nullptr) {
-    if (error != nullptr) *error = impl_->path + ": " + slot.label + ": " + slot.error;
+    if (error != nullptr) set_error(error, {impl_->path, ": ", slot.label, ": ", slot.error});
     return nullptr;
   }
   return &impl_->materials[i];
@@ -443,7 +458,7 @@ const Material* Library::find(std::string_view name, std::string* error) const n
     return std::string_view(s.entry->name()->c_str(), s.entry->name()->size()) < n;
   });
   if (it == end || std::string_view(it->entry->name()->c_str(), it->entry->name()->size()) != name) {
-    if (error != nullptr) *error = impl_->path + ": no material '" + std::string(name) + "'";
+    if (error != nullptr) set_error(error, {impl_->path, ": no material '", name, "'"});
     return nullptr;
   }
   return loaded(std::size_t(it - slots), error);
