@@ -103,16 +103,18 @@ void write_depfile(const BakeArgs& args, const std::vector<compiler::MaterialSpe
 
 int run_bake(const BakeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  const auto library = compiler::load_material_library(args.library, args.overrides);
-  const auto materials = chosen_materials(args, library);
-  spdlog::info("{}: {} materials, {} to bake", args.library, library.size(), materials.size());
+  auto library = compiler::load_material_library(args.library, args.overrides);
+  std::vector<std::string> library_names;
+  for (const auto& m : library) library_names.push_back(m.name);
+  const auto materials = chosen_materials(args, std::move(library));  // the library held once
+  spdlog::info("{}: {} materials, {} to bake", args.library, library_names.size(), materials.size());
   Progress progress;
   compiler::BakeOptions options;
   options.threads = args.threads;
   options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
   options.warn = [](const std::string& w) { spdlog::warn("{}", w); };
   if (!args.no_reuse) options.reuse_from = {args.reuse.empty() ? args.output : args.reuse};
-  for (const auto& m : library) options.library_names.push_back(m.name);
+  options.library_names = std::move(library_names);
   const compiler::BakeReport report = compiler::bake(materials, args.output, options);
   const auto& summaries = report.materials;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

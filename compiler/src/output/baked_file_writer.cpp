@@ -14,6 +14,7 @@
 #include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
 #include "image/evaluation_image.h"
+#include "output/section_spill.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -104,34 +105,79 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
   return out;
 }
 
-void write_library_file(const std::string& path, std::vector<MaterialSection> sections) {
+namespace {
+
+// Bytes the builder holds for the directory around `sections` (vtables, tables, names,
+// alignment): generous, so that it never grows, which would copy (and make resident) the
+// spilled sections' reserved space.
+std::size_t reserve_for(const std::vector<MaterialSection>& sections) {
+  std::size_t bytes = 1 << 16;
+  for (const MaterialSection& s : sections) bytes += (s.spilled ? s.size : s.bytes.size()) + s.name.size() + 256;
+  return bytes;
+}
+
+// Writes `data` to `f`, with each spilled section's reserved span in it filled from the spill.
+bool write_with_spilled(std::FILE* f, const std::uint8_t* data, std::size_t size,
+                        const std::vector<std::pair<std::size_t, const MaterialSection*>>& spans, const SectionSpill* spill) {
+  std::size_t at = 0;
+  for (const auto& [start, s] : spans) {  // ascending
+    if (std::fwrite(data + at, 1, start - at, f) != start - at) return false;
+    spill->copy_to(f, s->spill_offset, s->size);
+    at = start + s->size;
+  }
+  return std::fwrite(data + at, 1, size - at, f) == size - at;
+}
+
+}  // namespace
+
+void write_library_file(const std::string& path, std::vector<MaterialSection> sections, const SectionSpill* spill,
+                        const std::string& generator) {
   std::sort(sections.begin(), sections.end(), [](const auto& a, const auto& c) { return a.name < c.name; });
-  // Sized for everything it will hold, so that it never grows by copying; each section's bytes
-  // are released once copied in, so the bake holds the file about once.
-  std::size_t expected = 1 << 16;
-  for (const MaterialSection& s : sections) expected += s.bytes.size() + s.name.size() + 128;
-  flatbuffers::FlatBufferBuilder b(expected);
+  // Sized once (see reserve_for); an in-memory section is released once copied in, and a
+  // spilled one only reserves its span, never touched, so the bake holds the directory and the
+  // in-memory sections, not the whole file.
+  flatbuffers::FlatBufferBuilder b(reserve_for(sections));
   std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
-  fb::DirectoryChecksum directory(kFormatVersion, generator_id());
+  std::vector<std::pair<std::size_t, const MaterialSection*>> spans;  // (distance from the buffer's end, section)
+  fb::DirectoryChecksum directory(kFormatVersion, generator);
   for (MaterialSection& s : sections) {
-    b.ForceVectorAlignment(s.bytes.size(), 1, 16);  // an uncompressed section is read in place
-    const auto bytes = b.CreateVector(s.bytes);
+    if (!s.spilled) {
+      s.size = s.bytes.size();
+      s.checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
+    }
+    b.ForceVectorAlignment(s.size, 1, 16);  // an uncompressed section is read in place
+    flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> bytes;
+    if (s.spilled) {
+      std::uint8_t* reserved = nullptr;
+      bytes = b.CreateUninitializedVector(s.size, 1, &reserved);
+      spans.emplace_back(std::size_t(b.GetBufferPointer() + b.GetSize() - reserved), &s);
+    } else {
+      bytes = b.CreateVector(s.bytes);
+    }
     const fb::Hash128 key(s.key.lo, s.key.hi);
     const fb::Compression compression = s.compressed ? fb::Compression::zstd : fb::Compression::none;
-    const std::uint64_t checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
-    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.bytes.size(), checksum, &key);
+    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.size, s.checksum, &key);
     entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash,
-                                              compression, s.raw_size, bytes, &key, checksum));
+                                              compression, s.raw_size, bytes, &key, s.checksum));
     std::vector<std::uint8_t>().swap(s.bytes);
   }
-  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator_id()), b.CreateVector(entries), directory.digest());
+  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator), b.CreateVector(entries), directory.digest());
   fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix lets a reader detect a cut file
+  for (auto& span : spans) span.first = b.GetSize() - span.first;  // now from the file's start
+  std::sort(spans.begin(), spans.end());
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error(path + ": cannot create temporary file " + tmp + ": " + std::strerror(errno));
-  const bool written = std::fwrite(b.GetBufferPointer(), 1, b.GetSize(), f) == b.GetSize() && std::fflush(f) == 0 &&
-                       ::fsync(::fileno(f)) == 0;
+  bool written = false;
+  try {
+    written = write_with_spilled(f, b.GetBufferPointer(), b.GetSize(), spans, spill) && std::fflush(f) == 0 &&
+              ::fsync(::fileno(f)) == 0;
+  } catch (...) {
+    std::fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);

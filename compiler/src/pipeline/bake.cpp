@@ -15,6 +15,7 @@
 #include "brdfbake/runtime.h"
 #include "output/baked_file_reader.h"
 #include "output/baked_file_writer.h"
+#include "output/section_spill.h"
 #include "brdfbake/random.h"
 #include "tree/quadtree_builder.h"
 #include "pipeline/thread_pool.h"
@@ -66,9 +67,10 @@ MaterialBakeSummary reused_summary(const MaterialSpec& spec, const MaterialSecti
   return s;
 }
 
-// Bakes every slice of `materials` over the thread pool and appends their sections.
-std::vector<MaterialBakeSummary> build_materials(const std::vector<MaterialSpec>& materials, const BakeOptions& options,
-                                                 std::vector<MaterialSection>* sections);
+// Bakes every slice of `materials` over the thread pool and appends their sections, each
+// parked in `spill` as it finishes.
+std::vector<MaterialBakeSummary> build_materials(const std::vector<const MaterialSpec*>& materials, const BakeOptions& options,
+                                                 SectionSpill* spill, std::vector<MaterialSection>* sections);
 
 }  // namespace
 
@@ -76,7 +78,7 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
   ReusePool pool = load_reuse_pool(options);
   BakeReport report;
   std::vector<MaterialSection> sections;
-  std::vector<MaterialSpec> to_bake;
+  std::vector<const MaterialSpec*> to_bake;
   std::vector<std::size_t> baked_at;  // index in `all` of each material of to_bake
   report.materials.resize(all.size());
   for (std::size_t m = 0; m < all.size(); ++m) {
@@ -86,11 +88,12 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
       sections.push_back(std::move(it->second));
       pool.sections.erase(it);
     } else {
-      to_bake.push_back(all[m]);
+      to_bake.push_back(&all[m]);
       baked_at.push_back(m);
     }
   }
-  std::vector<MaterialBakeSummary> baked = build_materials(to_bake, options, &sections);
+  SectionSpill spill(out_path);
+  std::vector<MaterialBakeSummary> baked = build_materials(to_bake, options, &spill, &sections);
   for (std::size_t k = 0; k < baked.size(); ++k) report.materials[baked_at[k]] = std::move(baked[k]);
   report.rebuilt = to_bake.size();
   report.reused = all.size() - to_bake.size();
@@ -98,7 +101,7 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
   if (library.empty())
     for (const MaterialSpec& m : all) library.insert(m.name);
   for (const std::string& name : pool.first_file_names) report.removed += library.count(name) == 0;
-  write_library_file(out_path, std::move(sections));
+  write_library_file(out_path, std::move(sections), &spill);
   return report;
 }
 
@@ -161,8 +164,8 @@ MaterialBakeSummary summarize(const MaterialSpec& spec, const std::vector<BuiltS
 }
 
 // The last slice of `spec` is built: copies the normal-incidence slice to every azimuth,
-// serialises the material and frees its trees.
-void finish_material(const MaterialSpec& spec, MaterialWork* w) {
+// serialises the material, parks its section in the spill and frees its trees.
+void finish_material(const MaterialSpec& spec, SectionSpill* spill, MaterialWork* w) {
   for (int p = 1; p < spec.azimuths.count; ++p) {
     BuiltSlice& copy = w->slices[std::size_t(p)];
     copy = w->slices[0];
@@ -173,24 +176,25 @@ void finish_material(const MaterialSpec& spec, MaterialWork* w) {
   w->section = serialize_material(spec, w->slices, w->summary.evaluations);
   w->summary.stored_bytes = w->section.bytes.size();
   w->summary.raw_bytes = w->section.raw_size;
+  spill->park(&w->section);
   std::vector<BuiltSlice>().swap(w->slices);
   std::vector<double>().swap(w->seconds);
   w->brdf.reset();
 }
 
-std::vector<MaterialBakeSummary> build_materials(const std::vector<MaterialSpec>& materials, const BakeOptions& options,
-                                                 std::vector<MaterialSection>* sections) {
+std::vector<MaterialBakeSummary> build_materials(const std::vector<const MaterialSpec*>& materials, const BakeOptions& options,
+                                                 SectionSpill* spill, std::vector<MaterialSection>* sections) {
   // Job k is a built slice; first_job[m] is material m's first (jobs run in index order, so
   // materials finish nearly in order and few are in flight at once).
   std::vector<std::size_t> first_job(materials.size() + 1, 0);
-  for (std::size_t m = 0; m < materials.size(); ++m) first_job[m + 1] = first_job[m] + built_slice_count(materials[m]);
+  for (std::size_t m = 0; m < materials.size(); ++m) first_job[m + 1] = first_job[m] + built_slice_count(*materials[m]);
   std::unique_ptr<MaterialWork[]> work(new MaterialWork[materials.size()]);
-  for (std::size_t m = 0; m < materials.size(); ++m) work[m].remaining = built_slice_count(materials[m]);
+  for (std::size_t m = 0; m < materials.size(); ++m) work[m].remaining = built_slice_count(*materials[m]);
   std::atomic<std::size_t> done{0};
   const std::size_t total = first_job.back();
   parallel_for(total, options.threads, [&](std::size_t k) {
     const std::size_t m = std::size_t(std::upper_bound(first_job.begin(), first_job.end(), k) - first_job.begin()) - 1;
-    const MaterialSpec& spec = materials[m];
+    const MaterialSpec& spec = *materials[m];
     MaterialWork& w = work[m];
     {
       std::lock_guard<std::mutex> lock(w.mutex);
@@ -212,7 +216,7 @@ std::vector<MaterialBakeSummary> build_materials(const std::vector<MaterialSpec>
                                  static_cast<float>(spec.azimuths.azimuth(phi_index)), spec.disk_map, spec.settings, seed,
                                  spec.label + " slice " + std::to_string(slot));
     w.seconds[slot] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (w.remaining.fetch_sub(1) == 1) finish_material(spec, &w);  // the last slice: every other write happened before
+    if (w.remaining.fetch_sub(1) == 1) finish_material(spec, spill, &w);  // the last slice: every other write happened before
     if (options.progress) options.progress(++done, total);
   });
 
