@@ -9,13 +9,13 @@
 #include <zstd.h>
 
 #include "brdfbake/baked_library_generated.h"
-#include "brdfbake/checksums.h"
 #include "brdfbake/random.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/slice_half.h"
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/models/merl.h"
+#include "output/baked_file_writer.h"
 #include "tree/quadtree_builder.h"
 #include "test_support.h"
 
@@ -145,18 +145,14 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
 // of a section `raw_size` long once inflated.
 void write_single_section_file(const std::string& path, const Material& m, const std::vector<std::uint8_t>& section,
                                fb::Compression compression = fb::Compression::none, std::size_t raw_size = 0) {
-  flatbuffers::FlatBufferBuilder b;
-  b.ForceVectorAlignment(section.size(), 1, 16);
-  const auto bytes = b.CreateVector(section);
-  const std::size_t raw = compression == fb::Compression::none ? section.size() : raw_size;
-  const std::uint64_t checksum = fb::section_checksum(section.data(), section.size());  // damage behind sound checksums
-  fb::DirectoryChecksum directory(kFormatVersion, "test");
-  directory.add_entry(m.name(), static_cast<fb::Model>(m.model()), m.content_hash(), compression, raw, section.size(), checksum, nullptr);
-  const auto entry = fb::CreateMaterialEntry(b, b.CreateString(std::string(m.name())), static_cast<fb::Model>(m.model()),
-                                             m.content_hash(), compression, raw, bytes, nullptr, checksum);
-  fb::FinishSizePrefixedLibraryBuffer(
-      b, fb::CreateLibrary(b, kFormatVersion, b.CreateString("test"), b.CreateVector(&entry, 1), directory.digest()));
-  write_text(path, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
+  compiler::MaterialSection s;
+  s.name = std::string(m.name());
+  s.model = m.model();
+  s.content_hash = m.content_hash();
+  s.compressed = compression == fb::Compression::zstd;
+  s.raw_size = s.compressed ? raw_size : section.size();
+  s.bytes = section;
+  compiler::write_library_file(path, {std::move(s)});  // its checksums made for the damage
 }
 
 // A file whose only material is m with `filtered` (a section through fb::filter_section) as

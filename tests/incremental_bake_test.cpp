@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "brdfbake/baked_library_generated.h"
-#include "brdfbake/checksums.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/runtime.h"
 #include "output/baked_file_reader.h"
@@ -19,7 +17,8 @@
 namespace brdfbake::test {
 namespace {
 
-// Four small isotropic materials and one anisotropic, 4 elevations: a bake takes ~0.1 s.
+// Four small isotropic materials and one anisotropic, 4 elevations: small enough to bake
+// many times in one test.
 std::vector<std::string> entries() {
   return {R"({"name": "chalk", "model": "lambert", "params": {"albedo": 0.8}})",
           R"({"name": "blue-ward", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1}})",
@@ -147,23 +146,7 @@ TEST(IncrementalBake, OnlyAndSceneBakeJustTheNamedMaterials) {
 
 // `from`'s materials written to `to` as another generator made them, checksums and all.
 void write_other_generator_copy(const std::string& from, const std::string& to, const std::string& generator) {
-  const compiler::StoredLibrary stored = compiler::read_baked_file(from);
-  flatbuffers::FlatBufferBuilder b;
-  fb::DirectoryChecksum directory(kFormatVersion, generator);
-  std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
-  for (const compiler::MaterialSection& s : stored.sections) {
-    b.ForceVectorAlignment(s.bytes.size(), 1, 16);
-    const auto bytes = b.CreateVector(s.bytes);
-    const fb::Hash128 key(s.key.lo, s.key.hi);
-    const auto compression = s.compressed ? fb::Compression::zstd : fb::Compression::none;
-    const std::uint64_t checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
-    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.bytes.size(), checksum, &key);
-    entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash, compression,
-                                              s.raw_size, bytes, &key, checksum));
-  }
-  fb::FinishSizePrefixedLibraryBuffer(
-      b, fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator), b.CreateVector(entries), directory.digest()));
-  write_text(to, std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
+  compiler::write_library_file(to, compiler::read_baked_file(from).sections, nullptr, generator);
 }
 
 TEST(Shards, MergeInAnyOrderIntoTheFullBakesBytes) {

@@ -16,25 +16,9 @@
 
 #include <CLI/CLI.hpp>
 
-namespace {
+#include "synthetic_library.h"
 
-void write_library(const std::string& path, int count) {
-  std::ofstream out(path);
-  out << "{ \"materials\": [\n";
-  for (int i = 0; i < count; ++i) {
-    const double t = i % 97;
-    char buf[256];
-    switch (i % 5) {
-      case 0: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "lambert", "params": {"albedo": %.4f}})", i, 0.3 + 0.005 * t); break;
-      case 1: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "lewis", "params": {"kd": 0.3, "ks": 0.5, "n": %.2f}})", i, 20 + t); break;
-      case 2: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": %.4f}})", i, 0.05 + 0.002 * t); break;
-      case 3: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": %.4f, "f0": 0.6}})", i, 0.1 + 0.003 * t); break;
-      default: std::snprintf(buf, sizeof buf, R"({"name": "m%05d", "model": "blinn", "params": {"kd": 0.5, "ks": 0.3, "n": %.2f}})", i, 10 + 2 * t);
-    }
-    out << "  " << buf << (i + 1 < count ? ",\n" : "\n");
-  }
-  out << "] }\n";
-}
+namespace {
 
 struct Run {
   double seconds = 0, peak_mb = 0;
@@ -82,7 +66,7 @@ int main(int argc, char** argv) {
   std::printf("%10s %10s %14s %12s\n", "materials", "wall s", "peak RSS MB", "file MB");
   for (int n : counts) {
     const std::string library = (dir / "lib.json").string(), out = (dir / "lib.brdfbake").string();
-    write_library(library, n);
+    brdfbake::tools::write_synthetic_library(library, n);
     const Run r = bake(tool, library, out, threads);
     if (!r.ok) {
       std::fprintf(stderr, "the bake of %d materials failed\n", n);

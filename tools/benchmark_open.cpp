@@ -16,6 +16,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "synthetic_library.h"
+
 #include "brdfbake/checksums.h"
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/runtime.h"
@@ -23,31 +25,6 @@
 using namespace brdfbake;
 
 namespace {
-
-std::string name_of(int i) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "m%04d", i);
-  return buf;
-}
-
-// Five isotropic models, parameters varying per entry, 90 slices each.
-void write_library(const std::string& path, int count) {
-  std::ofstream out(path);
-  out << "{ \"materials\": [\n";
-  for (int i = 0; i < count; ++i) {
-    const double t = i % 97;
-    char buf[256];
-    switch (i % 5) {
-      case 0: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "lambert", "params": {"albedo": %.4f}})", name_of(i).c_str(), 0.3 + 0.005 * t); break;
-      case 1: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "lewis", "params": {"kd": 0.3, "ks": 0.5, "n": %.2f}})", name_of(i).c_str(), 20 + t); break;
-      case 2: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": %.4f}})", name_of(i).c_str(), 0.05 + 0.002 * t); break;
-      case 3: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": %.4f, "f0": 0.6}})", name_of(i).c_str(), 0.1 + 0.003 * t); break;
-      default: std::snprintf(buf, sizeof buf, R"({"name": "%s", "model": "blinn", "params": {"kd": 0.5, "ks": 0.3, "n": %.2f}})", name_of(i).c_str(), 10 + 2 * t);
-    }
-    out << "  " << buf << (i + 1 < count ? ",\n" : "\n");
-  }
-  out << "] }\n";
-}
 
 double resident_mb() {
   std::ifstream statm("/proc/self/statm");
@@ -59,7 +36,7 @@ double resident_mb() {
 // One mode in this process: prints "ms MB" (open plus the 10 lookups and a sample from each).
 int measure(const std::string& mode, const std::string& file, int count) {
   std::vector<std::string> ten;
-  for (int k = 0; k < 10; ++k) ten.push_back(name_of(k * count / 10 + 3));
+  for (int k = 0; k < 10; ++k) ten.push_back(tools::synthetic_name((k * count / 10 + 3) % count));
   OpenOptions options;
   if (mode == "named") options.materials = ten;
   if (mode == "lazy") options.lazy = true;
@@ -96,12 +73,12 @@ int main(int argc, char** argv) {
   app.add_option("--runs", runs, "Processes per mode; the best is shown")->check(CLI::Range(1, 50));
   app.add_option("--measure", mode, "(internal) measure one mode in this process");
   CLI11_PARSE(app, argc, argv);
-  if (file.empty()) file = (std::filesystem::temp_directory_path() / ("brdfbake-open-" + std::to_string(count) + ".brdfbake")).string();
+  if (file.empty()) file = (std::filesystem::temp_directory_path() / ("brdfbake-open-synthetic-" + std::to_string(count) + ".brdfbake")).string();
   if (!mode.empty()) return measure(mode, file, count);
 
   if (!std::filesystem::exists(file)) {
     const std::string library = file + ".json";
-    write_library(library, count);
+    tools::write_synthetic_library(library, count);
     std::fprintf(stderr, "baking %d materials into %s ...\n", count, file.c_str());
     compiler::bake_library(compiler::load_material_library(library, {}), file, {});
   }
