@@ -21,7 +21,7 @@ add_library(brdfbake_compiler
   src/cache/bake_key.cpp
   src/output/baked_file_reader.cpp
   src/output/baked_file_writer.cpp
-  src/output/section_spill.cpp
+  src/output/section_store.cpp
   src/pipeline/bake.cpp
   src/pipeline/thread_pool.cpp)
 add_library(brdfbake::compiler ALIAS brdfbake_compiler)

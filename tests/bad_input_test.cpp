@@ -4,11 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <vector>
 
 #include <zstd.h>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/checksums.h"
+#include "brdfbake/file_layout.h"
 #include "brdfbake/random.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/slice_half.h"
@@ -138,6 +141,66 @@ TEST(BadBakedFile, EveryTruncationAndManyCorruptionsAreRejectedCleanly) {
   }
   EXPECT_FALSE(lib.open(dir.path("does-not-exist"), &error));
   EXPECT_NE(error.find("does-not-exist"), std::string::npos);
+}
+
+// `bytes` (a sound file) with its directory rebuilt by hand as `format_version`, entry i's
+// section placed by place(i, &offset, &size), and its checksum made for the change, so that only the runtime's
+// bounds checks stand between the entry and a read outside the file.
+template <class Place>
+std::string with_sections_placed(const std::string& bytes, Place&& place, std::uint32_t format_version = kFormatVersion) {
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  const std::uint64_t directory_size = flatbuffers::GetPrefixedSize(data) + sizeof(flatbuffers::uoffset_t);
+  const fb::Library* lib = fb::GetSizePrefixedLibrary(data);
+  flatbuffers::FlatBufferBuilder b;
+  fb::DirectoryChecksum sum(format_version, lib->generator()->str(), lib->sections_size());
+  std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
+  for (flatbuffers::uoffset_t i = 0; i < lib->materials()->size(); ++i) {
+    const fb::MaterialEntry* e = lib->materials()->Get(i);
+    std::uint64_t offset = e->section_offset(), size = e->section_size();
+    place(i, &offset, &size);
+    sum.add_entry(e->name()->str(), e->model(), e->content_hash(), e->compression(), e->raw_size(), offset, size, e->section_checksum(), e->bake_key());
+    entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(e->name()->str()), e->model(), e->content_hash(), e->compression(),
+                                              e->raw_size(), e->bake_key(), e->section_checksum(), offset, size));
+  }
+  const auto root = fb::CreateLibrary(b, format_version, b.CreateString(lib->generator()->str()), b.CreateVector(entries),
+                                      sum.digest(), lib->sections_size());
+  fb::FinishSizePrefixedLibraryBuffer(b, root);
+  std::string out(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+  out.resize(std::size_t(fb::section_area_start(out.size())), '\0');
+  return out + bytes.substr(std::size_t(fb::section_area_start(directory_size)));
+}
+
+// A directory entry whose section is misaligned, starts past the section area, or runs past
+// its end is refused at open, naming the material, even with the directory's checksum sound.
+TEST(BadBakedFile, ASectionPlacedOutsideTheFileOrMisalignedIsRejectedNamingIt) {
+  TempDir dir;
+  const std::string path = bake_json(dir, library_json({analytic_catalogue()[0].json, analytic_catalogue()[2].json}, R"({"slices": 4})"));
+  const std::string bytes = read_bytes(path);
+  const std::string placed = dir.path("placed.brdfbake");
+  Library lib;
+  std::string error;
+  write_text(placed, with_sections_placed(bytes, [](flatbuffers::uoffset_t, std::uint64_t*, std::uint64_t*) {}));
+  ASSERT_TRUE(lib.open(placed, &error)) << "the rebuilt directory itself is sound: " << error;
+  const std::uint64_t area = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data())->sections_size();
+  const std::string second = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data())->materials()->Get(1)->name()->str();
+  const std::vector<std::pair<const char*, std::function<void(std::uint64_t*, std::uint64_t*)>>> cases = {
+      {"misaligned", [](std::uint64_t* o, std::uint64_t*) { *o += 8; }},
+      {"past the area", [&](std::uint64_t* o, std::uint64_t*) { *o = fb::align_section(area + 1); }},
+      {"running past its end", [&](std::uint64_t*, std::uint64_t* n) { *n = area; }},
+      {"of a size that wraps", [](std::uint64_t*, std::uint64_t* n) { *n = ~std::uint64_t(0) - 7; }},
+  };
+  for (const auto& [what, change] : cases) {
+    write_text(placed, with_sections_placed(bytes, [&](flatbuffers::uoffset_t i, std::uint64_t* o, std::uint64_t* n) {
+                 if (i == 1) change(o, n);
+               }));
+    EXPECT_FALSE(lib.open(placed, &error)) << what;
+    EXPECT_NE(error.find("'" + second + "': section out of the file's bounds or misaligned"), std::string::npos) << what << ": " << error;
+  }
+  // A file of the format before (sections inside the directory) is named as such, not as damaged.
+  write_text(placed, with_sections_placed(bytes, [](flatbuffers::uoffset_t, std::uint64_t*, std::uint64_t*) {}, kFormatVersion - 1));
+  EXPECT_FALSE(lib.open(placed, &error));
+  EXPECT_NE(error.find("format version " + std::to_string(kFormatVersion - 1) + ", this runtime reads version " + std::to_string(kFormatVersion)),
+            std::string::npos) << error;
 }
 
 // A file whose only material is `section`, as the writer lays it out (its checksums made for

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/file_layout.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -51,6 +52,12 @@ TEST(LibraryOpen, OpensOnlyTheMaterialsNamed) {
   }
 }
 
+// Where e's section starts in the file `bytes` (brdfbake/file_layout.h).
+std::size_t section_start(const std::string& bytes, const fb::MaterialEntry& e) {
+  const auto directory = flatbuffers::GetPrefixedSize(reinterpret_cast<const std::uint8_t*>(bytes.data())) + sizeof(flatbuffers::uoffset_t);
+  return static_cast<std::size_t>(fb::section_area_start(directory) + e.section_offset());
+}
+
 // A material the scene does not name is not even inflated: its damaged section fails a whole
 // open (naming it) and not one that leaves it out.
 TEST(LibraryOpen, LeavesADamagedMaterialItWasNotAskedForAlone) {
@@ -60,8 +67,8 @@ TEST(LibraryOpen, LeavesADamagedMaterialItWasNotAskedForAlone) {
   const auto* lib = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data());
   const fb::MaterialEntry* chalk = lib->materials()->LookupByKey("a-chalk");
   ASSERT_NE(chalk, nullptr);
-  const auto at = static_cast<std::size_t>(chalk->section()->data() - reinterpret_cast<const std::uint8_t*>(bytes.data()));
-  const std::size_t size = chalk->section()->size();
+  const std::size_t at = section_start(bytes, *chalk);
+  const auto size = static_cast<std::size_t>(chalk->section_size());
   ASSERT_GT(size, 64u);
   for (std::size_t k = size / 2 - 32; k < size / 2 + 32; ++k) bytes[at + k] = char(0xff);
   const std::string damaged = dir.path("damaged.brdfbake");
@@ -80,8 +87,7 @@ TEST(LibraryOpen, LeavesADamagedMaterialItWasNotAskedForAlone) {
 std::string with_damaged_section(std::string bytes, const char* name) {
   const auto* lib = flatbuffers::GetSizePrefixedRoot<fb::Library>(bytes.data());
   const fb::MaterialEntry* e = lib->materials()->LookupByKey(name);
-  const auto at = static_cast<std::size_t>(e->section()->data() - reinterpret_cast<const std::uint8_t*>(bytes.data()));
-  bytes[at + e->section()->size() / 2] ^= 0x21;
+  bytes[section_start(bytes, *e) + std::size_t(e->section_size()) / 2] ^= 0x21;
   return bytes;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "brdfbake/baked_library_generated.h"
+#include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
 #include "chi_square.h"
@@ -72,6 +73,37 @@ TEST(Merl, TheBakedTableIsTheFilesTableBitForBit) {
   ASSERT_NE(d->measured_rgb(), nullptr);
   ASSERT_EQ(d->measured_rgb()->size(), rgb.size());
   EXPECT_EQ(std::memcmp(d->measured_rgb()->data(), rgb.data(), rgb.size() * sizeof(float)), 0);
+}
+
+// A bake that let the tables go after checking them (as `brdfbake bake` does) reads each again
+// when it bakes its material and writes the same bytes; a table changed in between is refused,
+// naming the material and the file, and no output is written.
+TEST(Merl, ABakeReadsEachTableAgainAndRefusesOneThatChanged) {
+  TempDir dir;
+  compiler::write_merl_file(dir.path("m.binary"), synthetic_table());
+  write_text(dir.path("lib.json"), library_json({R"({"name": "m", "model": "merl", "file": "m.binary"})",
+                                                 R"({"name": "n", "model": "merl", "file": "m.binary"})"}, R"({"slices": 3})"));
+  const auto loaded = compiler::load_material_library(dir.path("lib.json"), {});
+  const auto checked = compiler::load_material_library(dir.path("lib.json"), {}, compiler::MeasuredTables::checked);
+  ASSERT_EQ(checked.size(), 2u);
+  EXPECT_TRUE(checked[0].measured_rgb.empty());
+  EXPECT_EQ(checked[0].measured_digest, loaded[0].measured_digest);
+  compiler::bake_library(loaded, dir.path("loaded.bb"), {});
+  compiler::bake_library(checked, dir.path("checked.bb"), {});
+  EXPECT_EQ(read_bytes(dir.path("checked.bb")), read_bytes(dir.path("loaded.bb")));
+
+  std::vector<double> changed = synthetic_table();
+  changed[12345] *= 1.5;
+  compiler::write_merl_file(dir.path("m.binary"), changed);
+  try {
+    compiler::bake_library(checked, dir.path("stale.bb"), {});
+    ADD_FAILURE() << "a table changed since the library was read was baked";
+  } catch (const compiler::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'m'"), std::string::npos) << what;
+    EXPECT_NE(what.find("m.binary changed after the library was read"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path("stale.bb")));
 }
 
 TEST(Merl, MeasuredMaterialSamplesItsPdf) {

@@ -103,7 +103,7 @@ void write_depfile(const BakeArgs& args, const std::vector<compiler::MaterialSpe
 
 int run_bake(const BakeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  auto library = compiler::load_material_library(args.library, args.overrides);
+  auto library = compiler::load_material_library(args.library, args.overrides, compiler::MeasuredTables::checked);
   std::vector<std::string> library_names;
   for (const auto& m : library) library_names.push_back(m.name);
   const auto materials = chosen_materials(args, std::move(library));  // the library held once

@@ -1,7 +1,8 @@
 // Library: map the baked file, verify it once, inflate compressed sections, index materials.
 //
 // Untrusted input is the normal case: the FlatBuffers verifier checks every offset of the
-// directory and of each section, then verify_material() checks what the verifier cannot know
+// directory and of each section, open() that every section lies in the file's section area,
+// then verify_material() checks what the verifier cannot know
 // (enum ranges, tree links, leaf rectangles, finite bounds, envelopes against the leaves, sizes
 // against the settings), so the sampling code can read without checks.
 #include <zstd.h>
@@ -17,6 +18,7 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/checksums.h"
+#include "brdfbake/file_layout.h"
 #include "brdfbake/runtime.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/section_filter.h"
@@ -44,6 +46,7 @@ static_assert(int(fb::Model::MAX) + 1 == kModelCount, "ModelId and fb::Model hol
 // once_flag; after that it is only read.
 struct Library::Slot {
   const fb::MaterialEntry* entry = nullptr;
+  const std::uint8_t* stored = nullptr;                // its section as stored, in the mapped file
   std::string label;                                   // "material i 'name'"
   std::once_flag once;
   std::unique_ptr<std::uint64_t[]> inflated;           // a zstd section's 8-byte aligned copy
@@ -274,8 +277,8 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
 // its tables. Returns the problem, or "" with slot->state set.
 std::string load_slot(Library::Slot* slot, SliceChoice choice) {
   const fb::MaterialEntry* e = slot->entry;
-  const std::uint8_t* section = e->section()->data();
-  std::size_t section_size = e->section()->size();
+  const std::uint8_t* section = slot->stored;
+  std::size_t section_size = static_cast<std::size_t>(e->section_size());  // within the mapped file: checked at open
   if (fb::section_checksum(section, section_size) != e->section_checksum())
     return "section checksum mismatch: the section is damaged";
   if (e->raw_size() > kMaxSectionBytes) return "section size out of range";
@@ -322,16 +325,22 @@ std::string entry_label(flatbuffers::uoffset_t i, const fb::MaterialEntry* e) {
 }
 
 // Whether the directory's values are those its checksum was made of (entries without a name
-// or section are left to the checks that name them).
+// are left to the check that names them).
 bool directory_intact(const fb::Library& lib) {
   auto view = [](const flatbuffers::String* s) { return s ? std::string_view(s->c_str(), s->size()) : std::string_view(); };
-  fb::DirectoryChecksum sum(lib.format_version(), view(lib.generator()));
+  fb::DirectoryChecksum sum(lib.format_version(), view(lib.generator()), lib.sections_size());
   for (const fb::MaterialEntry* e : *lib.materials()) {
-    if (e->name() == nullptr || e->section() == nullptr) return true;
-    sum.add_entry(view(e->name()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section()->size(),
-                  e->section_checksum(), e->bake_key());
+    if (e->name() == nullptr) return true;
+    sum.add_entry(view(e->name()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section_offset(),
+                  e->section_size(), e->section_checksum(), e->bake_key());
   }
   return sum.digest() == lib.directory_checksum();
+}
+
+// Whether an entry's section lies in a section area of `area_size` bytes, at an aligned offset.
+bool section_in_area(const fb::MaterialEntry& e, std::uint64_t area_size) {
+  return e.section_offset() % fb::kSectionAlignment == 0 && e.section_offset() <= area_size &&
+         e.section_size() <= area_size - e.section_offset();
 }
 
 }  // namespace
@@ -358,15 +367,19 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
     const std::size_t size = impl->file.size();
     if (size < 12 || !flatbuffers::BufferHasIdentifier(data, fb::LibraryIdentifier(), true))
       return fail("not a brdfbake file (missing the BRDB identifier)");
-    if (flatbuffers::GetPrefixedSize(data) != size - sizeof(flatbuffers::uoffset_t))
-      return fail("truncated or padded file: " + std::to_string(size) + " bytes, its header promises " +
-                  std::to_string(std::uint64_t(flatbuffers::GetPrefixedSize(data)) + sizeof(flatbuffers::uoffset_t)));
-    flatbuffers::Verifier outer(data, size);
+    const std::uint64_t directory_size = std::uint64_t(flatbuffers::GetPrefixedSize(data)) + sizeof(flatbuffers::uoffset_t);
+    if (directory_size > size)
+      return fail("truncated file: " + std::to_string(size) + " bytes, its directory alone takes " + std::to_string(directory_size));
+    flatbuffers::Verifier outer(data, static_cast<std::size_t>(directory_size));
     if (!fb::VerifySizePrefixedLibraryBuffer(outer)) return fail("corrupt file (FlatBuffers verification failed)");
     const fb::Library* lib = fb::GetSizePrefixedLibrary(data);
     if (lib->format_version() != kFormatVersion)
       return fail("format version " + std::to_string(lib->format_version()) + ", this runtime reads version " +
                   std::to_string(kFormatVersion));
+    const std::uint64_t area_start = fb::section_area_start(directory_size);
+    if (area_start > size || lib->sections_size() != size - area_start)
+      return fail("truncated or padded file: " + std::to_string(size) + " bytes, its directory promises " +
+                  std::to_string(area_start) + " + " + std::to_string(lib->sections_size()));
     if (lib->materials() == nullptr) return fail("has no material directory");
     const auto& entries = *lib->materials();
     if (!directory_intact(*lib)) return fail("directory checksum mismatch: the file is damaged");
@@ -378,8 +391,9 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
     for (flatbuffers::uoffset_t i = 0; i < entries.size(); ++i) {
       const fb::MaterialEntry* e = entries.Get(i);
       const std::string label = entry_label(i, e);
-      if (e->name() == nullptr || e->section() == nullptr) return fail(label + ": entry without name or section");
+      if (e->name() == nullptr) return fail(label + ": entry without a name");
       if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
+      if (!section_in_area(*e, lib->sections_size())) return fail(label + ": section out of the file's bounds or misaligned");
       if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
       if (!wanted.empty()) {
         const auto it = std::lower_bound(wanted.begin(), wanted.end(), e->name()->str());
@@ -398,6 +412,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
     for (std::size_t k = 0; k < listed.size(); ++k) {
       Slot& slot = impl->slots[k];
       slot.entry = listed[k].second;
+      slot.stored = data + area_start + slot.entry->section_offset();
       slot.label = entry_label(listed[k].first, listed[k].second);
       if (options.lazy) continue;
       std::call_once(slot.once, [&] { slot.error = load_slot(&slot, options.slice_choice); });
@@ -470,7 +485,7 @@ const Material& Library::material(std::size_t i) const noexcept {
   return impl_->materials[i];
 }
 std::size_t Library::file_size() const noexcept { return impl_ ? impl_->file.size() : 0; }
-std::size_t Library::stored_section_size(std::size_t i) const noexcept { return impl_->slots[i].entry->section()->size(); }
+std::size_t Library::stored_section_size(std::size_t i) const noexcept { return std::size_t(impl_->slots[i].entry->section_size()); }
 bool Library::lazy() const noexcept { return impl_ && impl_->lazy; }
 
 }  // namespace brdfbake

@@ -63,7 +63,7 @@ BakeKey bake_key(const MaterialSpec& spec) {
   h.value(spec.azimuths.symmetry.period);
   h.value(spec.azimuths.symmetry.mirror);
   h.value(spec.azimuths.symmetry.origin);
-  h.bytes(spec.measured_rgb.data(), spec.measured_rgb.size() * sizeof(float));
+  h.value(spec.measured_digest);
   return h.digest();
 }
 

@@ -21,7 +21,7 @@ const std::string& generator_id();
 
 // XXH3-128 of the generator, the format version, the material as the library gives it (name,
 // model, parameters with their defaults marked, coefficients), its bake settings and azimuths,
-// and its measured table's values (so the file's bytes count, not its path or time stamp;
+// and its measured table's values, by their digest (so the file's bytes count, not its path or time stamp;
 // the path as written in the library is a parameter, stored in the section, and counts too).
 BakeKey bake_key(const MaterialSpec& spec);
 

@@ -14,6 +14,9 @@
 #include <set>
 #include <sstream>
 
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 #include "brdfbake/compiler/merl_file.h"
 #include "library/model_parameters.h"
 
@@ -193,7 +196,13 @@ std::vector<ParameterValue> read_parameters(const ModelTable& table, const Map* 
     }
     out.push_back(v);
   }
+  out.shrink_to_fit();  // held for every material through the whole bake
   return out;
+}
+
+std::array<std::uint64_t, 2> digest_of(const std::vector<float>& table) {
+  const XXH128_hash_t h = XXH3_128bits(table.data(), table.size() * sizeof(float));
+  return {h.low64, h.high64};
 }
 
 MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings& defaults, const SettingOverrides& overrides,
@@ -230,6 +239,7 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
     const std::filesystem::path base = std::filesystem::path(path).parent_path();
     spec.measured_path = file.is_absolute() ? file.string() : (base / file).string();
     spec.measured_rgb = read_merl_file(spec.measured_path, label);
+    spec.measured_digest = digest_of(spec.measured_rgb);
   }
   const BrdfModel brdf = make_brdf(spec);
   const AzimuthSymmetry symmetry = azimuth_symmetry(*table, spec.parameters, brdf);
@@ -248,7 +258,7 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
 
 }  // namespace
 
-std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides) {
+std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides, MeasuredTables tables) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open material library");
   std::stringstream text;
@@ -273,13 +283,23 @@ std::vector<MaterialSpec> load_material_library(const std::string& path, const S
   const auto list = top["materials"].AsVector();
   if (list.size() == 0) throw InputError(path + ": 'materials' is empty");
   std::vector<MaterialSpec> specs;
+  specs.reserve(list.size());
   std::set<std::string> names;
   for (size_t i = 0; i < list.size(); ++i) {
     MaterialSpec spec = read_material(list[i], i, defaults, overrides, path);
     if (!names.insert(spec.name).second) throw InputError(spec.label + ": duplicate material name");
+    if (tables == MeasuredTables::checked) std::vector<float>().swap(spec.measured_rgb);
     specs.push_back(std::move(spec));
   }
   return specs;
+}
+
+std::vector<float> load_measured_table(const MaterialSpec& spec) {
+  if (spec.model != ModelId::merl) return {};
+  std::vector<float> table = read_merl_file(spec.measured_path, spec.label);
+  if (digest_of(table) != spec.measured_digest)
+    throw InputError(spec.label + ": measured file " + spec.measured_path + " changed after the library was read");
+  return table;
 }
 
 AzimuthSlices AzimuthSlices::for_resolution(const AzimuthSymmetry& s, int full_circle) {
@@ -299,10 +319,10 @@ double AzimuthSlices::azimuth(int p) const {
   return symmetry.origin + p * step;
 }
 
-BrdfModel make_brdf(const MaterialSpec& spec) {
+BrdfModel make_brdf(const MaterialSpec& spec, const std::vector<float>& measured) {
   BrdfModel m;
   if (!BrdfModel::from_coefficients(spec.model, spec.coefficients.data(), spec.coefficients.size(),
-                                    spec.measured_rgb.empty() ? nullptr : spec.measured_rgb.data(), &m))
+                                    measured.empty() ? nullptr : measured.data(), &m))
     throw InputError(spec.label + ": parameters do not make a valid model");
   return m;
 }

@@ -1,19 +1,34 @@
 #include "output/baked_file_reader.h"
 
-#include <fstream>
-#include <iterator>
+#include <stdexcept>
 
 #include "brdfbake/baked_library_generated.h"
-#include "brdfbake/checksums.h"
+#include "brdfbake/file_layout.h"
 #include "brdfbake/runtime.h"
 
 namespace brdfbake::compiler {
+namespace {
+
+// The size-prefixed directory at the start of `file` (at `path`).
+std::vector<std::uint8_t> read_directory(const std::string& path, const StoredFile& file) {
+  constexpr std::uint64_t kPrefix = sizeof(flatbuffers::uoffset_t);
+  std::vector<std::uint8_t> bytes(kPrefix);
+  if (file.size() < kPrefix) throw InputError(path + ": changed while it was read");
+  file.read_bytes(0, kPrefix, bytes.data());
+  const std::uint64_t size = flatbuffers::GetPrefixedSize(bytes.data()) + kPrefix;
+  if (size > file.size()) throw InputError(path + ": changed while it was read");
+  bytes.resize(std::size_t(size));
+  file.read_bytes(kPrefix, size - kPrefix, bytes.data() + kPrefix);
+  return bytes;
+}
+
+}  // namespace
 
 StoredLibrary read_baked_file(const std::string& path) {
-  // The runtime's lazy open checks the header, the FlatBuffers structure, the format version
-  // and the directory's checksum; each section's checksum is checked below. Sections are not
-  // inflated: a damaged one fails its checksum, and whatever file they end up in is checked
-  // whole when the runtime opens it.
+  // The runtime's lazy open checks the header, the FlatBuffers structure, the format version,
+  // the directory's checksum and that every section lies in the file; each section's checksum
+  // is checked below. Sections are not inflated: a damaged one fails its checksum, and whatever
+  // file they end up in is checked whole when the runtime opens it.
   {
     Library check;
     std::string error;
@@ -21,26 +36,46 @@ StoredLibrary read_baked_file(const std::string& path) {
     lazy.lazy = true;
     if (!check.open(path, &error, lazy)) throw InputError(error);
   }
-  std::ifstream in(path, std::ios::binary);
-  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  flatbuffers::Verifier verifier(bytes.data(), bytes.size());
-  if (!in.good() && !in.eof()) throw InputError(path + ": cannot read");
-  if (!fb::VerifySizePrefixedLibraryBuffer(verifier)) throw InputError(path + ": changed while it was read");
-  const fb::Library* lib = fb::GetSizePrefixedLibrary(bytes.data());
   StoredLibrary out;
+  std::vector<std::uint8_t> directory;
+  try {
+    out.file = std::make_unique<StoredFile>(path);
+    directory = read_directory(path, *out.file);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const std::uint64_t file_size = out.file->size();
+  flatbuffers::Verifier verifier(directory.data(), directory.size());
+  if (!fb::VerifySizePrefixedLibraryBuffer(verifier)) throw InputError(path + ": changed while it was read");
+  const fb::Library* lib = fb::GetSizePrefixedLibrary(directory.data());
+  const std::uint64_t area_start = fb::section_area_start(directory.size());
+  if (area_start > file_size || lib->sections_size() != file_size - area_start || lib->materials() == nullptr)
+    throw InputError(path + ": changed while it was read");
   out.format_version = lib->format_version();
   out.generator = lib->generator() ? lib->generator()->str() : std::string();
   for (const fb::MaterialEntry* e : *lib->materials()) {
     MaterialSection s;
-    s.name = e->name()->str();
+    s.name = e->name() ? e->name()->str() : std::string();
     s.model = static_cast<ModelId>(e->model());
     s.content_hash = e->content_hash();
     s.compressed = e->compression() == fb::Compression::zstd;
     s.raw_size = e->raw_size();
     if (e->bake_key() != nullptr) s.key = {e->bake_key()->lo(), e->bake_key()->hi()};
-    s.bytes.assign(e->section()->begin(), e->section()->end());
-    if (fb::section_checksum(s.bytes.data(), s.bytes.size()) != e->section_checksum())
-      throw InputError(path + ": material '" + s.name + "': section checksum mismatch: the section is damaged");
+    if (e->section_offset() > lib->sections_size() || e->section_size() > lib->sections_size() - e->section_offset())
+      throw InputError(path + ": changed while it was read");
+    s.store = out.file.get();
+    s.store_offset = area_start + e->section_offset();
+    s.size = e->section_size();
+    s.checksum = e->section_checksum();
+    std::uint64_t found = 0;
+    try {
+      found = out.file->checksum(s.store_offset, s.size);
+    } catch (const std::runtime_error&) {
+      throw InputError(path + ": material '" + s.name + "': cannot read its section");
+    }
+    if (found != s.checksum) throw InputError(path + ": material '" + s.name + "': section checksum mismatch: the section is damaged");
     out.sections.push_back(std::move(s));
   }
   return out;

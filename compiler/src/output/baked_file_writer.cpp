@@ -11,10 +11,11 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/checksums.h"
+#include "brdfbake/file_layout.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
 #include "image/evaluation_image.h"
-#include "output/section_spill.h"
+#include "output/section_store.h"
 
 namespace brdfbake::compiler {
 namespace {
@@ -54,14 +55,15 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
   h.add_value(spec.azimuths.symmetry.mirror);
   h.add_value(spec.azimuths.symmetry.origin);
   h.add_value(static_cast<std::uint8_t>(spec.disk_map));
-  h.add(spec.measured_rgb.data(), spec.measured_rgb.size() * sizeof(float));
+  h.add_value(spec.measured_digest);
   return h.value();
 }
 
-MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<BuiltSlice>& slices, std::uint64_t evaluations) {
+MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<float>& measured, const std::vector<BuiltSlice>& slices,
+                                   std::uint64_t evaluations) {
   // Sized for what it will hold (the trees, the measured table, ~100 bytes a slice around them):
   // grown by doubling instead, the builder copied a brushed Ward–Dür's 3.4 MB six times over.
-  std::size_t expected = (1 << 16) + spec.measured_rgb.size() * sizeof(float);
+  std::size_t expected = (1 << 16) + measured.size() * sizeof(float);
   for (const BuiltSlice& s : slices) expected += 128 + s.nodes.size() * sizeof(fb::Node) + s.leaves.size() * sizeof(fb::Leaf);
   flatbuffers::FlatBufferBuilder b(expected);
   std::vector<flatbuffers::Offset<fb::Slice>> slice_offsets;
@@ -78,10 +80,10 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
       static_cast<float>(spec.azimuths.symmetry.period), static_cast<std::uint8_t>(spec.settings.max_depth),
       static_cast<float>(spec.settings.n_max), static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)),
       static_cast<fb::DiskMap>(spec.disk_map), spec.azimuths.symmetry.mirror, static_cast<float>(spec.azimuths.symmetry.origin));
-  const auto measured = spec.measured_rgb.empty() ? 0 : b.CreateVector(spec.measured_rgb);
+  const auto table = measured.empty() ? 0 : b.CreateVector(measured);
   const auto root = fb::CreateMaterialData(b, b.CreateString(spec.name), static_cast<fb::Model>(spec.model),
                                            b.CreateVector(spec.coefficients), b.CreateVector(params), settings,
-                                           b.CreateVector(slice_offsets), measured, evaluations);
+                                           b.CreateVector(slice_offsets), table, evaluations);
   b.Finish(root);
 
   MaterialSection out;
@@ -107,72 +109,83 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<B
 
 namespace {
 
-// Bytes the builder holds for the directory around `sections` (vtables, tables, names,
-// alignment): generous, so that it never grows, which would copy (and make resident) the
-// spilled sections' reserved space.
-std::size_t reserve_for(const std::vector<MaterialSection>& sections) {
-  std::size_t bytes = 1 << 16;
-  for (const MaterialSection& s : sections) bytes += (s.spilled ? s.size : s.bytes.size()) + s.name.size() + 256;
-  return bytes;
+// Where each section goes, from the section area's start: in order, each at the next multiple
+// of fb::kSectionAlignment. Returns the area's size.
+std::uint64_t lay_out(const std::vector<MaterialSection>& sections, std::vector<std::uint64_t>* offsets) {
+  std::uint64_t at = 0;
+  for (const MaterialSection& s : sections) {
+    offsets->push_back(fb::align_section(at));
+    at = offsets->back() + s.size;
+  }
+  return at;
 }
 
-// Writes `data` to `f`, with each spilled section's reserved span in it filled from the spill.
-bool write_with_spilled(std::FILE* f, const std::uint8_t* data, std::size_t size,
-                        const std::vector<std::pair<std::size_t, const MaterialSection*>>& spans, const SectionSpill* spill) {
-  std::size_t at = 0;
-  for (const auto& [start, s] : spans) {  // ascending
-    if (std::fwrite(data + at, 1, start - at, f) != start - at) return false;
-    spill->copy_to(f, s->spill_offset, s->size);
-    at = start + s->size;
+// The size-prefixed directory of `sections`, laid out at `offsets` in an area of `area` bytes.
+flatbuffers::DetachedBuffer build_directory(const std::vector<MaterialSection>& sections, const std::vector<std::uint64_t>& offsets,
+                                            std::uint64_t area, const std::string& generator) {
+  flatbuffers::FlatBufferBuilder b(1024 + sections.size() * 160);
+  std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
+  fb::DirectoryChecksum directory(kFormatVersion, generator, area);
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const MaterialSection& s = sections[i];
+    const fb::Hash128 key(s.key.lo, s.key.hi);
+    const fb::Compression compression = s.compressed ? fb::Compression::zstd : fb::Compression::none;
+    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, offsets[i], s.size, s.checksum, &key);
+    entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash, compression,
+                                              s.raw_size, &key, s.checksum, offsets[i], s.size));
   }
-  return std::fwrite(data + at, 1, size - at, f) == size - at;
+  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator), b.CreateVector(entries), directory.digest(), area);
+  fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix tells a reader where the sections start
+  return b.Release();
+}
+
+// Appends zeros to `f` up to `offset`, from `*at`, which it advances.
+bool pad_to(std::FILE* f, std::uint64_t offset, std::uint64_t* at) {
+  static const char zeros[fb::kSectionAlignment] = {};
+  const std::size_t n = std::size_t(offset - *at);
+  *at = offset;
+  return std::fwrite(zeros, 1, n, f) == n;
+}
+
+// The directory, then each section from where it waits, released once written.
+bool write_parts(std::FILE* f, const flatbuffers::DetachedBuffer& directory, std::vector<MaterialSection>* sections,
+                 const std::vector<std::uint64_t>& offsets) {
+  if (std::fwrite(directory.data(), 1, directory.size(), f) != directory.size()) return false;
+  std::uint64_t at = directory.size();
+  const std::uint64_t area_start = fb::section_area_start(directory.size());
+  for (std::size_t i = 0; i < sections->size(); ++i) {
+    MaterialSection& s = (*sections)[i];
+    if (!pad_to(f, area_start + offsets[i], &at)) return false;
+    if (s.store != nullptr) {
+      s.store->copy_to(f, s.store_offset, s.size);
+    } else if (std::fwrite(s.bytes.data(), 1, s.bytes.size(), f) != s.bytes.size()) {
+      return false;
+    }
+    at += s.size;
+    std::vector<std::uint8_t>().swap(s.bytes);
+  }
+  return true;
 }
 
 }  // namespace
 
-void write_library_file(const std::string& path, std::vector<MaterialSection> sections, const SectionSpill* spill,
-                        const std::string& generator) {
+void write_library_file(const std::string& path, std::vector<MaterialSection> sections, const std::string& generator) {
   std::sort(sections.begin(), sections.end(), [](const auto& a, const auto& c) { return a.name < c.name; });
-  // Sized once (see reserve_for); an in-memory section is released once copied in, and a
-  // spilled one only reserves its span, never touched, so the bake holds the directory and the
-  // in-memory sections, not the whole file.
-  flatbuffers::FlatBufferBuilder b(reserve_for(sections));
-  std::vector<flatbuffers::Offset<fb::MaterialEntry>> entries;
-  std::vector<std::pair<std::size_t, const MaterialSection*>> spans;  // (distance from the buffer's end, section)
-  fb::DirectoryChecksum directory(kFormatVersion, generator);
   for (MaterialSection& s : sections) {
-    if (!s.spilled) {
-      s.size = s.bytes.size();
-      s.checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
-    }
-    b.ForceVectorAlignment(s.size, 1, 16);  // an uncompressed section is read in place
-    flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> bytes;
-    if (s.spilled) {
-      std::uint8_t* reserved = nullptr;
-      bytes = b.CreateUninitializedVector(s.size, 1, &reserved);
-      spans.emplace_back(std::size_t(b.GetBufferPointer() + b.GetSize() - reserved), &s);
-    } else {
-      bytes = b.CreateVector(s.bytes);
-    }
-    const fb::Hash128 key(s.key.lo, s.key.hi);
-    const fb::Compression compression = s.compressed ? fb::Compression::zstd : fb::Compression::none;
-    directory.add_entry(s.name, static_cast<fb::Model>(s.model), s.content_hash, compression, s.raw_size, s.size, s.checksum, &key);
-    entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(s.name), static_cast<fb::Model>(s.model), s.content_hash,
-                                              compression, s.raw_size, bytes, &key, s.checksum));
-    std::vector<std::uint8_t>().swap(s.bytes);
+    if (s.store != nullptr) continue;
+    s.size = s.bytes.size();
+    s.checksum = fb::section_checksum(s.bytes.data(), s.bytes.size());
   }
-  const auto lib = fb::CreateLibrary(b, kFormatVersion, b.CreateString(generator), b.CreateVector(entries), directory.digest());
-  fb::FinishSizePrefixedLibraryBuffer(b, lib);  // the prefix lets a reader detect a cut file
-  for (auto& span : spans) span.first = b.GetSize() - span.first;  // now from the file's start
-  std::sort(spans.begin(), spans.end());
+  std::vector<std::uint64_t> offsets;
+  const std::uint64_t area = lay_out(sections, &offsets);
+  const flatbuffers::DetachedBuffer directory = build_directory(sections, offsets, area, generator);
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error(path + ": cannot create temporary file " + tmp + ": " + std::strerror(errno));
   bool written = false;
   try {
-    written = write_with_spilled(f, b.GetBufferPointer(), b.GetSize(), spans, spill) && std::fflush(f) == 0 &&
-              ::fsync(::fileno(f)) == 0;
+    written = write_parts(f, directory, &sections, offsets) && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   } catch (...) {
     std::fclose(f);
     std::remove(tmp.c_str());

@@ -15,7 +15,7 @@
 #include "brdfbake/runtime.h"
 #include "output/baked_file_reader.h"
 #include "output/baked_file_writer.h"
-#include "output/section_spill.h"
+#include "output/section_store.h"
 #include "brdfbake/random.h"
 #include "tree/quadtree_builder.h"
 #include "pipeline/thread_pool.h"
@@ -23,10 +23,12 @@
 namespace brdfbake::compiler {
 namespace {
 
-// The sections of the reuse files, by name (an earlier file's first), and the names of the
-// first file. Files of another version or generator offer nothing; unreadable ones are warned of.
+// The sections of the reuse files, by name (an earlier file's first), the files that hold them,
+// and the names of the first file. Files of another version or generator offer nothing;
+// unreadable ones are warned of.
 struct ReusePool {
   std::map<std::string, MaterialSection> sections;
+  std::vector<std::unique_ptr<StoredFile>> files;
   std::set<std::string> first_file_names;
 };
 
@@ -49,6 +51,7 @@ ReusePool load_reuse_pool(const BakeOptions& options) {
       continue;
     }
     for (MaterialSection& s : stored.sections) pool.sections.emplace(s.name, std::move(s));
+    pool.files.push_back(std::move(stored.file));
   }
   return pool;
 }
@@ -59,7 +62,7 @@ MaterialBakeSummary reused_summary(const MaterialSpec& spec, const MaterialSecti
   s.model = spec.model_name;
   s.theta_slices = spec.settings.theta_slices;
   s.phi_slices = spec.azimuths.count;
-  s.stored_bytes = section.bytes.size();
+  s.stored_bytes = section.size;
   s.raw_bytes = section.raw_size;
   s.max_depth = spec.settings.max_depth;
   s.n_max = spec.settings.n_max;
@@ -101,7 +104,7 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
   if (library.empty())
     for (const MaterialSpec& m : all) library.insert(m.name);
   for (const std::string& name : pool.first_file_names) report.removed += library.count(name) == 0;
-  write_library_file(out_path, std::move(sections), &spill);
+  write_library_file(out_path, std::move(sections));
   return report;
 }
 
@@ -114,18 +117,18 @@ std::vector<MaterialBakeSummary> bake_library(const std::vector<MaterialSpec>& m
 
 namespace {
 
-// One material in flight: its evaluator and slices exist only from its first slice's job to
-// its last, which serialises it; so a bake holds the trees of the few materials the threads are
-// working on, not of the whole library.
+// One material in flight: it exists only from its first slice's job to its last (which
+// serialises it), and so do its evaluator, measured table and slices; so a bake holds the
+// trees of the few materials the threads are working on, not of the whole library.
 struct MaterialWork {
-  std::mutex mutex;                         // guards brdf's creation and slices' allocation
+  explicit MaterialWork(std::size_t slice_count) : remaining(slice_count) {}
+  std::mutex mutex;                         // guards the creation of brdf, measured and slices
+  std::vector<float> measured;              // merl: the table, read again (load_measured_table)
   std::unique_ptr<BrdfModel> brdf;
   std::uint64_t seed = 0;                   // content_hash(spec): the probes' seed, hashed once
   std::vector<BuiltSlice> slices;           // theta-major, theta_slices × azimuths
   std::vector<double> seconds;
-  std::atomic<std::size_t> remaining{0};    // slices still to build
-  MaterialSection section;
-  MaterialBakeSummary summary;
+  std::atomic<std::size_t> remaining;       // slices still to build
 };
 
 // Slices a material builds: every (θ, φ) but the φ > 0 copies of θ = 0, where wo is the normal
@@ -164,22 +167,40 @@ MaterialBakeSummary summarize(const MaterialSpec& spec, const std::vector<BuiltS
 }
 
 // The last slice of `spec` is built: copies the normal-incidence slice to every azimuth,
-// serialises the material, parks its section in the spill and frees its trees.
-void finish_material(const MaterialSpec& spec, SectionSpill* spill, MaterialWork* w) {
+// serialises the material, parks its section in the spill and gives its summary.
+MaterialBakeSummary finish_material(const MaterialSpec& spec, SectionSpill* spill, MaterialWork* w, MaterialSection* section) {
   for (int p = 1; p < spec.azimuths.count; ++p) {
     BuiltSlice& copy = w->slices[std::size_t(p)];
     copy = w->slices[0];
     copy.phi = static_cast<float>(spec.azimuths.azimuth(p));
     copy.evaluations = 0;  // none of its own
   }
-  w->summary = summarize(spec, w->slices, w->seconds);
-  w->section = serialize_material(spec, w->slices, w->summary.evaluations);
-  w->summary.stored_bytes = w->section.bytes.size();
-  w->summary.raw_bytes = w->section.raw_size;
-  spill->park(&w->section);
-  std::vector<BuiltSlice>().swap(w->slices);
-  std::vector<double>().swap(w->seconds);
-  w->brdf.reset();
+  MaterialBakeSummary summary = summarize(spec, w->slices, w->seconds);
+  const std::vector<float>& measured = spec.measured_rgb.empty() ? w->measured : spec.measured_rgb;
+  *section = serialize_material(spec, measured, w->slices, summary.evaluations);
+  summary.stored_bytes = section->bytes.size();
+  summary.raw_bytes = section->raw_size;
+  spill->park(section);
+  return summary;
+}
+
+// Material m's work, made at its first slice's job.
+MaterialWork& work_of(std::vector<std::unique_ptr<MaterialWork>>* work, std::mutex* mutex, std::size_t m, const MaterialSpec& spec) {
+  MaterialWork* w;
+  {
+    std::lock_guard<std::mutex> lock(*mutex);
+    if (!(*work)[m]) (*work)[m] = std::make_unique<MaterialWork>(built_slice_count(spec));
+    w = (*work)[m].get();
+  }
+  std::lock_guard<std::mutex> lock(w->mutex);
+  if (!w->brdf) {
+    if (spec.measured_rgb.empty()) w->measured = load_measured_table(spec);
+    w->brdf = std::make_unique<BrdfModel>(make_brdf(spec, spec.measured_rgb.empty() ? w->measured : spec.measured_rgb));
+    w->seed = content_hash(spec);
+    w->slices.resize(std::size_t(spec.settings.theta_slices) * spec.azimuths.count);
+    w->seconds.assign(w->slices.size(), 0.0);
+  }
+  return *w;
 }
 
 std::vector<MaterialBakeSummary> build_materials(const std::vector<const MaterialSpec*>& materials, const BakeOptions& options,
@@ -188,23 +209,16 @@ std::vector<MaterialBakeSummary> build_materials(const std::vector<const Materia
   // materials finish nearly in order and few are in flight at once).
   std::vector<std::size_t> first_job(materials.size() + 1, 0);
   for (std::size_t m = 0; m < materials.size(); ++m) first_job[m + 1] = first_job[m] + built_slice_count(*materials[m]);
-  std::unique_ptr<MaterialWork[]> work(new MaterialWork[materials.size()]);
-  for (std::size_t m = 0; m < materials.size(); ++m) work[m].remaining = built_slice_count(*materials[m]);
+  std::vector<std::unique_ptr<MaterialWork>> work(materials.size());  // null but in flight
+  std::mutex work_mutex;
+  std::vector<MaterialBakeSummary> summaries(materials.size());
+  std::vector<MaterialSection> finished(materials.size());
   std::atomic<std::size_t> done{0};
   const std::size_t total = first_job.back();
   parallel_for(total, options.threads, [&](std::size_t k) {
     const std::size_t m = std::size_t(std::upper_bound(first_job.begin(), first_job.end(), k) - first_job.begin()) - 1;
     const MaterialSpec& spec = *materials[m];
-    MaterialWork& w = work[m];
-    {
-      std::lock_guard<std::mutex> lock(w.mutex);
-      if (!w.brdf) {
-        w.brdf = std::make_unique<BrdfModel>(make_brdf(spec));
-        w.seed = content_hash(spec);
-        w.slices.resize(std::size_t(spec.settings.theta_slices) * spec.azimuths.count);
-        w.seconds.assign(w.slices.size(), 0.0);
-      }
-    }
+    MaterialWork& w = work_of(&work, &work_mutex, m, spec);
     // Built slice j of the material: θ 0 once (j = 0), then every azimuth of θ ≥ 1.
     const std::size_t j = k - first_job[m];
     const int theta_index = j == 0 ? 0 : 1 + int((j - 1) / std::size_t(spec.azimuths.count));
@@ -216,15 +230,14 @@ std::vector<MaterialBakeSummary> build_materials(const std::vector<const Materia
                                  static_cast<float>(spec.azimuths.azimuth(phi_index)), spec.disk_map, spec.settings, seed,
                                  spec.label + " slice " + std::to_string(slot));
     w.seconds[slot] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (w.remaining.fetch_sub(1) == 1) finish_material(spec, spill, &w);  // the last slice: every other write happened before
+    if (w.remaining.fetch_sub(1) == 1) {  // the last slice: every other write to w happened before
+      summaries[m] = finish_material(spec, spill, &w, &finished[m]);
+      std::lock_guard<std::mutex> lock(work_mutex);
+      work[m].reset();
+    }
     if (options.progress) options.progress(++done, total);
   });
-
-  std::vector<MaterialBakeSummary> summaries;
-  for (std::size_t m = 0; m < materials.size(); ++m) {
-    summaries.push_back(std::move(work[m].summary));
-    sections->push_back(std::move(work[m].section));
-  }
+  for (MaterialSection& s : finished) sections->push_back(std::move(s));
   return summaries;
 }
 
@@ -243,6 +256,7 @@ std::vector<MaterialSpec> shard_of(const std::vector<MaterialSpec>& materials, i
 
 void merge_baked_files(const std::vector<std::string>& inputs, const std::string& out_path) {
   std::vector<MaterialSection> sections;
+  std::vector<std::unique_ptr<StoredFile>> files;  // where the sections are
   std::map<std::string, std::string> source;  // material name → the input holding it
   std::string version_from, generator;
   std::uint32_t version = 0;
@@ -259,6 +273,7 @@ void merge_baked_files(const std::vector<std::string>& inputs, const std::string
       if (!fresh) throw InputError(path + ": material '" + s.name + "' is also in " + it->second);
       sections.push_back(std::move(s));
     }
+    files.push_back(std::move(stored.file));
   }
   if (version != kFormatVersion || generator != generator_id())
     throw InputError(version_from + ": format version " + std::to_string(version) + " of " + generator + ", but this brdfbake writes " +

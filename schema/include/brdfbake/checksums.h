@@ -1,4 +1,4 @@
-// The checksums a baked file carries (format 6): XXH3-64 of every section's stored bytes, in
+// The checksums a baked file carries (formats 6 and up): XXH3-64 of every section's stored bytes, in
 // its directory entry, and XXH3-64 of the directory's values, in the Library table. The
 // compiler computes them as it writes; the runtime checks the directory's at open and a
 // section's before it inflates or reads it, so that no bit flipped anywhere in a file changes
@@ -21,23 +21,26 @@ namespace brdfbake::fb {
 
 inline std::uint64_t section_checksum(const std::uint8_t* bytes, std::size_t size) { return XXH3_64bits(bytes, size); }
 
-// The directory's values, each framed by its size: the format version and generator, then
-// every entry's name, model, content hash, compression, sizes, section checksum and bake key.
+// The directory's values, each framed by its size: the format version, the generator and the
+// section area's size, then every entry's name, model, content hash, compression, sizes, place,
+// section checksum and bake key.
 class DirectoryChecksum {
  public:
-  DirectoryChecksum(std::uint32_t format_version, std::string_view generator) {
+  DirectoryChecksum(std::uint32_t format_version, std::string_view generator, std::uint64_t sections_size) {
     XXH3_64bits_reset(&state_);
     value(format_version);
     text(generator);
+    value(sections_size);
   }
 
-  void add_entry(std::string_view name, Model model, std::uint64_t content_hash, Compression compression,
-                 std::uint64_t raw_size, std::uint64_t section_size, std::uint64_t section_checksum, const Hash128* bake_key) {
+  void add_entry(std::string_view name, Model model, std::uint64_t content_hash, Compression compression, std::uint64_t raw_size,
+                 std::uint64_t section_offset, std::uint64_t section_size, std::uint64_t section_checksum, const Hash128* bake_key) {
     text(name);
     value(static_cast<std::uint8_t>(model));
     value(content_hash);
     value(static_cast<std::uint8_t>(compression));
     value(raw_size);
+    value(section_offset);
     value(section_size);
     value(section_checksum);
     value(bake_key ? bake_key->lo() : 0);

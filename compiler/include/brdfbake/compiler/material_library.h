@@ -2,6 +2,7 @@
 // FlatBuffers JSON parser into FlexBuffers and validated entry by entry.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -73,13 +74,25 @@ struct MaterialSpec {
   AzimuthSlices azimuths;             // incident azimuths baked (one for isotropic materials)
   DiskMap disk_map = DiskMap::equal_area;  // resolved from settings.disk_map
   std::string measured_path;          // merl: resolved path of the measured file
-  std::vector<float> measured_rgb;    // merl: the loaded table
+  std::vector<float> measured_rgb;    // merl: the loaded table (empty if let go: MeasuredTables)
+  std::array<std::uint64_t, 2> measured_digest{};  // merl: XXH3-128 of the table's values
   std::string label;                  // "FILE: materials[i] 'name'" for messages
 };
 
+// What load_material_library keeps of a measured table: `loaded`, the table in its spec;
+// `checked`, its digest only (the table is read, validated and let go), so that a bake, which
+// reads each table again when it bakes its material (load_measured_table), holds the tables in
+// flight rather than the library's.
+enum class MeasuredTables { loaded, checked };
+
 // Reads and validates the library at `path`; throws InputError naming the file, the entry and
-// the problem. Measured files are loaded and checked too.
-std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides);
+// the problem. Measured files are read and checked too.
+std::vector<MaterialSpec> load_material_library(const std::string& path, const SettingOverrides& overrides,
+                                                MeasuredTables tables = MeasuredTables::loaded);
+
+// spec's measured table read again from its file (none for an analytic model), which must hold
+// the values it held when the library was loaded (else InputError naming the material and the file).
+std::vector<float> load_measured_table(const MaterialSpec& spec);
 
 // The materials named, in the library's order. Throws InputError naming `what` (e.g.
 // "--only") and the first name the library lacks.
@@ -90,8 +103,9 @@ std::vector<MaterialSpec> select_materials(const std::vector<MaterialSpec>& mate
 // lines ignored, surrounding spaces trimmed). Throws InputError naming the file and the problem.
 std::vector<std::string> read_scene_file(const std::string& path);
 
-// Evaluator of a parsed material (borrows spec.measured_rgb).
-BrdfModel make_brdf(const MaterialSpec& spec);
+// Evaluator of a parsed material (borrows `measured`, its table, or spec.measured_rgb).
+BrdfModel make_brdf(const MaterialSpec& spec, const std::vector<float>& measured);
+inline BrdfModel make_brdf(const MaterialSpec& spec) { return make_brdf(spec, spec.measured_rgb); }
 
 // True when f_r grows without bound as wi approaches the horizon for some wo (Ward, Ward–Dür):
 // the projected disk map cannot bound such a material. Probes the rim numerically.
