@@ -17,6 +17,7 @@ add_library(brdfbake_compiler
   src/albedo/albedo_quadrature.cpp
   src/albedo/axial_albedo.cpp
   src/albedo/half_vector_albedo.cpp
+  src/albedo/measured_albedo.cpp
   src/tree/quadtree_builder.cpp
   src/cache/bake_key.cpp
   src/output/baked_file_reader.cpp

@@ -21,6 +21,7 @@ add_executable(brdfbake_tests
   elementary_test.cpp
   evaluation_image_test.cpp
   material_library_test.cpp
+  measured_albedo_test.cpp
   merl_test.cpp
   model_id_test.cpp
   model_stress_test.cpp
@@ -39,7 +40,8 @@ add_executable(brdfbake_tests
   chi_square.cpp
   test_support.cpp)
 target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler GTest::gtest_main zstd::libzstd_shared brdfbake_warnings)
-target_include_directories(brdfbake_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # white-box tests of runtime parts
+target_include_directories(brdfbake_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src  # white-box tests of runtime parts
+  ${PROJECT_SOURCE_DIR}/tools)  # the synthetic tables the benchmarks share
 target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>"
                                                    BRDFBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(brdfbake_tests brdfbake)

@@ -60,6 +60,17 @@ TEST(Merl, ReadsTheBinaryLayoutWithTheReferenceIndexing) {
   }
 }
 
+// At normal incidence every pair lies on the φd fold (0 ≡ π), where the reader's rounding
+// picked bin 0 or 179 pair by pair; the lookup reads bin 0 there, the bin the albedo integrates.
+TEST(Merl, ASliceAtNormalIncidenceReadsOnePhiDBin) {
+  detail::Pcg32 rng(23);
+  const Dir n{0, 0, 1};
+  for (int i = 0; i < 20000; ++i) {
+    const Dir wi = random_upper_direction(rng, 0.0);
+    ASSERT_EQ(models::merl_bin(wi, n).phi_d, 0) << wi.x << " " << wi.y << " " << wi.z;
+  }
+}
+
 // The table the runtime evaluates is the file's, bit for bit, after the compressed section's
 // round trip (the filter puts it in byte planes before zstd and back after).
 TEST(Merl, TheBakedTableIsTheFilesTableBitForBit) {

@@ -14,3 +14,8 @@ target_include_directories(brdfbake_open_benchmark SYSTEM PRIVATE ${BRDFBAKE_XXH
 add_executable(brdfbake_bake_memory_benchmark benchmark_bake_memory.cpp)
 target_link_libraries(brdfbake_bake_memory_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
 add_dependencies(brdfbake_bake_memory_benchmark brdfbake)
+# Not a benchmark: a measured material's albedo per slice against a stratified reference.
+add_executable(brdfbake_measured_albedo_check measured_albedo_check.cpp)
+target_link_libraries(brdfbake_measured_albedo_check PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
+add_executable(brdfbake_resident_benchmark benchmark_resident.cpp)
+target_link_libraries(brdfbake_resident_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)

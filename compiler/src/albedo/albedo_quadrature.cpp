@@ -8,15 +8,13 @@
 #include "albedo/axial_albedo.h"
 #include "albedo/gauss_kronrod.h"
 #include "albedo/half_vector_albedo.h"
+#include "albedo/measured_albedo.h"
 #include "model/bake_model.h"
 
 namespace brdfbake::compiler {
 namespace {
 
-constexpr int kPanels = 32;          // uniform panels in t (8 radii each), plus the graded ones;
-constexpr int kMeasuredPanels = 64;  // measured data is piecewise constant: Gauss–Legendre gains
-constexpr int kMeasuredStride = 4;   // nothing across its bin edges, many fixed points do (64·8
-                                     // radii × 512 azimuths; adaptivity would chase every edge)
+constexpr int kPanels = 32;          // uniform panels in t (8 radii each), plus the graded ones
 constexpr int kGrading = 12;         // finest graded panel: 2^-12 of a uniform one
 // The adaptive rule in t's place (analytic models, first pass): its K15/G7 estimates are
 // pessimistic where f is smooth, less so where it kinks (Cook–Torrance's masking; the coupled
@@ -34,7 +32,6 @@ constexpr int kMinAzimuths = 32;     // first trapezoid of every ring
 constexpr int kMinAnisotropicAzimuths = 64;
 constexpr int kThoroughAzimuths = 512;  // first trapezoid of every ring in a thorough pass
 constexpr int kMaxAzimuths = 2048;   // finest (kMinAzimuths · 2^6)
-constexpr double kTolerance = 1e-5;  // relative error aimed at by the fixed radii (measured data)
 constexpr double kThoroughTolerance = 1e-7;
 // The densest crowding of azimuths at the mirror direction (1/kMinCrowd times the mean): more
 // would starve the rest of a ring of nodes. It falls short of a lobe's ~cos θo width beyond
@@ -75,11 +72,13 @@ thread_local std::vector<Ring> scratch_rings;
 
 double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations,
                           const EvaluationImage* image) {
+  // Measured data is constant on its bins, integrated piece by piece (measured_albedo.h).
+  if (const models::Merl* table = compiler::measured_table(brdf)) return measured_albedo(*table, wo, evaluations);
   // Parallel cylinders' kinks are lines about their axis (rings crossed them at every radius).
   if (compiler::cross_section_axis(brdf, nullptr)) return axial_albedo(brdf, wo, thorough, evaluations, image);
   // Over the half vector a crest keeps its width, and so does a lobe squeezed against the
   // horizon at grazing wo (Ward α 0.01 at 89.5°: 3.3e-4 high on rings; Ashikhmin–Shirley
-  // n 10⁴ at 89.9°: 7.5e-2); measured data keeps its fixed rule.
+  // n 10⁴ at 89.9°: 7.5e-2).
   // The thorough pass (a bake's rerun where the first pass and the image disagree) takes it
   // for every analytic model, and so does a lobe narrower than the rings resolve: it sits at
   // h = n there, where the rule grades its nodes. Cook–Torrance m 0.001 at 85° gave 1.084 on
@@ -88,11 +87,9 @@ double directional_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, s
   // Cook–Torrance with m 0.001 in one channel 3.7 % high at 71°. Such a lobe is one a cell
   // cannot hold: its peak bound times a cell's area exceeds kSpikeShare of the rings' albedo
   // (m 0.002: 7 at 57°, 270 at 88°; that RGB material 0.64–2.5).
-  const bool analytic = !compiler::piecewise_constant(brdf);
-  if (compiler::has_crest(brdf) || (analytic && (thorough || 2 * wo.z < kMinCrowd)))
-    return half_vector_albedo(brdf, wo, thorough, evaluations, image);
+  if (compiler::has_crest(brdf) || thorough || 2 * wo.z < kMinCrowd) return half_vector_albedo(brdf, wo, thorough, evaluations, image);
   const double rings = ring_albedo(brdf, wo, thorough, evaluations, image);
-  const bool spike = analytic && image != nullptr && image->peak_cell_mass() > kSpikeShare * rings;
+  const bool spike = image != nullptr && image->peak_cell_mass() > kSpikeShare * rings;
   return spike ? half_vector_albedo(brdf, wo, thorough, evaluations, image) : rings;
 }
 
@@ -152,9 +149,9 @@ class Rings {
     return g;
   }
   // Doubles the ring's azimuths (down to stride `finest`) while its weighted error estimate
-  // exceeds `budget` (always, with `always`), or while its nodes have missed the image's peak.
-  void refine(Ring& g, double budget, int finest = 1, bool always = false) {
-    while (g.stride > finest && (always || g.weight * g.change > budget || missed_peak(g, budget))) {
+  // exceeds `budget`, or while its nodes have missed the image's peak.
+  void refine(Ring& g, double budget) {
+    while (g.stride > 1 && (g.weight * g.change > budget || missed_peak(g, budget))) {
       g.sum += sum(g, g.stride / 2, g.stride);
       g.stride /= 2;
       const double finer = g.sum * 2 * kPi * g.stride / kMaxAzimuths;
@@ -207,14 +204,12 @@ class Rings {
 // where lobes concentrate, down to 2^-kGrading of a panel: a lobe far narrower than a panel
 // (exponents of 10⁴) is resolved. Every ring is then doubled until its error estimate,
 // weighted by the ring's share of the integral, is within an equal slice of the tolerance.
-// Measured data (piecewise constant: 64 panels, every ring to a quarter of the finest
-// azimuths) and the thorough pass (512 azimuths to start, 100× tighter) take this rule: it has
-// no error estimate in t, but misses nothing wider than the spacing of its radii.
-double fixed_radii(Rings& rings, const Dir& wo, bool measured, double tolerance) {
+// The thorough pass (512 azimuths to start, 100× tighter) takes this rule: it has no error
+// estimate in t, but misses nothing wider than the spacing of its radii.
+double fixed_radii(Rings& rings, const Dir& wo, double tolerance) {
   std::vector<double>& cuts = scratch_cuts;
   cuts.clear();
-  const int panels = measured ? kMeasuredPanels : kPanels;
-  for (int p = 0; p <= panels; ++p) cuts.push_back(double(p) / panels);
+  for (int p = 0; p <= kPanels; ++p) cuts.push_back(double(p) / kPanels);
   const double tm = std::sqrt(std::max(wo.z, 0.0));
   for (const auto& [point, side] : {std::pair{tm, -1.0}, {tm, 1.0}, {1.0, -1.0}})
     for (int k = 0; k <= kGrading; ++k) {
@@ -240,7 +235,7 @@ double fixed_radii(Rings& rings, const Dir& wo, bool measured, double tolerance)
   const double budget = std::max(tolerance * std::fabs(total), 1e-14) / double(started.size());  // 1e-14: an albedo of ~0
   total = 0;
   for (Ring& g : started) {
-    rings.refine(g, budget, measured ? kMeasuredStride : 1, measured);
+    rings.refine(g, budget);
     total += g.weight * g.value;
   }
   return total;
@@ -296,10 +291,9 @@ double rough_radii(Rings& rings, const Dir& wo) {
 
 double ring_albedo(const BrdfModel& brdf, const Dir& wo, bool thorough, std::uint64_t* evaluations, const EvaluationImage* image) {
   Rings rings(brdf, wo, thorough, image);
-  const bool measured = compiler::piecewise_constant(brdf);
   double albedo = 0;
-  if (measured || thorough) {
-    albedo = fixed_radii(rings, wo, measured, thorough ? kThoroughTolerance : kTolerance);
+  if (thorough) {
+    albedo = fixed_radii(rings, wo, kThoroughTolerance);
   } else {
     // The image's integral, or where there is none (or it saw nothing) the rough pass, as the
     // axial and half-vector rules do.

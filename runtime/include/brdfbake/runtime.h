@@ -23,7 +23,8 @@ class BrdfModel;  // brdfbake/models.h: the evaluators, for tools that call them
 
 // The format version this runtime reads; files of another version are refused at open.
 // 6: every section and the directory carry an XXH3-64 checksum, checked as they are loaded.
-// 7: the sections follow the directory instead of lying inside it (schema/baked_library.fbs).
+// 7: the sections follow the directory instead of lying inside it (schema/baked_library.fbs);
+//    a measured table's lookup at normal incidence reads one φd bin (models/merl.h).
 inline constexpr std::uint32_t kFormatVersion = 7;
 
 enum class SampleStatus : std::uint8_t {

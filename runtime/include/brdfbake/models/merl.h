@@ -1,7 +1,8 @@
 // MERL measured BRDFs (Matusik et al. 2003), indexed exactly as the reference reader
 // (MERL's BRDFRead.cpp) does: half/difference angles, nearest bin,
 //   θh bin = int(sqrt(θh / (π/2)) · 90), θd bin = int(θd / (π/2) · 90),
-//   φd folded to [0, π) (reciprocity), bin = int(φd / π · 180), each clamped to its range.
+//   φd folded to [0, π) (reciprocity), bin = int(φd / π · 180), each clamped to its range
+//   (and φd within 1e-12 of π taken as 0: see merl_bin).
 // The table is 3 planar channels of 90 · 90 · 180 values, already scaled by the reader's
 // 1/1500, 1.15/1500, 1.66/1500, with unmeasured (negative) entries set to 0.
 #pragma once
@@ -15,6 +16,7 @@ namespace brdfbake::models {
 inline constexpr int kMerlThetaH = 90, kMerlThetaD = 90, kMerlPhiD = 180;
 inline constexpr std::size_t kMerlChannelSize = std::size_t(kMerlThetaH) * kMerlThetaD * kMerlPhiD;
 inline constexpr double kMerlScale[3] = {1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0};
+inline constexpr double kMerlFoldSnap = 1e-12;  // rad: see merl_bin
 
 // The bin of the direction pair (wi, wo), both above the surface: θh, θd and φd indices.
 struct MerlBin {
@@ -33,6 +35,10 @@ inline MerlBin merl_bin(const Dir& wi, const Dir& wo) {
   const double theta_d = std::acos(std::clamp(dz, -1.0, 1.0));
   double phi_d = std::atan2(dy, dx);
   if (phi_d < 0) phi_d += kPi;
+  // At wo = n every pair lies on the fold φd = 0 ≡ π, where rounding alone picked bin 0 or 179
+  // (the reader's way): within kMerlFoldSnap of π counts as 0, so a slice at normal incidence
+  // reads one bin, the one its albedo integrates.
+  if (phi_d > kPi - kMerlFoldSnap) phi_d = 0;
 
   int ih = 0;
   if (theta_h > 0) ih = std::clamp(int(std::sqrt(theta_h / (kPi / 2)) * kMerlThetaH), 0, kMerlThetaH - 1);
