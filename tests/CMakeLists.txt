@@ -26,6 +26,7 @@ add_executable(brdfbake_tests
   model_id_test.cpp
   model_stress_test.cpp
   model_fuzz_test.cpp
+  one_evaluation_sampler_test.cpp
   nearest_azimuth_test.cpp
   nearest_elevation_test.cpp
   poulin_fournier_test.cpp

@@ -1,9 +1,12 @@
 // Chi-square goodness-of-fit for every model: the samples of sample(wo, u), sample(wo, generator)
 // and sample_batch must follow pdf(wo, ·), at normal incidence, at a slice angle, between two
 // slices (serving wo by the nearest slice and by the blend of its neighbours) and at grazing
-// incidence. 500 000 samples a case (40 000 for the two models that cost
-// a microsecond per evaluation); Šidák-corrected 1 % over all cases.
+// incidence; and so must the one-evaluation sampler's (SliceSampler::one_evaluation). 500 000
+// samples a case (40 000 for the two models that cost a microsecond per evaluation);
+// Šidák-corrected 1 % over all cases.
 #include <gtest/gtest.h>
+
+#include <tuple>
 
 #include "brdfbake/random.h"
 #include "chi_square.h"
@@ -17,6 +20,7 @@ constexpr int kSamples = 500000, kExpensiveSamples = 40000;
 constexpr double kAlpha = 0.01;
 constexpr int kEntryPoints = 3;
 constexpr int kCrestSlices = 3;  // CrestChiSquare: normal, middle and grazing slice directions
+constexpr int kOneEvaluationEntries = 2;  // OneEvaluationChiSquare: sample(wo, u) and the batch
 
 // The crest catalogue without its Poulin–Fournier streak: n 10⁶ costs microseconds an
 // evaluation, and the cells along a crest take millions of pdf() calls (minutes; its bounds
@@ -31,7 +35,8 @@ std::vector<CatalogueEntry> cheap_crests() {
 // Every catalogue material × its directions × the entry points, plus the power check.
 int cases_in_suite() {
   int n = 0;
-  for (const CatalogueEntry& c : analytic_catalogue()) n += (c.anisotropic ? 7 : 5) * kEntryPoints;
+  for (const CatalogueEntry& c : analytic_catalogue())
+    n += (c.anisotropic ? 7 : 5) * kEntryPoints + (c.anisotropic ? 5 : 4) * kOneEvaluationEntries;
   n += static_cast<int>(cheap_crests().size()) * kCrestSlices;
   return n + 1;  // the power check
 }
@@ -59,11 +64,17 @@ std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint
   return out;
 }
 
-void expect_fits(const Material& m, const Vec3& wo, Entry entry, int samples, const std::string& what) {
+// `integral_tolerance`: how far the helper's integral of the pdf over its cells may be from 1.
+// Its adaptive Simpson rule is good to 2e-3 for the rejection sampler's smooth pdfs; the
+// one-evaluation pdf jumps at every leaf edge, which it resolves less well (Ward at 0°: 1.0025,
+// where a 4000² midpoint sum over the disk gives 1.000000; that sum is
+// OneEvaluationSampler.TheDensityIntegratesToOne's check).
+void expect_fits(const Material& m, const Vec3& wo, Entry entry, int samples, const std::string& what,
+                 double integral_tolerance = 2e-3) {
   const std::vector<Vec3> dirs = draw(m, wo, entry, 0x5eed + int(entry), samples);
   ASSERT_EQ(dirs.size(), std::size_t(samples)) << what << ": some samples failed";
   const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
-  EXPECT_NEAR(r.pdf_integral, 1.0, 2e-3) << what << ": " << r.detail;
+  EXPECT_NEAR(r.pdf_integral, 1.0, integral_tolerance) << what << ": " << r.detail;
   EXPECT_EQ(r.outside, 0u) << what << ": " << r.detail;
   EXPECT_GE(r.p_value, sidak(kAlpha, cases_in_suite())) << what << ": " << r.detail;
 }
@@ -105,6 +116,32 @@ INSTANTIATE_TEST_SUITE_P(AllModels, ChiSquare, ::testing::ValuesIn(analytic_cata
 // of a material's slice directions, where the pdf's crests lie where wo's own do,
 // wi·a = −wo·a for each crest axis a, which the harness integrates along (chi_square's crests):
 // its fixed rules step over a crest 0.1° wide.
+// The one-evaluation sampler's samples follow its (piecewise-constant) pdf: at normal
+// incidence, between two slices by either choice, at grazing incidence, and between two azimuth
+// slices by the blend.
+class OneEvaluationChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
+
+TEST_P(OneEvaluationChiSquare, SamplesFollowThePdfAtEveryKindOfIncidentAngle) {
+  const CatalogueEntry& c = GetParam();
+  TempDir dir;
+  const std::string path = bake_json(dir, library_json({c.json}));
+  const auto nearest = open_library(path, SliceChoice::nearest, SliceSampler::one_evaluation);
+  const auto blend = open_library(path, SliceChoice::blend, SliceSampler::one_evaluation);
+  ASSERT_EQ(nearest->find(c.name)->sampler(), SliceSampler::one_evaluation);
+  std::vector<std::tuple<double, double, const Library*>> cases = {
+      {0, 0, nearest.get()}, {30.5, 10, nearest.get()}, {30.5, 10, blend.get()}, {87, 200, nearest.get()}};
+  if (c.anisotropic) cases.emplace_back(60, 37, blend.get());
+  for (const auto& [theta, phi, lib] : cases)
+    for (Entry e : {Entry::fixed_dimension, Entry::batch}) {
+      const std::string what = c.name + " one evaluation θ=" + std::to_string(theta) + " φ=" + std::to_string(phi) +
+                               (lib == blend.get() ? " blend" : " nearest") + " entry " + std::to_string(int(e));
+      expect_fits(*lib->find(c.name), incident(theta, phi), e, c.expensive ? kExpensiveSamples : kSamples, what, 1e-2);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, OneEvaluationChiSquare, ::testing::ValuesIn(analytic_catalogue()),
+                         [](const auto& param_info) { return param_info.param.name; });
+
 class CrestChiSquare : public ::testing::TestWithParam<CatalogueEntry> {};
 
 TEST_P(CrestChiSquare, SamplesFollowThePdfAlongItsCrests) {

@@ -40,12 +40,14 @@ TEST(SampleAllocation, SamplingCallsNeverAllocate) {
   TempDir dir;
   const std::string path = bake_json(dir, library_json(catalogue_entries(), R"({"slices": 20})"));
   auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
+  auto one_evaluation = open_library(path, SliceChoice::blend, SliceSampler::one_evaluation);
+  const Library* libraries[] = {nearest.get(), blend.get(), one_evaluation.get()};
   std::vector<BsdfSample> batch(256);
   detail::Pcg32 rng(5);
   const long before = g_allocations.load();
   double sink = 0;
-  for (std::size_t i = 0; i < 2 * nearest->size(); ++i) {
-    const Material& m = (i % 2 ? *blend : *nearest).material(i / 2);
+  for (std::size_t i = 0; i < 3 * nearest->size(); ++i) {
+    const Material& m = libraries[i % 3]->material(i / 3);
     for (int k = 0; k < 2000; ++k) {
       const Vec3 wo = incident(rng.next_double() * 89.9, rng.next_double() * 360);
       const BsdfSample a = m.sample(wo, float(rng.next_double()), float(rng.next_double()));

@@ -1,5 +1,5 @@
 // sample, pdf and eval agree sample by sample, and the mean weight is the albedo, for either
-// slice choice.
+// slice choice and either slice sampler.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,6 +58,8 @@ TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
   TempDir dir;
   const std::string path = bake_json(dir, library_json({c.json}));
   const auto nearest = open_library(path, SliceChoice::nearest), blend = open_library(path, SliceChoice::blend);
+  const auto one_nearest = open_library(path, SliceChoice::nearest, SliceSampler::one_evaluation);
+  const auto one_blend = open_library(path, SliceChoice::blend, SliceSampler::one_evaluation);
   detail::Pcg32 rng(99);
   // 89.2°: served by a 90-slice bake's last slice (89°), normalised over half vectors.
   for (double theta : {0.0, 30.0, 45.5, 75.25, 88.0, 89.2}) {
@@ -67,6 +69,8 @@ TEST_P(Consistency, PdfWeightAndEvalAgreeAndTheMeanWeightIsTheAlbedo) {
     const std::string what = c.name + " θ=" + std::to_string(theta);
     expect_consistent(*nearest->find(c.name), wo, albedo, rng, what + " nearest");
     expect_consistent(*blend->find(c.name), wo, albedo, rng, what + " blend");
+    expect_consistent(*one_nearest->find(c.name), wo, albedo, rng, what + " one evaluation, nearest");
+    expect_consistent(*one_blend->find(c.name), wo, albedo, rng, what + " one evaluation, blend");
   }
 }
 

@@ -42,11 +42,12 @@ std::string bake_json(const TempDir& dir, const std::string& library_json, int t
   return out;
 }
 
-std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice) {
+std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice, SliceSampler sampler) {
   auto lib = std::make_unique<Library>();
   std::string error;
   OpenOptions options;
   options.slice_choice = choice;
+  options.sampler = sampler;
   EXPECT_TRUE(lib->open(path, &error, options)) << error;
   return lib;
 }

@@ -44,8 +44,9 @@ std::vector<std::string> lines(const std::string& text);
 // compiler API and returns the baked file's path.
 std::string bake_json(const TempDir& dir, const std::string& library_json, int threads = 2);
 
-// Opens a baked file (serving wo between slices by `choice`) or fails the test.
-std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice = SliceChoice::nearest);
+// Opens a baked file (serving wo between slices by `choice`, drawing with `sampler`) or fails the test.
+std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice = SliceChoice::nearest,
+                                      SliceSampler sampler = SliceSampler::rejection);
 
 // Unit incident direction for angles in degrees; in double precision, for the compiler's parts.
 Vec3 incident(double theta_deg, double phi_deg = 0);

@@ -60,10 +60,26 @@ void write_synthetic_merl(const std::string& path) {
   compiler::write_merl_file(path, t);
 }
 
+// pbrt-v4's SampleCosineHemisphere, in float as a renderer writes it: Shirley's concentric map
+// of u onto the disk, then z = sqrt(1 − r²).
+Vec3 cosine_hemisphere(float u0, float u1) {
+  const float ox = 2 * u0 - 1, oy = 2 * u1 - 1;
+  if (ox == 0 && oy == 0) return {0, 0, 1};
+  constexpr float kQuarter = float(kPi / 4), kHalf = float(kPi / 2);
+  float r, theta;
+  if (std::fabs(ox) > std::fabs(oy)) {
+    r = ox, theta = kQuarter * (oy / ox);
+  } else {
+    r = oy, theta = kHalf - kQuarter * (ox / oy);
+  }
+  const float x = r * std::cos(theta), y = r * std::sin(theta);
+  return {x, y, std::sqrt(std::max(0.0f, 1 - x * x - y * y))};
+}
+
 struct Row {
   compiler::MaterialBakeSummary s60, s90;
-  double open_ms = 0, ns_sample = 0, ns_blend = 0, ns_uniform = 0, ns_cosine = 0, ns_pdf = 0;
-  double rvar_cosine = 0, rvar_sample = 0, rvar_blend = 0;  // relative variance of the weight
+  double open_ms = 0, ns_sample = 0, ns_blend = 0, ns_one = 0, ns_uniform = 0, ns_cosine = 0, ns_pdf = 0;
+  double rvar_cosine = 0, rvar_sample = 0, rvar_blend = 0, rvar_one = 0;  // relative variance of the weight
 };
 
 // Mean over incident directions of Var[w]/E[w]² for the Monte Carlo weight w(wo, u) of one
@@ -106,11 +122,14 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
     }
     row->open_ms = std::min(row->open_ms, seconds_since(t) * 1e3);
   }
-  OpenOptions blend;
+  OpenOptions blend, one_evaluation;
   blend.slice_choice = SliceChoice::blend;
-  if (!blended.open(path, &error, blend)) return false;
+  one_evaluation.sampler = SliceSampler::one_evaluation;
+  Library single;
+  if (!blended.open(path, &error, blend) || !single.open(path, &error, one_evaluation)) return false;
   const Material& m = lib.material(0);
   const Material& mb = blended.material(0);
+  const Material& m1 = single.material(0);
   const int n = 200000;  // calls a timed run
   std::vector<Vec3> wos(1024);
   detail::Pcg32 rng(1);
@@ -122,23 +141,25 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   for (auto& u : us) u = float(rng.next_double());
   auto sample = [&](int k) { *sink += m.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; };
   auto sample_blend = [&](int k) { *sink += mb.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; };
-  // Uniform hemisphere: z = u0; cosine: Malley's method followed by one f evaluation for the
-  // weight, as a renderer does.
+  auto sample_one = [&](int k) { *sink += m1.sample(wos[k & 1023], us[2 * k], us[2 * k + 1]).weight.r; };
+  // Uniform hemisphere: z = u0; cosine: pbrt-v4's SampleCosineHemisphere in float (Shirley's
+  // concentric disk, then z = sqrt(1 − r²)) followed by one f evaluation for the weight, as a
+  // renderer does.
   auto uniform = [&](int k) {
     const double z = us[2 * k], r = std::sqrt(std::max(0.0, 1 - z * z)), p = 2 * kPi * us[2 * k + 1];
     *sink += r * std::cos(p) + r * std::sin(p) + z;
   };
   auto cosine = [&](int k) {
-    const double r = std::sqrt(double(us[2 * k])), p = 2 * kPi * us[2 * k + 1];
-    const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
-    *sink += m.eval(wos[k & 1023], wi).r * kPi;
+    const Vec3 wi = cosine_hemisphere(us[2 * k], us[2 * k + 1]);
+    *sink += m.eval(wos[k & 1023], wi).r * float(kPi);
   };
   auto pdf = [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); };
-  row->ns_sample = row->ns_blend = row->ns_uniform = row->ns_cosine = row->ns_pdf = 1e300;
+  row->ns_sample = row->ns_blend = row->ns_one = row->ns_uniform = row->ns_cosine = row->ns_pdf = 1e300;
   for (int round = 0; round < kTimingRounds; ++round) {
     row->ns_sample = std::min(row->ns_sample, ns_once(n, sample));
     row->ns_cosine = std::min(row->ns_cosine, ns_once(n, cosine));
     row->ns_blend = std::min(row->ns_blend, ns_once(n, sample_blend));
+    row->ns_one = std::min(row->ns_one, ns_once(n, sample_one));
     row->ns_uniform = std::min(row->ns_uniform, ns_once(n, uniform));
     row->ns_pdf = std::min(row->ns_pdf, ns_once(n, pdf));
   }
@@ -147,20 +168,19 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   };
   row->rvar_sample = relative_variance(wos, baked(m));
   row->rvar_blend = relative_variance(wos, baked(mb));
+  row->rvar_one = relative_variance(wos, baked(m1));
   row->rvar_cosine = relative_variance(wos, [&](const Vec3& wo, float u0, float u1) {
-    const double r = std::sqrt(double(u0)), p = 2 * kPi * u1;
-    const Vec3 wi{float(r * std::cos(p)), float(r * std::sin(p)), float(std::sqrt(std::max(0.0, 1 - r * r)))};
-    return double(luminance(m.eval(wo, wi))) * kPi;
+    return double(luminance(m.eval(wo, cosine_hemisphere(u0, u1)))) * kPi;
   });
   return true;
 }
 
 void print_row(const Row& r) {
-  std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %8.2f %7.3f | %8.1f %8.1f %8.1f %6.2f %8.1f %6.2f %7.1f | %9.3g %9.3g %9.3g\n",
+  std::printf("%-22s %-14s %9.3f %9.3f %10zu %10zu %8.2f %7.3f | %8.1f %8.1f %8.1f %6.2f %8.1f %6.2f %8.1f %6.2f %7.1f | %9.3g %9.3g %9.3g %9.3g\n",
               r.s90.name.c_str(), r.s90.model.c_str(), r.s60.cpu_seconds, r.s90.cpu_seconds, r.s60.stored_bytes,
               r.s90.stored_bytes, r.open_ms, r.s90.mean_trials, r.ns_sample, r.ns_uniform, r.ns_cosine,
-              r.ns_sample / r.ns_cosine, r.ns_blend, r.ns_blend / r.ns_cosine, r.ns_pdf, r.rvar_cosine, r.rvar_sample,
-              r.rvar_blend);
+              r.ns_sample / r.ns_cosine, r.ns_blend, r.ns_blend / r.ns_cosine, r.ns_one, r.ns_one / r.ns_cosine, r.ns_pdf,
+              r.rvar_cosine, r.rvar_sample, r.rvar_blend, r.rvar_one);
 }
 
 }  // namespace
@@ -170,9 +190,9 @@ int run_benchmark(const std::string& library, const std::string& measured_file, 
   std::filesystem::create_directories(dir);
   std::printf("library %s, one thread per bake; bake s = CPU time of the slices (the file write excluded); %s\n\n",
               library.c_str(), tools::pinned_to(cpu).c_str());
-  std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %6s %8s %6s %7s | %9s %9s %9s\n", "material", "model",
-              "bake60 s", "bake90 s", "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f", "ratio",
-              "ns/blend", "ratio", "pdf ns", "rvar cos", "rvar smp", "rvar bld");
+  std::printf("%-22s %-14s %9s %9s %10s %10s %8s %7s | %8s %8s %8s %6s %8s %6s %8s %6s %7s | %9s %9s %9s %9s\n", "material",
+              "model", "bake60 s", "bake90 s", "bytes60", "bytes90", "open ms", "trials", "ns/smp", "ns/unif", "ns/cos+f",
+              "ratio", "ns/blend", "ratio", "ns/1eval", "ratio", "pdf ns", "rvar cos", "rvar smp", "rvar bld", "rvar 1ev");
   compiler::SettingOverrides o60, o90;
   o60.theta_slices = 60;
   o90.theta_slices = 90;
@@ -203,10 +223,11 @@ int run_benchmark(const std::string& library, const std::string& measured_file, 
   std::fclose(f);
   if (!run(merl_library)) return 1;
 
-  std::printf("\nns/smp = brdfbake sample with its weight, nearest slice (the default); ns/blend = SliceChoice::blend.\n");
-  std::printf("ratio = that time / (cosine-weighted sample + one f evaluation); pdf ns = pdf() (nearest).\n");
+  std::printf("\nns/smp = brdfbake sample with its weight, nearest slice (the default); ns/blend = SliceChoice::blend;\n"
+              "ns/1eval = SliceSampler::one_evaluation (nearest).\n");
+  std::printf("ratio = that time / (float cosine-weighted sample + one f evaluation); pdf ns = pdf() (nearest).\n");
   std::printf("rvar = Var[w]/E[w]^2 of the sample weight (luminance), mean over 64 incident directions, 4000 samples each:\n"
-              "cosine-weighted sampling, brdfbake nearest, brdfbake blend. Lower is better; equal-time error = rvar x ns.\n");
+              "cosine-weighted sampling, brdfbake nearest, blend, one evaluation. Lower is better; equal-time error = rvar x ns.\n");
   std::printf("open ms = Library::open of the 90-slice file (map, inflate, verify, alias tables).\n");
   std::printf("paper (Montes et al. 2008, Table 1): average 62.58 s (60 QTs) and 94.69 s (90 QTs) per BRDF; ~445 KB per "
               "MERL material for 60 QTs.\n");

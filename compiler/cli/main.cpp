@@ -5,12 +5,21 @@
 
 #include <cstdio>
 #include <exception>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "brdfbake/compiler/material_library.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
   using namespace brdfbake::cli;
+#if defined(__GLIBC__)
+  // A fixed mmap threshold: glibc raises it after each large block freed, so the next measured
+  // table and section buffers came from the heap and fragmented it, and a bake's peak grew with
+  // the number of measured materials (docs/design.md, "A bake holds the materials in flight").
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   auto log = spdlog::stderr_color_mt("brdfbake");
   spdlog::set_default_logger(log);
   spdlog::set_pattern("%^%l%$: %v");

@@ -59,6 +59,7 @@ struct Library::Impl {
   detail::MappedFile file;
   bool lazy = false;
   SliceChoice slice_choice = SliceChoice::nearest;
+  SliceSampler sampler = SliceSampler::rejection;
   std::size_t count = 0;
   std::unique_ptr<Slot[]> slots;
   std::vector<Material> materials;  // materials[i] serves slots[i] once it is loaded
@@ -152,6 +153,56 @@ void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_
   for (std::uint32_t k = 0; k < volume.size(); ++k) (*order)[start[class_of(volume[k])]++] = k;
 }
 
+// ∫_0^x ∫_0^y [u² + v² < 1] dv du for x, y in [−1, 1]: odd in each of them; for x, y ≥ 0 the
+// area under min(y, sqrt(1 − u²)), flat up to the knee u = sqrt(1 − y²) and under the circle
+// after it, where ∫ sqrt(1 − u²) du = (u sqrt(1 − u²) + asin u) / 2.
+double disk_corner_area(double x, double y) {
+  const double sign = (x < 0) != (y < 0) ? -1.0 : 1.0;
+  x = std::min(std::fabs(x), 1.0), y = std::min(std::fabs(y), 1.0);
+  const double knee = std::sqrt(std::max(0.0, 1 - y * y));
+  if (x <= knee) return sign * x * y;
+  auto under = [](double u) { return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u)); };
+  return sign * (y * knee + under(x) - under(knee));
+}
+
+// The share of a leaf's rectangle inside the unit disk.
+double disk_share(const fb::Leaf& l) {
+  const double x0 = fb::leaf_x0(l), y0 = fb::leaf_y0(l), x1 = x0 + fb::leaf_width(l), y1 = y0 + fb::leaf_height(l);
+  const double far_x = std::max(std::fabs(x0), std::fabs(x1)), far_y = std::max(std::fabs(y0), std::fabs(y1));
+  if (far_x * far_x + far_y * far_y <= 1) return 1.0;  // all of it: no root
+  const double inside = disk_corner_area(x1, y1) - disk_corner_area(x0, y1) - disk_corner_area(x1, y0) + disk_corner_area(x0, y0);
+  return std::clamp(inside / fb::leaf_area(l), 0.0, 1.0);
+}
+
+// Slice i's densities for SliceSampler::one_evaluation, from the parts its alias table gives
+// the leaves (in sampling order, leaf j = stored leaf order[j]): a draw picks leaf j with
+// P_j = parts_j / (n · 65536), then a point uniform in its rectangle, mirrored on a coin in a
+// half slice, again while it falls off the disk. The density on the disk in leaf j is then
+// P_j / (area_j · (1 + folds) · P_in), with P_in = Σ P_j · (share of rectangle j in the disk).
+void build_one_evaluation(Material::State* st, std::size_t i, const std::vector<std::uint32_t>& order,
+                          const std::vector<std::uint64_t>& parts, std::size_t* at) {
+  const detail::SliceState& ss = st->slices[i];
+  const fb::Slice* s = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i));
+  detail::OneEvaluationSlice& oe = st->one_evaluation_slices[i];
+  oe.nodes = reinterpret_cast<const fb::Node*>(s->nodes()->Data());
+  oe.node_count = s->nodes()->size();
+  oe.half = s->half();
+  float* sampled = &st->leaf_densities[*at];
+  float* stored = sampled + ss.leaf_count;
+  *at += ss.leaf_count + ss.stored_leaf_count;
+  const double whole = double(ss.leaf_count) * detail::kSlotParts;
+  double in_disk = 0;
+  for (std::uint32_t j = 0; j < ss.leaf_count; ++j) in_disk += double(parts[j]) / whole * disk_share(ss.stored_leaves[order[j]]);
+  std::fill(stored, stored + ss.stored_leaf_count, 0.0f);
+  for (std::uint32_t j = 0; j < ss.leaf_count; ++j) {
+    const double area = fb::leaf_area(ss.stored_leaves[order[j]]) * (1 + ss.fold_x + ss.fold_y);
+    sampled[j] = in_disk > 0 ? static_cast<float>(double(parts[j]) / whole / (area * in_disk)) : 0.0f;
+    stored[order[j]] = sampled[j];
+  }
+  oe.sampled_density = sampled;
+  oe.stored_density = stored;
+}
+
 // Every slice's leaves as sampling picks them, and their alias table. The leaves are ordered by
 // volume, largest first: picks ∝ volume then mostly read a few cache lines at the front (in a
 // brushed Ward–Dür, 16 % of the leaves take 90 % of the picks). The table gives leaf i exactly
@@ -168,10 +219,12 @@ std::string build_alias_tables(Material::State* st) {
     for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) with_volume += ss.stored_leaves[k].bound() > 0;
     return with_volume > 0 ? with_volume : ss.stored_leaf_count;
   };
-  std::size_t total = 0;
-  for (detail::SliceState& ss : st->slices) total += ss.leaf_count = picked(ss);
+  std::size_t total = 0, stored_total = 0;
+  for (detail::SliceState& ss : st->slices) total += ss.leaf_count = picked(ss), stored_total += ss.stored_leaf_count;
   st->alias.resize(total);
   st->sampled_leaves.resize(total);
+  if (st->one_evaluation) st->one_evaluation_slices.resize(st->slices.size()), st->leaf_densities.resize(total + stored_total);
+  std::size_t density_at = 0;
   std::vector<double> volume, sorted;
   std::vector<std::uint32_t> order;
   std::vector<std::uint64_t> parts;
@@ -202,6 +255,7 @@ std::string build_alias_tables(Material::State* st) {
       out[k] = fb::Leaf(leaf.x0(), leaf.y0(), leaf.width(), leaf.height(), bound);
     }
     builder.build(parts.data(), n, &st->alias[at]);
+    if (st->one_evaluation) build_one_evaluation(st, i, order, parts, &density_at);
     ss.leaves = out;
     ss.alias = &st->alias[at];
     at += n;
@@ -275,7 +329,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
 
 // Loads one material: its section's checksum, then inflate, verify, restore and check, then
 // its tables. Returns the problem, or "" with slot->state set.
-std::string load_slot(Library::Slot* slot, SliceChoice choice) {
+std::string load_slot(Library::Slot* slot, SliceChoice choice, SliceSampler sampler) {
   const fb::MaterialEntry* e = slot->entry;
   const std::uint8_t* section = slot->stored;
   std::size_t section_size = static_cast<std::size_t>(e->section_size());  // within the mapped file: checked at open
@@ -283,6 +337,8 @@ std::string load_slot(Library::Slot* slot, SliceChoice choice) {
     return "section checksum mismatch: the section is damaged";
   if (e->raw_size() > kMaxSectionBytes) return "section size out of range";
   auto st = std::make_unique<Material::State>();
+  st->blend_slices = choice == SliceChoice::blend;
+  st->one_evaluation = sampler == SliceSampler::one_evaluation;
   std::uint8_t* inflated = nullptr;  // a zstd section's copy, whose quadtrees are still filtered
   if (e->compression() == fb::Compression::zstd) {
     const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
@@ -313,7 +369,6 @@ std::string load_slot(Library::Slot* slot, SliceChoice choice) {
   if (st->name != e->name()->str()) return "section names another material";
   if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return "section has another model than the directory";
   st->content_hash = e->content_hash();
-  st->blend_slices = choice == SliceChoice::blend;
   st->section = section;
   st->section_size = section_size;
   slot->state = std::move(st);
@@ -406,6 +461,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       if (!wanted_found[k]) return fail("no material '" + wanted[k] + "'");
     impl->lazy = options.lazy;
     impl->slice_choice = options.slice_choice;
+    impl->sampler = options.sampler;
     impl->count = listed.size();
     impl->slots = std::make_unique<Slot[]>(listed.size());
     impl->materials.assign(listed.size(), Material(nullptr));
@@ -415,7 +471,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       slot.stored = data + area_start + slot.entry->section_offset();
       slot.label = entry_label(listed[k].first, listed[k].second);
       if (options.lazy) continue;
-      std::call_once(slot.once, [&] { slot.error = load_slot(&slot, options.slice_choice); });
+      std::call_once(slot.once, [&] { slot.error = load_slot(&slot, options.slice_choice, options.sampler); });
       if (!slot.error.empty()) return fail(slot.label + ": " + slot.error);
       impl->materials[k] = Material(slot.state.get());
     }
@@ -449,7 +505,7 @@ const Material* Library::loaded(std::size_t i, std::string* error) const noexcep
   if (impl_->lazy) {
     try {
       std::call_once(slot.once, [&] {
-        slot.error = load_slot(&slot, impl_->slice_choice);
+        slot.error = load_slot(&slot, impl_->slice_choice, impl_->sampler);
         if (slot.error.empty()) impl_->materials[i] = Material(slot.state.get());
       });
     } catch (const std::bad_alloc&) {

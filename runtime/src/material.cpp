@@ -18,6 +18,7 @@
 #include "brdfbake/runtime.h"
 #include "material_state.h"
 #include "brdfbake/random.h"
+#include "brdfbake/slice_half.h"
 #include "slice_sampler.h"
 
 namespace brdfbake {
@@ -207,19 +208,19 @@ bool accept(const Material::State& m, const SliceMixture& mix, int c, const Dir&
   return height < disk_function_value(m.slices[mix.slice[c]].map, to_dir(out->wi), out->f);  // uses z only
 }
 
-// Completes a sample from its accepted candidate of component c: pdf, f, weight.
-BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Candidate& cand,
-                  const Dir& wo, int trials) {
+// f_r(wo, wi) in RGB for a sample's weight and for eval(): one out-of-line copy, so that both
+// round alike where f is ill-conditioned (grazing pairs; inlined copies differed by 2e-4).
+[[gnu::noinline]] Rgb f_rgb(const Material::State& m, const Vec3& wi, const Dir& wo) { return m.brdf.eval_rgb(to_dir(wi), wo); }
+
+// A sample at wi of density pdf, f its value there: the weight f · cos θi / pdf, or
+// out_of_range where a value exceeds float range (parameters no library entry allows, e.g. a
+// damaged file): reported, never returned as Inf or NaN.
+BsdfSample weighted(const Vec3& wi, double pdf, const Rgb& f, int trials) {
   BsdfSample out;
-  out.wi = cand.wi;
-  const Dir wi_f = to_dir(out.wi);
-  const double pdf = mix.count == 1 ? density_term(m, mix, 0, cand.f, out.wi) : mixture_pdf(m, mix, out.wi, component, cand.f);
-  const Rgb f = m.brdf.eval_rgb(wi_f, wo);
+  out.wi = wi;
   out.trials = static_cast<std::uint16_t>(trials);
-  const double k = wi_f.z / pdf;
+  const double k = double(wi.z) / pdf;
   const Rgb weight{static_cast<float>(f.r * k), static_cast<float>(f.g * k), static_cast<float>(f.b * k)};
-  // An accepted trial had f > 0 here, so only a value beyond float range fails this (parameters
-  // no library entry allows, e.g. a damaged file): reported, never returned as Inf or NaN.
   if (!(pdf > 0) || !finite(static_cast<float>(pdf)) || !finite(f) || !finite(weight)) {
     out.status = SampleStatus::out_of_range;
     return out;
@@ -228,6 +229,107 @@ BsdfSample finish(const Material::State& m, const SliceMixture& mix, int compone
   out.f = f;
   out.weight = weight;
   out.status = SampleStatus::ok;
+  return out;
+}
+
+// Completes a sample from its accepted candidate of component c: pdf, f, weight. An accepted
+// trial had f > 0, so only a value beyond float range can fail.
+BsdfSample finish(const Material::State& m, const SliceMixture& mix, int component, const Candidate& cand,
+                  const Dir& wo, int trials) {
+  const double pdf = mix.count == 1 ? density_term(m, mix, 0, cand.f, cand.wi) : mixture_pdf(m, mix, cand.wi, component, cand.f);
+  return weighted(cand.wi, pdf, f_rgb(m, cand.wi, wo), trials);
+}
+
+// SliceSampler::one_evaluation. Component c's view of the caller's direction wi: wi in the
+// slice's frame and its disk point, taken to the kept side in a half slice. One out-of-line
+// copy, so that a sample and pdf() find the same point for the same wi.
+struct SlicePoint {
+  Dir local;
+  double x, y;
+};
+[[gnu::noinline]] SlicePoint slice_point(const Material::State& m, const SliceMixture& mix, int c, const Vec3& wi) {
+  const double* t = mix.to_caller[c];
+  SlicePoint p{{t[0] * double(wi.x) + t[2] * double(wi.y), t[1] * double(wi.x) + t[3] * double(wi.y), double(wi.z)}, 0, 0};
+  direction_to_disk(m.slices[mix.slice[c]].map, p.local, &p.x, &p.y);
+  const fb::SliceHalf half = m.one_evaluation_slices[mix.slice[c]].half;
+  if (half == fb::SliceHalf::left) p.x = -std::fabs(p.x);
+  if (half == fb::SliceHalf::lower) p.y = -std::fabs(p.y);
+  return p;
+}
+
+bool in_rect(const fb::Leaf& leaf, const SlicePoint& p) {
+  const double lx = fb::leaf_x0(leaf), ly = fb::leaf_y0(leaf);
+  return p.x >= lx && p.x < lx + fb::leaf_width(leaf) && p.y >= ly && p.y < ly + fb::leaf_height(leaf);
+}
+
+// A leaf's density on the disk q in solid angle: times dA/dω = cos θi / j, j the disk function
+// of f = 1 (the turns and the mirror keep cos θi).
+[[gnu::noinline]] double solid_angle_density(DiskMap map, const SlicePoint& p, float q) {
+  return double(q) * p.local.z / disk_function_value(map, p.local, 1.0);
+}
+
+// Component c's density at wi: that of the leaf whose rectangle holds wi's point, found by
+// descending the stored nodes; 0 where no rectangle does.
+double leaf_density(const Material::State& m, const SliceMixture& mix, int c, const Vec3& wi) {
+  const SliceState& s = m.slices[mix.slice[c]];
+  const detail::OneEvaluationSlice& oe = m.one_evaluation_slices[mix.slice[c]];
+  const SlicePoint p = slice_point(m, mix, c, wi);
+  std::uint32_t node = 0;
+  double x0 = -1, y0 = -1, side = 2;
+  for (;;) {  // child links only grow (verified at open): this ends
+    const std::uint32_t link = oe.nodes[node].link();
+    if (link == fb::kMirrorLink) return 0.0;  // a point on a half's axis
+    if (link & fb::kLeafLinkBit) {
+      const std::uint32_t k = link & ~fb::kLeafLinkBit;
+      return in_rect(s.stored_leaves[k], p) ? solid_angle_density(s.map, p, oe.stored_density[k]) : 0.0;
+    }
+    side *= 0.5;
+    const std::uint32_t cx = p.x >= x0 + side, cy = p.y >= y0 + side;
+    x0 += cx * side, y0 += cy * side;
+    node = link + cx + 2 * cy;
+  }
+}
+
+// The one-evaluation mixture density Σ w_s q_s at wi; component `known` (if any) takes
+// known_density, which a sample found for the same wi without the descent.
+[[gnu::noinline]] double one_evaluation_pdf(const Material::State& m, const SliceMixture& mix, const Vec3& wi, int known = -1,
+                                            double known_density = 0) {
+  double pdf = 0;
+  for (int c = 0; c < mix.count; ++c) pdf += mix.weight[c] * (c == known ? known_density : leaf_density(m, mix, c, wi));
+  return pdf;
+}
+
+// A point uniform in a leaf picked by the alias table, again while it falls off the disk (or its
+// float direction rounds onto the horizon or out of every rectangle, where the density is 0):
+// one f, for the weight. A "trial" is a point drawn. Where the float direction's point is still
+// in the picked leaf's rectangle (all but a rounding's width at its edges), that leaf is the one
+// pdf() would find: its density is taken without the descent.
+template <class Next>
+BsdfSample sample_one_evaluation(const Material::State& m, const SliceMixture& mix, int c, double u_leaf, double u_y,
+                                 Next&& next, const Dir& wo) {
+  const SliceState& s = m.slices[mix.slice[c]];
+  const detail::OneEvaluationSlice& oe = m.one_evaluation_slices[mix.slice[c]];
+  double a = u_leaf, b = u_y;
+  for (int trial = 1; trial <= Material::kMaxTrials; ++trial) {
+    double u_x, px, py;
+    const fb::Leaf& leaf = detail::pick_leaf(s, a, &u_x);
+    detail::trial_point(s, leaf, u_x, b, &px, &py);
+    if (px * px + py * py < 1.0) {
+      const Dir local = disk_to_direction(s.map, px, py);
+      const double* t = mix.to_caller[c];
+      const Vec3 wi = to_vec3({t[0] * local.x + t[1] * local.y, t[2] * local.x + t[3] * local.y, local.z});
+      if (wi.z > 0) {
+        const SlicePoint p = slice_point(m, mix, c, wi);
+        const double own = in_rect(leaf, p) ? solid_angle_density(s.map, p, oe.sampled_density[&leaf - s.leaves])
+                                            : leaf_density(m, mix, c, wi);
+        const double pdf = one_evaluation_pdf(m, mix, wi, c, own);
+        if (pdf > 0) return weighted(wi, pdf, f_rgb(m, wi, wo), trial);
+      }
+    }
+    a = next(), b = next();
+  }
+  BsdfSample out;
+  out.status = SampleStatus::too_many_trials;
   return out;
 }
 
@@ -271,6 +373,7 @@ BsdfSample sample_impl(const Material::State& m, const Vec3& wo_in, double u0, d
   if (mix.count == 0) return failure(SampleStatus::no_energy);
   double u_leaf;
   const int c = pick_component(mix, u0, &u_leaf);
+  if (m.one_evaluation) return sample_one_evaluation(m, mix, c, u_leaf, u1, next, wo);
   Candidate cand;
   const int trials = sample_component(m, mix, c, u_leaf, u1, next, &cand);
   if (trials == 0) return failure(SampleStatus::too_many_trials);
@@ -287,6 +390,7 @@ std::size_t Material::slice_count() const noexcept { return state_->slices.size(
 int Material::theta_slices() const noexcept { return state_->theta_slices; }
 int Material::phi_slices() const noexcept { return state_->phi_slices; }
 SliceChoice Material::slice_choice() const noexcept { return state_->blend_slices ? SliceChoice::blend : SliceChoice::nearest; }
+SliceSampler Material::sampler() const noexcept { return state_->one_evaluation ? SliceSampler::one_evaluation : SliceSampler::rejection; }
 const std::uint8_t* Material::section_data() const noexcept { return state_->section; }
 std::size_t Material::section_size() const noexcept { return state_->section_size; }
 
@@ -329,7 +433,7 @@ BsdfSample Material::sample(Vec3 wo, UniformSource uniform) const noexcept {
 float Material::pdf(Vec3 wo, Vec3 wi) const noexcept {
   if (!above_horizon(wo) || !above_horizon(wi)) return 0.0f;
   const SliceMixture mix = mixture_for(*state_, to_dir(wo));
-  return static_cast<float>(mixture_pdf(*state_, mix, wi));
+  return static_cast<float>(state_->one_evaluation ? one_evaluation_pdf(*state_, mix, wi) : mixture_pdf(*state_, mix, wi));
 }
 
 Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {
@@ -337,7 +441,7 @@ Rgb Material::eval(Vec3 wo, Vec3 wi) const noexcept {
   // and a float wo's length error of 2e-8 moved f by 2e-4 (Cook–Torrance at 89.2°), so that a
   // sample's weight and eval · cos / pdf disagreed.
   if (!above_horizon(wo) || !above_horizon(wi)) return {};
-  return state_->brdf.eval_rgb(to_dir(wi), unit_incident(wo));
+  return f_rgb(*state_, wi, unit_incident(wo));
 }
 
 // Batch (§3.6). Samples are first split over the mixture's slices (systematic sampling, so
@@ -369,6 +473,12 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     BsdfSample* slot = out + filled;
     std::size_t made = 0, accepted = 0;
 
+    auto next = [&rng]() noexcept { return rng.next_double(); };
+    if (m.one_evaluation) {  // independent draws: no trials to stratify
+      for (; made < share; ++made) slot[made] = sample_one_evaluation(m, mix, c, rng.next_double(), rng.next_double(), next, wo);
+      filled += share;
+      continue;
+    }
     const double expected_rate = s.integral / s.envelope();  // acceptances per trial
     const double target = share - 4.0 * std::sqrt(double(share));
     // Not where a sample's mean trials exceed kMaxTrials (only a damaged file's integral does
@@ -399,7 +509,6 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
         }
       }
     }
-    auto next = [&rng]() noexcept { return rng.next_double(); };
     for (; made < share; ++made) {
       Candidate cand;
       const int trials = sample_component(m, mix, c, rng.next_double(), rng.next_double(), next, &cand);

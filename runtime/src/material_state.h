@@ -63,6 +63,18 @@ struct SliceMixture {
   double to_caller[4][4];
 };
 
+// What SliceSampler::one_evaluation adds to a slice: each leaf's density on the disk (the
+// probability of a draw in it over its area, over the probability that a draw lands in the
+// disk), in sampling order for sample() and in stored order for pdf(), which finds a point's
+// leaf by its stored nodes (library.cpp, build_one_evaluation).
+struct OneEvaluationSlice {
+  const fb::Node* nodes = nullptr;
+  std::uint32_t node_count = 0;
+  fb::SliceHalf half = fb::SliceHalf::whole;
+  const float* sampled_density = nullptr;  // of SliceState::leaves[i]
+  const float* stored_density = nullptr;   // of SliceState::stored_leaves[k]
+};
+
 }  // namespace detail
 
 struct Material::State {
@@ -73,6 +85,7 @@ struct Material::State {
   double slices_per_radian = 0, phi_step = 0, phi_period = 0;  // of θ: slices_per_radian = theta_slices / (π/2)
   bool phi_mirror = false;
   bool blend_slices = false;  // SliceChoice::blend, else the nearest slice alone
+  bool one_evaluation = false;  // SliceSampler::one_evaluation, else rejection
   detail::NearestElevation nearest_theta;
   // The nearest azimuth without an angle, where the symmetry is a half turn and a mirror.
   bool half_turn_mirror = false;
@@ -85,6 +98,8 @@ struct Material::State {
   std::vector<detail::AliasSlot> alias;  // every slice's alias table, back to back
   std::vector<fb::Leaf> sampled_leaves;   // every slice's SliceState::leaves, back to back
   std::vector<BrdfModel::Incident> incidents;  // one a slice where the model keeps one (SliceState::incident)
+  std::vector<detail::OneEvaluationSlice> one_evaluation_slices;  // with one_evaluation only
+  std::vector<float> leaf_densities;  // their densities, back to back
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;
   std::size_t section_size = 0;

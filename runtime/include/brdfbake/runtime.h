@@ -70,8 +70,21 @@ enum class SliceChoice : std::uint8_t {
   blend,
 };
 
+// How a slice draws wi. Both are exact: pdf() reports the density sample() draws from.
+enum class SliceSampler : std::uint8_t {
+  // Rejection in the leaves: wi ∝ f · cos of the slice, so the weight is the slice's albedo
+  // (times f at wo over f at the slice's wo); a sample costs its mean trials' f plus one.
+  rejection = 0,
+  // One evaluation: a leaf by its alias table and a uniform point in it, no rejection. The
+  // density is piecewise constant (∝ the leaf's bound), so the weight varies as f over the
+  // bound, within a factor n_max; a sample costs about a cosine sample plus one f. Open keeps
+  // 8 bytes a leaf more, for pdf() to find a point's leaf.
+  one_evaluation,
+};
+
 struct OpenOptions {
   SliceChoice slice_choice = SliceChoice::nearest;
+  SliceSampler sampler = SliceSampler::rejection;
   // The materials a scene needs, by name: only these are inflated, verified and listed (the
   // others cost nothing beyond the file's directory); a name the file lacks fails the open.
   // Empty: every material.
@@ -104,6 +117,7 @@ class Material {
   int theta_slices() const noexcept;
   int phi_slices() const noexcept;
   SliceChoice slice_choice() const noexcept;
+  SliceSampler sampler() const noexcept;
   // The inflated MaterialData FlatBuffer (schema/baked_library.fbs), for tools that read it.
   const std::uint8_t* section_data() const noexcept;
   std::size_t section_size() const noexcept;
