@@ -3,10 +3,11 @@
 // after sampling every slice of every material (64 samples a slice at the slice's own incident
 // direction, each with its pdf), divided by the materials; beside it the file's bytes a material,
 // and, over the same sweep, the mean rejection trials and ns a sample. Each file is measured in
-// a fresh process (this program again, with --measure). Without --file, three libraries are
+// a fresh process (this program again, with --measure). Without --file, four libraries are
 // baked first: 200 isotropic analytic materials (five models, tools/synthetic_library.h), the
-// brushed anisotropic Ward–Dür of examples/library.json, and one measured material on a
-// synthetic MERL-layout table; all at 90 elevations.
+// brushed anisotropic Ward–Dür of examples/library.json, and one measured material on each of
+// two synthetic MERL-layout tables, smooth (its section compresses to 0.1 MB) and glossy with
+// bin noise (3.9 MB; a real table's takes ~11 MB); all at 90 elevations.
 // Usage: brdfbake_resident_benchmark [--file F...]
 #include <unistd.h>
 
@@ -93,10 +94,12 @@ std::vector<Baked> bake_defaults(const std::filesystem::path& dir) {
   std::ofstream((dir / "brushed.json").string())
       << R"({ "materials": [ { "name": "brushed-ward-duer", "model": "ward", "params": { "rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer" } } ] })"
       << "\n";
-  tools::write_synthetic_merl_file((dir / "m.binary").string());
-  tools::write_measured_library((dir / "measured.json").string(), "m.binary", 1);
+  tools::write_synthetic_merl_file((dir / "smooth.binary").string(), "smooth");
+  tools::write_measured_library((dir / "smooth.json").string(), "smooth.binary", 1);
+  tools::write_synthetic_merl_file((dir / "glossy.binary").string(), "glossy");
+  tools::write_measured_library((dir / "glossy.json").string(), "glossy.binary", 1);
   for (const auto& [label, name] : {std::pair{"isotropic analytic", "analytic"}, {"anisotropic (brushed Ward-Duer)", "brushed"},
-                                    {"measured (MERL layout)", "measured"}}) {
+                                    {"measured, smooth table", "smooth"}, {"measured, noisy glossy table", "glossy"}}) {
     const std::string file = (dir / (std::string(name) + ".brdfbake")).string();
     std::fprintf(stderr, "baking %s ...\n", name);
     compiler::bake_library(compiler::load_material_library((dir / (std::string(name) + ".json")).string(), {}), file, {});

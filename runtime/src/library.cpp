@@ -329,7 +329,7 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
 
 // Loads one material: its section's checksum, then inflate, verify, restore and check, then
 // its tables. Returns the problem, or "" with slot->state set.
-std::string load_slot(Library::Slot* slot, SliceChoice choice, SliceSampler sampler) {
+std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, SliceChoice choice, SliceSampler sampler) {
   const fb::MaterialEntry* e = slot->entry;
   const std::uint8_t* section = slot->stored;
   std::size_t section_size = static_cast<std::size_t>(e->section_size());  // within the mapped file: checked at open
@@ -347,6 +347,7 @@ std::string load_slot(Library::Slot* slot, SliceChoice choice, SliceSampler samp
     auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
     const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
     if (ZSTD_isError(got) || got != frame) return "compressed section is corrupt";
+    file.release(section, section_size);  // read once: its pages need not stay resident
     section = inflated = reinterpret_cast<std::uint8_t*>(buffer.get());
     section_size = static_cast<std::size_t>(frame);
     slot->inflated = std::move(buffer);
@@ -471,7 +472,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       slot.stored = data + area_start + slot.entry->section_offset();
       slot.label = entry_label(listed[k].first, listed[k].second);
       if (options.lazy) continue;
-      std::call_once(slot.once, [&] { slot.error = load_slot(&slot, options.slice_choice, options.sampler); });
+      std::call_once(slot.once, [&] { slot.error = load_slot(&slot, impl->file, options.slice_choice, options.sampler); });
       if (!slot.error.empty()) return fail(slot.label + ": " + slot.error);
       impl->materials[k] = Material(slot.state.get());
     }
@@ -505,7 +506,7 @@ const Material* Library::loaded(std::size_t i, std::string* error) const noexcep
   if (impl_->lazy) {
     try {
       std::call_once(slot.once, [&] {
-        slot.error = load_slot(&slot, impl_->slice_choice, impl_->sampler);
+        slot.error = load_slot(&slot, impl_->file, impl_->slice_choice, impl_->sampler);
         if (slot.error.empty()) impl_->materials[i] = Material(slot.state.get());
       });
     } catch (const std::bad_alloc&) {

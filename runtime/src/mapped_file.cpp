@@ -42,4 +42,11 @@ bool MappedFile::open(const std::string& path, std::string* error) {
   return true;
 }
 
+void MappedFile::release(const std::uint8_t* begin, std::size_t size) const {
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto start = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) / page * page;
+  const auto end = (reinterpret_cast<std::uintptr_t>(begin) + size) / page * page;
+  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_DONTNEED);  // advice: a failure loses nothing
+}
+
 }  // namespace brdfbake::detail
