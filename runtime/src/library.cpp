@@ -185,7 +185,6 @@ void build_one_evaluation(Material::State* st, std::size_t i, const std::vector<
   const fb::Slice* s = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i));
   detail::OneEvaluationSlice& oe = st->one_evaluation_slices[i];
   oe.nodes = reinterpret_cast<const fb::Node*>(s->nodes()->Data());
-  oe.node_count = s->nodes()->size();
   oe.half = s->half();
   float* sampled = &st->leaf_densities[*at];
   float* stored = sampled + ss.leaf_count;

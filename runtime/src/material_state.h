@@ -69,7 +69,6 @@ struct SliceMixture {
 // leaf by its stored nodes (library.cpp, build_one_evaluation).
 struct OneEvaluationSlice {
   const fb::Node* nodes = nullptr;
-  std::uint32_t node_count = 0;
   fb::SliceHalf half = fb::SliceHalf::whole;
   const float* sampled_density = nullptr;  // of SliceState::leaves[i]
   const float* stored_density = nullptr;   // of SliceState::stored_leaves[k]

@@ -90,6 +90,7 @@ class Ring {
     const double x = co_ * sh_ - so_ * ch_ * std::cos(phi), y = so_ * std::sin(phi);
     double psi = std::atan2(y, x);
     if (psi < 0) psi += kPi;
+    if (psi > kPi - models::kMerlFoldSnap) psi = 0;  // as merl_bin folds
     State s{};
     s.index[kThetaD] = std::clamp(int(std::acos(std::clamp(k, -1.0, 1.0)) / (kPi / 2) * models::kMerlThetaD), 0, models::kMerlThetaD - 1);
     s.index[kPhiD] = std::clamp(int(psi / kPi * models::kMerlPhiD), 0, models::kMerlPhiD - 1);

@@ -77,8 +77,8 @@ enum class SliceSampler : std::uint8_t {
   rejection = 0,
   // One evaluation: a leaf by its alias table and a uniform point in it, no rejection. The
   // density is piecewise constant (∝ the leaf's bound), so the weight varies as f over the
-  // bound, within a factor n_max; a sample costs about a cosine sample plus one f. Open keeps
-  // 8 bytes a leaf more, for pdf() to find a point's leaf.
+  // bound, up to the slice's envelope (its albedo × mean trials); a sample costs the pick, the
+  // point and one f. Open keeps 8 bytes a leaf more, for pdf() to find a point's leaf.
   one_evaluation,
 };
 
