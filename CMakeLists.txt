@@ -52,6 +52,9 @@ configure_package_config_file(cmake/brdfbakeConfig.cmake.in ${CMAKE_CURRENT_BINA
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/brdfbakeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfbakeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/brdfbakeConfigVersion.cmake
               cmake/brdfbakeBake.cmake DESTINATION ${BRDFBAKE_PACKAGE_DIR})
+if(BRDFBAKE_BUILD_TOOLS OR BRDFBAKE_BUILD_TESTS)
+  add_subdirectory(tools/peers)  # the samplers brdfbake is compared with
+endif()
 if(BRDFBAKE_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -134,7 +134,8 @@ double chi_square_upper_tail(double x, int dof) { return 1 - regularized_gamma_p
 double sidak(double alpha, int tests) { return 1 - std::pow(1 - alpha, 1.0 / tests); }
 
 ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf,
-                           const std::vector<Crest>& crests) {
+                           const std::vector<Crest>& crests, std::size_t drawn) {
+  const double total = double(drawn > 0 ? drawn : directions.size());
   std::vector<double> azimuth_cuts;
   for (const Crest& k : crests)
     for (double p : crest_azimuths(k)) azimuth_cuts.push_back(p);
@@ -164,7 +165,7 @@ ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::funct
       const double eps = std::max(kAbsoluteTolerance, kRelativeTolerance * fine);
       // Refine where the two rules disagree, and where the samples say the midpoint rule
       // missed something (a lobe between its points): a real mismatch survives refinement.
-      const double n = double(directions.size()), seen = observed[iz * kPhiBins + ip];
+      const double n = total, seen = observed[iz * kPhiBins + ip];
       const bool surprising = std::fabs(seen - fine * n) > 5 * std::sqrt(fine * n) + 5;
       bool crested = false;
       for (double p : azimuth_cuts) crested = crested || (p >= p0 - 0.25 * dphi && p <= p1 + 0.25 * dphi);
@@ -178,7 +179,7 @@ ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::funct
         };
         integral = integrate(over_z, p0, p1, eps, azimuth_cuts);
       }
-      expected[iz * kPhiBins + ip] = integral * double(directions.size());
+      expected[iz * kPhiBins + ip] = integral * total;
       r.pdf_integral += integral;
     }
 

@@ -30,8 +30,10 @@ struct Crest {
 // Histograms `directions` and compares with `pdf` integrated per cell. Cells a crest crosses
 // are integrated adaptively with their pieces cut where it crosses (its peak at a piece's end,
 // which every rule samples), in cos θ along each azimuth and, in φ, where it is flattest.
+// `drawn`: the samples drawn, failed ones included, where the pdf's mass over the hemisphere is
+// below 1 (a peer's lobe loses what falls below the horizon); 0 means directions.size().
 ChiSquareResult chi_square(const std::vector<Vec3>& directions, const std::function<double(const Vec3&)>& pdf,
-                           const std::vector<Crest>& crests = {});
+                           const std::vector<Crest>& crests = {}, std::size_t drawn = 0);
 
 // Šidák-corrected significance for `tests` tests at overall level alpha.
 double sidak(double alpha, int tests);

@@ -17,6 +17,7 @@
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
+#include "peer_sampler.h"
 #include "brdfbake/runtime.h"
 
 #include "pin_to_cpu.h"
@@ -58,22 +59,6 @@ void write_synthetic_merl(const std::string& path) {
         }
       }
   compiler::write_merl_file(path, t);
-}
-
-// pbrt-v4's SampleCosineHemisphere, in float as a renderer writes it: Shirley's concentric map
-// of u onto the disk, then z = sqrt(1 − r²).
-Vec3 cosine_hemisphere(float u0, float u1) {
-  const float ox = 2 * u0 - 1, oy = 2 * u1 - 1;
-  if (ox == 0 && oy == 0) return {0, 0, 1};
-  constexpr float kQuarter = float(kPi / 4), kHalf = float(kPi / 2);
-  float r, theta;
-  if (std::fabs(ox) > std::fabs(oy)) {
-    r = ox, theta = kQuarter * (oy / ox);
-  } else {
-    r = oy, theta = kHalf - kQuarter * (ox / oy);
-  }
-  const float x = r * std::cos(theta), y = r * std::sin(theta);
-  return {x, y, std::sqrt(std::max(0.0f, 1 - x * x - y * y))};
 }
 
 struct Row {
@@ -150,7 +135,7 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
     *sink += r * std::cos(p) + r * std::sin(p) + z;
   };
   auto cosine = [&](int k) {
-    const Vec3 wi = cosine_hemisphere(us[2 * k], us[2 * k + 1]);
+    const Vec3 wi = peers::cosine_hemisphere(us[2 * k], us[2 * k + 1]);
     *sink += m.eval(wos[k & 1023], wi).r * float(kPi);
   };
   auto pdf = [&](int k) { *sink += m.pdf(wos[k & 1023], wos[(k + 7) & 1023]); };
@@ -170,7 +155,7 @@ bool measure(const compiler::MaterialSpec& spec60, const compiler::MaterialSpec&
   row->rvar_blend = relative_variance(wos, baked(mb));
   row->rvar_one = relative_variance(wos, baked(m1));
   row->rvar_cosine = relative_variance(wos, [&](const Vec3& wo, float u0, float u1) {
-    return double(luminance(m.eval(wo, cosine_hemisphere(u0, u1)))) * kPi;
+    return double(luminance(m.eval(wo, peers::cosine_hemisphere(u0, u1)))) * kPi;
   });
   return true;
 }

@@ -1,0 +1,71 @@
+// The peer samplers (tools/peers) pass the test brdfbake's samplers pass: their samples follow
+// the pdf they report (chi-square, 500 000 samples a case, Šidák-corrected 1 % over the
+// cases), a failed sample is one below the horizon, and each weight is f · cos / pdf.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "brdfbake/random.h"
+#include "chi_square.h"
+#include "peer_sampler.h"
+#include "test_support.h"
+
+namespace brdfbake::test {
+namespace {
+
+constexpr int kSamples = 500000;
+constexpr double kAlpha = 0.01;
+const double kThetas[] = {0.0, 35.0, 80.0};
+
+// Each material with the peers it has: uniform and cosine everywhere, its own lobe where there
+// is one (isotropic and anisotropic Ward).
+const char* kMaterials[] = {
+    R"({"name": "chalk", "model": "lambert", "params": {"albedo": 0.8}})",
+    R"({"name": "phong", "model": "phong", "params": {"kd": 0.3, "ks": 0.6, "n": 40}})",
+    R"({"name": "blinn", "model": "blinn", "params": {"kd": 0.4, "ks": 0.5, "n": 100}})",
+    R"({"name": "ward", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1}})",
+    R"({"name": "brushed", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer"}})",
+};
+constexpr int kPeerCases = 2 * 5 + 4;  // uniform and cosine on five materials, four own lobes
+
+TEST(PeerSampler, EveryPeerFollowsItsPdf) {
+  TempDir dir;
+  const auto lib = open_library(bake_json(dir, library_json({kMaterials[0], kMaterials[1], kMaterials[2], kMaterials[3], kMaterials[4]},
+                                                            R"({"slices": 4})")));
+  int cases = 0;
+  for (std::size_t i = 0; i < lib->size(); ++i) {
+    const Material& m = lib->material(i);
+    const auto peers = peers::peers_for(m);
+    ASSERT_EQ(peers.size(), m.model() == ModelId::lambert ? 2u : 3u) << m.name();
+    for (const auto& peer : peers) {
+      ++cases;
+      for (const double theta : kThetas) {
+        const Vec3 wo = incident(theta, 30);
+        detail::Pcg32 rng(17);
+        std::vector<Vec3> dirs;
+        dirs.reserve(kSamples);
+        for (int k = 0; k < kSamples; ++k) {
+          const peers::PeerSample s = peer->sample(wo, float(rng.next_double()), float(rng.next_double()), float(rng.next_double()));
+          if (!s.ok) {
+            ASSERT_LE(s.wi.z, 0.0f) << peer->name() << ": a failed sample above the horizon";
+            continue;
+          }
+          ASSERT_EQ(s.pdf, peer->pdf(wo, s.wi)) << peer->name();
+          const double expected = luminance(m.eval(wo, s.wi)) * s.wi.z / s.pdf;
+          ASSERT_NEAR(luminance(s.weight), expected, 1e-5 * expected + 1e-12) << peer->name();
+          dirs.push_back(s.wi);
+        }
+        const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(peer->pdf(wo, wi)); }, {}, kSamples);
+        const std::string what = std::string(m.name()) + " " + peer->name() + " θ=" + std::to_string(theta);
+        EXPECT_LE(r.pdf_integral, 1.0 + 2e-3) << what << ": " << r.detail;
+        EXPECT_NEAR(r.pdf_integral, double(dirs.size()) / kSamples, 3e-3) << what << ": the pdf's mass is not the samples' share";
+        EXPECT_GE(r.p_value, sidak(kAlpha, kPeerCases * 3)) << what << ": " << r.detail;
+      }
+    }
+  }
+  EXPECT_EQ(cases, kPeerCases);
+}
+
+}  // namespace
+}  // namespace brdfbake::test

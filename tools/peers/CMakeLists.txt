@@ -1,0 +1,5 @@
+# The peer samplers (peer_sampler.h): benchmarks and tests compare brdfbake with them; the
+# runtime never links them.
+add_library(brdfbake_peers STATIC peer_sampler.cpp)
+target_include_directories(brdfbake_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(brdfbake_peers PUBLIC brdfbake::runtime PRIVATE brdfbake_warnings)

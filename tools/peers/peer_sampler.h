@@ -1,0 +1,47 @@
+// The samplers a renderer engineer would use instead of brdfbake, behind one interface, in
+// float as a renderer writes them: for benchmarks (tools/) and tests, never the runtime.
+//   uniform    uniform over the hemisphere, pdf 1/(2π)
+//   cosine     pbrt-v4's SampleCosineHemisphere (Shirley's concentric disk), pdf cos θ/π
+//   phong      the model's own: a cos^n lobe about the mirror direction (Lafortune & Willems 1994)
+//   blinn      the model's own: half vectors with density ∝ cos^n θh, reflected
+//   ward       the model's own: Walter's half-vector sampling of Ward's Gaussian (2005 notes)
+// The model's own samplers are mixed with cosine sampling of the diffuse term by the lobes'
+// weights (the luminance of kd against ks, of ρd against ρs), as renderers do. Every peer's
+// pdf() is the density its sample() draws from; a lobe's direction below the horizon is a
+// failed sample (its mass is lost: over the hemisphere the pdf integrates to less than 1).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "brdfbake/runtime.h"
+
+namespace brdfbake::peers {
+
+struct PeerSample {
+  Vec3 wi;
+  float pdf = 0;  // solid angle, equal to Peer::pdf(wo, wi)
+  Rgb weight;     // f · cos θi / pdf
+  bool ok = false;
+};
+
+class Peer {
+ public:
+  virtual ~Peer() = default;
+  virtual std::string name() const = 0;
+  // A direction for wo (unit, above the surface) from three uniforms in [0, 1): the first picks
+  // the lobe where there are two, the others place the direction.
+  virtual PeerSample sample(const Vec3& wo, float u0, float u1, float u2) const = 0;
+  // The density sample() draws wi from; 0 below the horizon.
+  virtual float pdf(const Vec3& wo, const Vec3& wi) const = 0;
+};
+
+// uniform and cosine for any material, and the model's own sampler where it has one (phong,
+// blinn, ward); each evaluates f with `material` (borrowed: it must outlive them).
+std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
+
+// pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
+Vec3 cosine_hemisphere(float u0, float u1);
+
+}  // namespace brdfbake::peers
