@@ -26,13 +26,15 @@ const char* kMaterials[] = {
     R"({"name": "blinn", "model": "blinn", "params": {"kd": 0.4, "ks": 0.5, "n": 100}})",
     R"({"name": "ward", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.3, "alpha_x": 0.1}})",
     R"({"name": "brushed", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer"}})",
+    R"({"name": "copper", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": 0.25, "f0": 0.6}})",
+    R"({"name": "glaze", "model": "cook_torrance", "params": {"kd": 0.3, "ks": 0.7, "m": 0.08, "n": 1.5}})",
 };
-constexpr int kPeerCases = 2 * 5 + 4;  // uniform and cosine on five materials, four own lobes
+constexpr int kMaterialCount = 7;
+constexpr int kPeerCases = 2 * kMaterialCount + 6;  // uniform and cosine on every material, six own lobes
 
 TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   TempDir dir;
-  const auto lib = open_library(bake_json(dir, library_json({kMaterials[0], kMaterials[1], kMaterials[2], kMaterials[3], kMaterials[4]},
-                                                            R"({"slices": 4})")));
+  const auto lib = open_library(bake_json(dir, library_json(std::vector<std::string>(kMaterials, kMaterials + kMaterialCount), R"({"slices": 4})")));
   int cases = 0;
   for (std::size_t i = 0; i < lib->size(); ++i) {
     const Material& m = lib->material(i);

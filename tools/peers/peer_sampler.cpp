@@ -168,6 +168,102 @@ class WardLobe : public HalfVectorLobe {
   float ax_, ay_;
 };
 
+// Giles (2010)'s single-precision inverse error function, as pbrt-v3 takes it.
+float erf_inverse(float x) {
+  x = std::clamp(x, -0.99999f, 0.99999f);
+  float w = -std::log((1 - x) * (1 + x)), p;
+  if (w < 5) {
+    w = w - 2.5f;
+    p = 2.81022636e-08f;
+    p = 3.43273939e-07f + p * w;
+    p = -3.5233877e-06f + p * w;
+    p = -4.39150654e-06f + p * w;
+    p = 0.00021858087f + p * w;
+    p = -0.00125372503f + p * w;
+    p = -0.00417768164f + p * w;
+    p = 0.246640727f + p * w;
+    p = 1.50140941f + p * w;
+  } else {
+    w = std::sqrt(w) - 3;
+    p = -0.000200214257f;
+    p = 0.000100950558f + p * w;
+    p = 0.00134934322f + p * w;
+    p = -0.00367342844f + p * w;
+    p = 0.00573950773f + p * w;
+    p = -0.0076224613f + p * w;
+    p = 0.00943887047f + p * w;
+    p = 1.00167406f + p * w;
+    p = 2.83297682f + p * w;
+  }
+  return p * x;
+}
+
+// Cook–Torrance's Beckmann lobe by its visible normals (Heitz & d'Eon 2014), as pbrt-v3 draws
+// them: wo stretched to unit roughness, a slope drawn from the distribution of visible slopes
+// there (x by a safeguarded Newton inversion of its CDF, y by erf⁻¹), turned and unstretched.
+// p_h = D(h) G1(wo) max(0, wo·h) / cos θo with Smith's exact Beckmann G1 = 1 / (1 + Λ),
+// Λ(a) = (erf a − 1)/2 + exp(−a²) / (2 a √π), a = 1 / (m tan θo).
+class BeckmannVisibleLobe : public LobeAndCosine {
+ public:
+  BeckmannVisibleLobe(const Material& mat, float share, float m) : LobeAndCosine(mat, share), m_(m) {}
+  std::string name() const override { return "beckmann visible normals"; }
+
+ protected:
+  Vec3 lobe_direction(const Vec3& wo, float u1, float u2) const override {
+    const Vec3 w = unit({m_ * wo.x, m_ * wo.y, wo.z});
+    float sx, sy;
+    unit_slope(w.z, u1, u2, &sx, &sy);
+    const float rho = std::sqrt(w.x * w.x + w.y * w.y);
+    const float cp = rho > 0 ? w.x / rho : 1.0f, sp = rho > 0 ? w.y / rho : 0.0f;
+    const float tx = cp * sx - sp * sy, ty = sp * sx + cp * sy;
+    return reflect(wo, unit({-m_ * tx, -m_ * ty, 1}));
+  }
+  float lobe_pdf(const Vec3& wo, const Vec3& wi) const override {
+    const Vec3 h = unit(plus(wo, wi));
+    const float oh = dot3(wo, h);
+    if (!(oh > 0) || !(h.z > 0)) return 0.0f;
+    const float c2 = h.z * h.z, d = std::exp((c2 - 1) / (m_ * m_ * c2)) / (kPiF * m_ * m_ * c2 * c2);
+    return d * g1(wo) * oh / wo.z / (4 * oh);
+  }
+
+ private:
+  float g1(const Vec3& wo) const {
+    const float sin_o = std::sqrt(std::max(0.0f, 1 - wo.z * wo.z));
+    if (!(sin_o > 0)) return 1.0f;
+    const float a = wo.z / (m_ * sin_o);
+    const float lambda = 0.5f * (std::erf(a) - 1) + std::exp(-a * a) / (2 * a * std::sqrt(kPiF));
+    return 1 / (1 + lambda);
+  }
+  // A slope of the unit-roughness Beckmann surface seen from elevation cos θ (pbrt-v3's
+  // BeckmannSample11).
+  static void unit_slope(float cos_t, float u1, float u2, float* sx, float* sy) {
+    if (cos_t > 0.9999f) {
+      const float r = std::sqrt(-std::log(1 - u1)), phi = kTwoPiF * u2;
+      *sx = r * std::cos(phi), *sy = r * std::sin(phi);
+      return;
+    }
+    const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t)), tan_t = sin_t / cos_t, cot_t = 1 / tan_t;
+    const float inv_sqrt_pi = 1 / std::sqrt(kPiF), theta = std::acos(cos_t);
+    float a = -1, c = std::erf(cot_t);
+    const float x = std::max(u1, 1e-6f);
+    const float fit = 1 + theta * (-0.876f + theta * (0.4265f - 0.0594f * theta));
+    float b = c - (1 + c) * std::pow(1 - x, fit);
+    const float normalization = 1 / (1 + c + inv_sqrt_pi * tan_t * std::exp(-cot_t * cot_t));
+    for (int it = 1; it < 10; ++it) {
+      if (!(b >= a && b <= c)) b = 0.5f * (a + c);
+      const float inv = erf_inverse(b);
+      const float value = normalization * (1 + b + inv_sqrt_pi * tan_t * std::exp(-inv * inv)) - x;
+      if (std::fabs(value) < 1e-5f) break;
+      if (value > 0) c = b; else a = b;
+      b -= value / (normalization * (1 - inv * tan_t));
+    }
+    *sx = erf_inverse(b);
+    *sy = erf_inverse(2 * std::max(u2, 1e-6f) - 1);
+  }
+
+  float m_;
+};
+
 // The lobes' weights of a material with diffuse and specular coefficients per channel.
 float lobe_share(double diffuse, double specular) {
   return diffuse + specular > 0 ? float(specular / (diffuse + specular)) : 1.0f;
@@ -201,14 +297,24 @@ std::vector<std::unique_ptr<Peer>> peers_for(const Material& material) {
   material.brdf().visit([&](const auto& c) {
     using C = std::decay_t<decltype(c)>;
     if constexpr (std::is_same_v<C, models::Channels<models::Phong>> || std::is_same_v<C, models::Channels<models::Blinn>>) {
-      const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.kd; }),
-                                     channel_luminance(c, [](const auto& m) { return m.ks; }));
+      // Blinn's lobe is normalised (albedo ≈ ks); Phong's cos^n is not: 2π ks / (n + 2) at the normal.
+      constexpr bool kPhong = std::is_same_v<C, models::Channels<models::Phong>>;
       const float n = float(c.channel[0].n);  // the exponent of the first channel
-      if constexpr (std::is_same_v<C, models::Channels<models::Phong>>) {
+      const double ks = channel_luminance(c, [](const auto& m) { return m.ks; }) * (kPhong ? 2 * kPi / (n + 2) : 1.0);
+      const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.kd; }), ks);
+      if constexpr (kPhong) {
         out.push_back(std::make_unique<PhongLobe>(material, share, n));
       } else {
         out.push_back(std::make_unique<BlinnLobe>(material, share, n));
       }
+    } else if constexpr (std::is_same_v<C, models::Channels<models::CookTorrance>>) {
+      // The lobe's albedo at the normal: ks times Fresnel there.
+      const double specular = channel_luminance(c, [](const auto& m) {
+        const double f0 = m.use_f0 ? m.f0 : std::pow((m.eta - 1) / (m.eta + 1), 2);
+        return m.ks * f0;
+      });
+      const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.kd; }), specular);
+      out.push_back(std::make_unique<BeckmannVisibleLobe>(material, share, float(c.channel[0].m)));
     } else if constexpr (std::is_same_v<C, models::Channels<models::Ward>>) {
       const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.rho_d; }),
                                      channel_luminance(c, [](const auto& m) { return m.rho_s; }));

@@ -5,8 +5,11 @@
 //   phong      the model's own: a cos^n lobe about the mirror direction (Lafortune & Willems 1994)
 //   blinn      the model's own: half vectors with density ∝ cos^n θh, reflected
 //   ward       the model's own: Walter's half-vector sampling of Ward's Gaussian (2005 notes)
+//   beckmann visible normals   Cook–Torrance's own: Heitz & d'Eon 2014, as pbrt-v3 draws them
 // The model's own samplers are mixed with cosine sampling of the diffuse term by the lobes'
-// weights (the luminance of kd against ks, of ρd against ρs), as renderers do. Every peer's
+// albedos at the normal, as renderers do: the luminance of kd against that of ks (Blinn's
+// normalised lobe), of 2π ks / (n + 2) (Phong's cos^n), of ρs (Ward's), of ks F(1)
+// (Cook–Torrance's). Every peer's
 // pdf() is the density its sample() draws from; a lobe's direction below the horizon is a
 // failed sample (its mass is lost: over the hemisphere the pdf integrates to less than 1).
 #pragma once
@@ -38,7 +41,7 @@ class Peer {
 };
 
 // uniform and cosine for any material, and the model's own sampler where it has one (phong,
-// blinn, ward); each evaluates f with `material` (borrowed: it must outlive them).
+// blinn, ward, cook_torrance); each evaluates f with `material` (borrowed: it must outlive them).
 std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
 
 // pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
