@@ -28,9 +28,10 @@ const char* kMaterials[] = {
     R"({"name": "brushed", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer"}})",
     R"({"name": "copper", "model": "cook_torrance", "params": {"kd": 0.1, "ks": 0.9, "m": 0.25, "f0": 0.6}})",
     R"({"name": "glaze", "model": "cook_torrance", "params": {"kd": 0.3, "ks": 0.7, "m": 0.08, "n": 1.5}})",
+    R"({"name": "as", "model": "ashikhmin_shirley", "params": {"rd": 0.4, "rs": 0.3, "nu": 30, "nv": 300}})",
 };
-constexpr int kMaterialCount = 7;
-constexpr int kPeerCases = 2 * kMaterialCount + 6;  // uniform and cosine on every material, six own lobes
+constexpr int kMaterialCount = 8;
+constexpr int kPeerCases = 2 * kMaterialCount + 7;  // uniform and cosine on every material, seven own lobes
 
 TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   TempDir dir;

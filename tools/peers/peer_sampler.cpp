@@ -168,6 +168,32 @@ class WardLobe : public HalfVectorLobe {
   float ax_, ay_;
 };
 
+// Ashikhmin–Shirley (2000, §4): φh = atan(sqrt((nu+1)/(nv+1)) tan ψ) in ψ = 2πu2's quadrant,
+// cos θh = u1^(1/(nu cos²φh + nv sin²φh + 1)); p_h = sqrt((nu+1)(nv+1))/(2π) cos θh^e with
+// e = nu cos²φh + nv sin²φh.
+class AshikhminShirleyLobe : public HalfVectorLobe {
+ public:
+  AshikhminShirleyLobe(const Material& m, float share, float nu, float nv) : HalfVectorLobe(m, share), nu_(nu), nv_(nv) {}
+  std::string name() const override { return "ashikhmin-shirley lobe"; }
+
+ protected:
+  Vec3 half_vector(float u1, float u2) const override {
+    const float turn = kTwoPiF * u2;
+    const float phi = std::atan2(std::sqrt(nu_ + 1) * std::sin(turn), std::sqrt(nv_ + 1) * std::cos(turn));
+    const float cp = std::cos(phi), sp = std::sin(phi);
+    const float c = std::pow(1 - u1, 1 / (nu_ * cp * cp + nv_ * sp * sp + 1)), s = std::sqrt(std::max(0.0f, 1 - c * c));
+    return {s * cp, s * sp, c};
+  }
+  float half_vector_pdf(const Vec3& h) const override {
+    const float sin2 = h.x * h.x + h.y * h.y;
+    const float e = sin2 > 0 ? (nu_ * h.x * h.x + nv_ * h.y * h.y) / sin2 : nu_;
+    return std::sqrt((nu_ + 1) * (nv_ + 1)) / kTwoPiF * std::pow(h.z, e);
+  }
+
+ private:
+  float nu_, nv_;
+};
+
 // Giles (2010)'s single-precision inverse error function, as pbrt-v3 takes it.
 float erf_inverse(float x) {
   x = std::clamp(x, -0.99999f, 0.99999f);
@@ -315,6 +341,11 @@ std::vector<std::unique_ptr<Peer>> peers_for(const Material& material) {
       });
       const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.kd; }), specular);
       out.push_back(std::make_unique<BeckmannVisibleLobe>(material, share, float(c.channel[0].m)));
+    } else if constexpr (std::is_same_v<C, models::Channels<models::AshikhminShirley>>) {
+      // The lobe's albedo at the normal ≈ rs, the diffuse term's ≈ rd (1 − rs).
+      const double rs = channel_luminance(c, [](const auto& m) { return m.rs; });
+      const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.rd * (1 - m.rs); }), rs);
+      out.push_back(std::make_unique<AshikhminShirleyLobe>(material, share, float(c.channel[0].nu), float(c.channel[0].nv)));
     } else if constexpr (std::is_same_v<C, models::Channels<models::Ward>>) {
       const float share = lobe_share(channel_luminance(c, [](const auto& m) { return m.rho_d; }),
                                      channel_luminance(c, [](const auto& m) { return m.rho_s; }));

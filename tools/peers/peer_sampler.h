@@ -6,10 +6,11 @@
 //   blinn      the model's own: half vectors with density ∝ cos^n θh, reflected
 //   ward       the model's own: Walter's half-vector sampling of Ward's Gaussian (2005 notes)
 //   beckmann visible normals   Cook–Torrance's own: Heitz & d'Eon 2014, as pbrt-v3 draws them
+//   ashikhmin-shirley lobe     the model's own half-vector sampling (Ashikhmin & Shirley 2000)
 // The model's own samplers are mixed with cosine sampling of the diffuse term by the lobes'
 // albedos at the normal, as renderers do: the luminance of kd against that of ks (Blinn's
 // normalised lobe), of 2π ks / (n + 2) (Phong's cos^n), of ρs (Ward's), of ks F(1)
-// (Cook–Torrance's). Every peer's
+// (Cook–Torrance's), of rs against rd (1 − rs) (Ashikhmin–Shirley's). Every peer's
 // pdf() is the density its sample() draws from; a lobe's direction below the horizon is a
 // failed sample (its mass is lost: over the hemisphere the pdf integrates to less than 1).
 #pragma once
@@ -41,7 +42,8 @@ class Peer {
 };
 
 // uniform and cosine for any material, and the model's own sampler where it has one (phong,
-// blinn, ward, cook_torrance); each evaluates f with `material` (borrowed: it must outlive them).
+// blinn, ward, cook_torrance, ashikhmin_shirley); each evaluates f with `material` (borrowed:
+// it must outlive them).
 std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
 
 // pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
