@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "resident_set.h"
 #include "synthetic_library.h"
 
 #include "brdfbake/checksums.h"
@@ -26,12 +27,7 @@ using namespace brdfbake;
 
 namespace {
 
-double resident_mb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return double(resident) * double(::sysconf(_SC_PAGESIZE)) / (1 << 20);
-}
+double resident_mb() { return tools::resident_bytes() / (1 << 20); }
 
 // One mode in this process: prints "ms MB" (open plus the 10 lookups and a sample from each).
 int measure(const std::string& mode, const std::string& file, int count) {

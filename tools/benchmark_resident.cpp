@@ -20,6 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "resident_set.h"
 #include "synthetic_library.h"
 
 #include "brdfbake/compiler/bake.h"
@@ -30,12 +31,7 @@ using namespace brdfbake;
 
 namespace {
 
-double resident_kib() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return double(resident) * double(::sysconf(_SC_PAGESIZE)) / 1024;
-}
+double resident_kib() { return tools::resident_bytes() / 1024; }
 
 Vec3 slice_direction(const SliceInfo& s) {
   const float st = std::sin(s.theta);

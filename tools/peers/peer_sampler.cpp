@@ -26,6 +26,13 @@ Vec3 about(const Vec3& n, float cos_t, float sin_t, float phi) {
   return plus(plus(scaled(t, sin_t * std::cos(phi)), scaled(s, sin_t * std::sin(phi))), scaled(n, cos_t));
 }
 
+// The azimuth φ with tan φ = (a / b) tan 2πu, in 2πu's quadrant (u uniform in [0, 1)): the
+// elliptical azimuths of Ward's and Ashikhmin–Shirley's anisotropic lobes, as (cos φ, sin φ).
+void elliptic_azimuth(float u, float a, float b, float* cos_phi, float* sin_phi) {
+  const float turn = kTwoPiF * u, phi = std::atan2(a * std::sin(turn), b * std::cos(turn));
+  *cos_phi = std::cos(phi), *sin_phi = std::sin(phi);
+}
+
 // A sample's weight from its density, with f from the material; not ok below the horizon or
 // where the density vanishes.
 PeerSample finish(const Material& m, const Vec3& wo, const Vec3& wi, float pdf) {
@@ -152,9 +159,8 @@ class WardLobe : public HalfVectorLobe {
 
  protected:
   Vec3 half_vector(float u1, float u2) const override {
-    const float turn = kTwoPiF * u2;
-    const float phi = std::atan2(ay_ * std::sin(turn), ax_ * std::cos(turn));  // keeps u2's quadrant
-    const float cp = std::cos(phi), sp = std::sin(phi);
+    float cp, sp;
+    elliptic_azimuth(u2, ay_, ax_, &cp, &sp);
     const float tan2 = -std::log(std::max(1 - u1, 1e-30f)) / (cp * cp / (ax_ * ax_) + sp * sp / (ay_ * ay_));
     const float c = 1 / std::sqrt(1 + tan2), s = std::sqrt(tan2) * c;
     return {s * cp, s * sp, c};
@@ -178,9 +184,8 @@ class AshikhminShirleyLobe : public HalfVectorLobe {
 
  protected:
   Vec3 half_vector(float u1, float u2) const override {
-    const float turn = kTwoPiF * u2;
-    const float phi = std::atan2(std::sqrt(nu_ + 1) * std::sin(turn), std::sqrt(nv_ + 1) * std::cos(turn));
-    const float cp = std::cos(phi), sp = std::sin(phi);
+    float cp, sp;
+    elliptic_azimuth(u2, std::sqrt(nu_ + 1), std::sqrt(nv_ + 1), &cp, &sp);
     const float c = std::pow(1 - u1, 1 / (nu_ * cp * cp + nv_ * sp * sp + 1)), s = std::sqrt(std::max(0.0f, 1 - c * c));
     return {s * cp, s * sp, c};
   }
