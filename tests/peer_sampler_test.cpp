@@ -18,8 +18,8 @@ constexpr int kSamples = 500000;
 constexpr double kAlpha = 0.01;
 const double kThetas[] = {0.0, 35.0, 80.0};
 
-// Each material with the peers it has: uniform and cosine everywhere, its own lobe where there
-// is one (isotropic and anisotropic Ward).
+// Each material with the peers it has: uniform, cosine and the fitted cosine lobes everywhere,
+// its own lobe where there is one (isotropic and anisotropic Ward).
 const char* kMaterials[] = {
     R"({"name": "chalk", "model": "lambert", "params": {"albedo": 0.8}})",
     R"({"name": "phong", "model": "phong", "params": {"kd": 0.3, "ks": 0.6, "n": 40}})",
@@ -31,7 +31,7 @@ const char* kMaterials[] = {
     R"({"name": "as", "model": "ashikhmin_shirley", "params": {"rd": 0.4, "rs": 0.3, "nu": 30, "nv": 300}})",
 };
 constexpr int kMaterialCount = 8;
-constexpr int kPeerCases = 2 * kMaterialCount + 7;  // uniform and cosine on every material, seven own lobes
+constexpr int kPeerCases = 4 * kMaterialCount + 7;  // uniform, cosine and two cosine lobes on every material, seven own lobes
 
 TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   TempDir dir;
@@ -40,7 +40,7 @@ TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   for (std::size_t i = 0; i < lib->size(); ++i) {
     const Material& m = lib->material(i);
     const auto peers = peers::peers_for(m);
-    ASSERT_EQ(peers.size(), m.model() == ModelId::lambert ? 2u : 3u) << m.name();
+    ASSERT_EQ(peers.size(), m.model() == ModelId::lambert ? 4u : 5u) << m.name();
     for (const auto& peer : peers) {
       ++cases;
       for (const double theta : kThetas) {

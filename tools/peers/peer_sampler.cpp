@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "brdfbake/models.h"
+#include "brdfbake/models/gauss_legendre.h"
 
 namespace brdfbake::peers {
 namespace {
@@ -295,6 +296,99 @@ class BeckmannVisibleLobe : public LobeAndCosine {
   float m_;
 };
 
+// The paper's cosine lobes (Montes et al. 2008 §4.1), with the exponent fitted instead of by
+// hand: a lobe cos^n α about the mirror direction r of wo, whose mean cos α is (n+1)/(n+2), takes
+// the n at which that mean is f·cos's, n = (2m − 1)/(1 − m) with m = ∫ f cos (r·wi)₊ dω /
+// ∫ f cos dω (clamped to [0, 10⁴]); m by a 64 × 128 midpoint rule in (cos θi, φi), at 32
+// elevations θ_k = (k + ½)·90°/32 of wo (azimuth 0), the nearest serving each wo.
+//   S²: the lobe over the whole sphere, a direction below the horizon a failed sample.
+//   Ω:  the lobe restricted to the hemisphere, drawn again until above it; its density is the
+//       lobe's over P(above), tabulated per fitted elevation on 256 elevations of r and
+//       interpolated linearly (P from a 1D rule over α; see above_share).
+class FittedCosineLobe : public Peer {
+ public:
+  static constexpr int kAngles = 32, kShareTable = 256;
+  FittedCosineLobe(const Material& m, bool hemisphere) : m_(m), hemisphere_(hemisphere) {
+    for (int k = 0; k < kAngles; ++k) {
+      const double theta = (k + 0.5) * (kPi / 2) / kAngles;
+      exponent_[k] = fit(m, theta);
+      if (hemisphere_)
+        for (int j = 0; j < kShareTable; ++j) share_[k][j] = above_share(exponent_[k], j * (kPi / 2) / (kShareTable - 1));
+    }
+  }
+  std::string name() const override { return hemisphere_ ? "cosine lobe (hemisphere)" : "cosine lobe (sphere)"; }
+  PeerSample sample(const Vec3& wo, float, float u1, float u2) const override {
+    const float n = exponent_[angle_of(wo)];
+    const Vec3 r{-wo.x, -wo.y, wo.z};
+    std::uint32_t state = 0x9e3779b9u ^ std::uint32_t(u1 * 4294967296.0f) ^ (std::uint32_t(u2 * 4294967296.0f) * 0x85ebca6bu);
+    for (int tries = 0; tries < 64; ++tries) {
+      const float c = std::pow(u1, 1 / (n + 1)), s = std::sqrt(std::max(0.0f, 1 - c * c));
+      const Vec3 wi = about(r, c, s, kTwoPiF * u2);
+      if (wi.z > 0 || !hemisphere_) return finish(m_, wo, wi, pdf(wo, wi));
+      state = state * 747796405u + 2891336453u, u1 = float(state >> 8) * 0x1p-24f;  // drawn again
+      state = state * 747796405u + 2891336453u, u2 = float(state >> 8) * 0x1p-24f;
+    }
+    return PeerSample{};
+  }
+  float pdf(const Vec3& wo, const Vec3& wi) const override {
+    if (!(wi.z > 0)) return 0.0f;
+    const int k = angle_of(wo);
+    const float n = exponent_[k], c = dot3({-wo.x, -wo.y, wo.z}, wi);
+    if (!(c > 0)) return 0.0f;
+    const float lobe = (n + 1) / kTwoPiF * std::pow(c, n);
+    if (!hemisphere_) return lobe;
+    const float t = std::acos(std::clamp(wo.z, 0.0f, 1.0f)) / float(kPi / 2) * (kShareTable - 1);
+    const int j = std::min(int(t), kShareTable - 2);
+    return lobe / (share_[k][j] + (t - j) * (share_[k][j + 1] - share_[k][j]));
+  }
+
+ private:
+  static int angle_of(const Vec3& wo) {
+    const float theta = std::acos(std::clamp(wo.z, 0.0f, 1.0f));
+    return std::min(int(theta / float(kPi / 2) * kAngles), kAngles - 1);
+  }
+  static float fit(const Material& m, double theta) {
+    const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))}, r{-wo.x, 0, wo.z};
+    double all = 0, moment = 0;
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 128; ++j) {
+        const float z = (i + 0.5f) / 64, rho = std::sqrt(1 - z * z), phi = (j + 0.5f) * kTwoPiF / 128;
+        const Vec3 wi{rho * std::cos(phi), rho * std::sin(phi), z};
+        const double g = luminance(m.eval(wo, wi)) * z;  // f cos θ; dω = dz dφ
+        all += g, moment += g * std::max(0.0f, dot3(r, wi));
+      }
+    const double mean = all > 0 ? moment / all : 0.5;
+    return float(std::clamp((2 * mean - 1) / std::max(1 - mean, 1e-6), 0.0, 1e4));
+  }
+  // P(a direction of the lobe cos^n α about r at elevation θr lies above the horizon):
+  // ∫ (n+1) cos^n α sin α · share(α) dα over α ∈ [0, π/2], where the circle at α about r is
+  // above the horizon for the share acos(−cot α cot θr)/π of its azimuths (all of it while
+  // α ≤ π/2 − θr). 4-point Gauss–Legendre on 16 panels either side of that knee.
+  static float above_share(float n, double theta_r) {
+    const double knee = kPi / 2 - theta_r;
+    auto integrand = [&](double a) {
+      double share = 1;
+      if (a > knee) share = std::acos(std::clamp(-std::cos(theta_r) * std::cos(a) / (std::sin(theta_r) * std::sin(a)), -1.0, 1.0)) / kPi;
+      return (n + 1) * std::pow(std::cos(a), n) * std::sin(a) * share;
+    };
+    double total = 0;
+    for (const auto& [lo, hi] : {std::pair{0.0, knee}, {knee, kPi / 2}}) {
+      if (!(hi > lo)) continue;
+      for (int p = 0; p < 16; ++p)
+        for (int k = 0; k < 4; ++k) {
+          const double a = lo + (hi - lo) * (p + 0.5 * (1 + models::kGauss4Nodes[k])) / 16;
+          total += 0.5 * models::kGauss4Weights[k] * (hi - lo) / 16 * integrand(a);
+        }
+    }
+    return float(std::clamp(total, 1e-6, 1.0));
+  }
+
+  const Material& m_;
+  bool hemisphere_;
+  float exponent_[kAngles];
+  float share_[kAngles][kShareTable];
+};
+
 // The lobes' weights of a material with diffuse and specular coefficients per channel.
 float lobe_share(double diffuse, double specular) {
   return diffuse + specular > 0 ? float(specular / (diffuse + specular)) : 1.0f;
@@ -325,6 +419,8 @@ std::vector<std::unique_ptr<Peer>> peers_for(const Material& material) {
   std::vector<std::unique_ptr<Peer>> out;
   out.push_back(std::make_unique<Uniform>(material));
   out.push_back(std::make_unique<Cosine>(material));
+  out.push_back(std::make_unique<FittedCosineLobe>(material, false));
+  out.push_back(std::make_unique<FittedCosineLobe>(material, true));
   material.brdf().visit([&](const auto& c) {
     using C = std::decay_t<decltype(c)>;
     if constexpr (std::is_same_v<C, models::Channels<models::Phong>> || std::is_same_v<C, models::Channels<models::Blinn>>) {

@@ -2,6 +2,8 @@
 // float as a renderer writes them: for benchmarks (tools/) and tests, never the runtime.
 //   uniform    uniform over the hemisphere, pdf 1/(2π)
 //   cosine     pbrt-v4's SampleCosineHemisphere (Shirley's concentric disk), pdf cos θ/π
+//   cosine lobe (sphere), (hemisphere)   the paper's lobes cos^n about the mirror direction on
+//              S² and on Ω, the exponent fitted per material and elevation (peer_sampler.cpp)
 //   phong      the model's own: a cos^n lobe about the mirror direction (Lafortune & Willems 1994)
 //   blinn      the model's own: half vectors with density ∝ cos^n θh, reflected
 //   ward       the model's own: Walter's half-vector sampling of Ward's Gaussian (2005 notes)
@@ -41,9 +43,9 @@ class Peer {
   virtual float pdf(const Vec3& wo, const Vec3& wi) const = 0;
 };
 
-// uniform and cosine for any material, and the model's own sampler where it has one (phong,
-// blinn, ward, cook_torrance, ashikhmin_shirley); each evaluates f with `material` (borrowed:
-// it must outlive them).
+// uniform, cosine and the two fitted cosine lobes for any material, and the model's own
+// sampler where it has one (phong, blinn, ward, cook_torrance, ashikhmin_shirley); each
+// evaluates f with `material` (borrowed: it must outlive them).
 std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
 
 // pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
