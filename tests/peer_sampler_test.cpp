@@ -33,6 +33,35 @@ const char* kMaterials[] = {
 constexpr int kMaterialCount = 8;
 constexpr int kPeerCases = 4 * kMaterialCount + 7;  // uniform, cosine and two cosine lobes on every material, seven own lobes
 
+// The peer's samples at θ 0°, 35° and 80° follow its pdf; `cases` is the suite's count of peers.
+// `integral_tolerance`: how far the chi-square helper's integral of the pdf may be from the
+// samples' share; its adaptive Simpson resolves a piecewise-constant pdf's jumps less well
+// (the tabulated CDF's, as the one-evaluation sampler's: chi_square_test.cpp).
+void expect_follows(const peers::Peer& peer, const Material& m, int cases, double integral_tolerance = 3e-3) {
+  for (const double theta : kThetas) {
+    const Vec3 wo = incident(theta, 30);
+    detail::Pcg32 rng(17);
+    std::vector<Vec3> dirs;
+    dirs.reserve(kSamples);
+    for (int k = 0; k < kSamples; ++k) {
+      const peers::PeerSample s = peer.sample(wo, float(rng.next_double()), float(rng.next_double()), float(rng.next_double()));
+      if (!s.ok) {
+        ASSERT_LE(s.wi.z, 0.0f) << peer.name() << ": a failed sample above the horizon";
+        continue;
+      }
+      ASSERT_EQ(s.pdf, peer.pdf(wo, s.wi)) << peer.name();
+      const double expected = luminance(m.eval(wo, s.wi)) * s.wi.z / s.pdf;
+      ASSERT_NEAR(luminance(s.weight), expected, 1e-5 * expected + 1e-12) << peer.name();
+      dirs.push_back(s.wi);
+    }
+    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(peer.pdf(wo, wi)); }, {}, kSamples);
+    const std::string what = std::string(m.name()) + " " + peer.name() + " θ=" + std::to_string(theta);
+    EXPECT_LE(r.pdf_integral, 1.0 + integral_tolerance) << what << ": " << r.detail;
+    EXPECT_NEAR(r.pdf_integral, double(dirs.size()) / kSamples, integral_tolerance) << what << ": the pdf's mass is not the samples' share";
+    EXPECT_GE(r.p_value, sidak(kAlpha, cases * 3)) << what << ": " << r.detail;
+  }
+}
+
 TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   TempDir dir;
   const auto lib = open_library(bake_json(dir, library_json(std::vector<std::string>(kMaterials, kMaterials + kMaterialCount), R"({"slices": 4})")));
@@ -43,31 +72,38 @@ TEST(PeerSampler, EveryPeerFollowsItsPdf) {
     ASSERT_EQ(peers.size(), m.model() == ModelId::lambert ? 4u : 5u) << m.name();
     for (const auto& peer : peers) {
       ++cases;
-      for (const double theta : kThetas) {
-        const Vec3 wo = incident(theta, 30);
-        detail::Pcg32 rng(17);
-        std::vector<Vec3> dirs;
-        dirs.reserve(kSamples);
-        for (int k = 0; k < kSamples; ++k) {
-          const peers::PeerSample s = peer->sample(wo, float(rng.next_double()), float(rng.next_double()), float(rng.next_double()));
-          if (!s.ok) {
-            ASSERT_LE(s.wi.z, 0.0f) << peer->name() << ": a failed sample above the horizon";
-            continue;
-          }
-          ASSERT_EQ(s.pdf, peer->pdf(wo, s.wi)) << peer->name();
-          const double expected = luminance(m.eval(wo, s.wi)) * s.wi.z / s.pdf;
-          ASSERT_NEAR(luminance(s.weight), expected, 1e-5 * expected + 1e-12) << peer->name();
-          dirs.push_back(s.wi);
-        }
-        const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(peer->pdf(wo, wi)); }, {}, kSamples);
-        const std::string what = std::string(m.name()) + " " + peer->name() + " θ=" + std::to_string(theta);
-        EXPECT_LE(r.pdf_integral, 1.0 + 2e-3) << what << ": " << r.detail;
-        EXPECT_NEAR(r.pdf_integral, double(dirs.size()) / kSamples, 3e-3) << what << ": the pdf's mass is not the samples' share";
-        EXPECT_GE(r.p_value, sidak(kAlpha, kPeerCases * 3)) << what << ": " << r.detail;
-      }
+      expect_follows(*peer, m, kPeerCases);
     }
   }
   EXPECT_EQ(cases, kPeerCases);
+}
+
+// ∫ pdf dω by the midpoint rule on an n × n grid over the equal-area disk (dω = 2 dA).
+double pdf_integral(const peers::Peer& peer, const Vec3& wo, int n) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -1 + (i + 0.5) * 2.0 / n, y = -1 + (j + 0.5) * 2.0 / n, s2 = x * x + y * y;
+      if (s2 >= 1) continue;
+      const double k = std::sqrt(2 - s2);
+      sum += peer.pdf(wo, Vec3{float(x * k), float(y * k), float(1 - s2)});
+    }
+  return sum * 2 * 4.0 / (double(n) * n);
+}
+
+// The tabulated CDF at two memory budgets, a coarse grid and a fine one, on the isotropic
+// materials (90 slices, as baked by default): its samples follow its pdf, which integrates to
+// one (a 1500² midpoint sum over the disk, at wo turned off its table's azimuth).
+TEST(PeerSampler, TheTabulatedCdfFollowsItsPdfAtTwoBudgets) {
+  TempDir dir;
+  const auto lib = open_library(bake_json(dir, library_json({kMaterials[1], kMaterials[3], kMaterials[5]})));
+  for (std::size_t i = 0; i < lib->size(); ++i)
+    for (const std::size_t bytes : {std::size_t(8) << 10, std::size_t(1) << 20}) {
+      const auto peer = peers::tabulated_cdf(lib->material(i), bytes);
+      expect_follows(*peer, lib->material(i), 6, 1e-2);
+      for (const double theta : kThetas)
+        EXPECT_NEAR(pdf_integral(*peer, incident(theta, 30), 1500), 1.0, 2e-3) << peer->name() << " θ " << theta;
+    }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Time against error without light: per material and sampler — brdfbake's rejection and
-// one-evaluation samplers and every peer of tools/peers — the relative variance of the f·cos
+// one-evaluation samplers, every peer of tools/peers, and for isotropic materials the tabulated
+// CDF at the bytes the material's section takes in the file — the relative variance of the f·cos
 // weight Var[w]/E[w]² (the squared relative error of a one-sample estimate of the albedo), the
 // ns a sample with its weight, and their product, the variance at equal time (lower is better).
 // Prints a table and writes efficiency.csv (sampler,model,material,ns_per_sample,
@@ -123,7 +124,9 @@ int main(int argc, char** argv) {
       std::vector<Sampler> samplers = {
           {"brdfbake rejection", [&m](const Vec3& wo, float u0, float u1, float) { return double(luminance(m.sample(wo, u0, u1).weight)); }},
           {"brdfbake one-eval", [&m1](const Vec3& wo, float u0, float u1, float) { return double(luminance(m1.sample(wo, u0, u1).weight)); }}};
-      const auto peers = peers::peers_for(m);
+      auto peers = peers::peers_for(m);
+      // The paper's uniform CDF at the memory this material's section takes in the file.
+      if (!m.brdf().anisotropic()) peers.push_back(peers::tabulated_cdf(m, rejection.stored_section_size(i)));
       for (const auto& p : peers)
         samplers.push_back({p->name(), [&p](const Vec3& wo, float u0, float u1, float u2) {
                               const peers::PeerSample s = p->sample(wo, u0, u1, u2);

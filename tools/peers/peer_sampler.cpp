@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <vector>
 
+#include "brdfbake/disk_map.h"
 #include "brdfbake/models.h"
 #include "brdfbake/models/gauss_legendre.h"
 
@@ -389,6 +391,135 @@ class FittedCosineLobe : public Peer {
   float share_[kAngles][kShareTable];
 };
 
+// ∫_0^x ∫_0^y [u² + v² < 1] dv du for x, y in [−1, 1] (odd in each), and a rectangle's share
+// inside the unit disk from it.
+double disk_corner_area(double x, double y) {
+  const double sign = (x < 0) != (y < 0) ? -1.0 : 1.0;
+  x = std::min(std::fabs(x), 1.0), y = std::min(std::fabs(y), 1.0);
+  const double knee = std::sqrt(std::max(0.0, 1 - y * y));
+  if (x <= knee) return sign * x * y;
+  auto under = [](double u) { return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u)); };
+  return sign * (y * knee + under(x) - under(knee));
+}
+double disk_share(double x0, double y0, double x1, double y1) {
+  const double inside = disk_corner_area(x1, y1) - disk_corner_area(x0, y1) - disk_corner_area(x1, y0) + disk_corner_area(x0, y0);
+  return std::clamp(inside / ((x1 - x0) * (y1 - y0)), 0.0, 1.0);
+}
+
+// The paper's uniform CDF (§4.3), as a table: per elevation slice (as many as the baked
+// material's, θ_k = k·90°/K, the nearest serving each wo, turned onto its azimuth), an N × N
+// grid over the equal-area disk, each cell weighted by the mean of g = 2 cos θ f at its 4 × 4
+// points (plus 1e-3 of the slice's mean cell, so no cell where f may be positive is left
+// out), a marginal CDF over rows and one over each row's cells. A cell is picked by the two
+// CDFs and a point drawn uniformly in it, again while it falls off the disk: the density is the
+// cell's pick probability (read off the CDFs) over its area and the disk's share of the draws.
+// N is chosen so that the K (N² + N + 1) floats take `bytes`. Isotropic materials only (it
+// ignores wo's azimuth but for the turn).
+class TabulatedCdf : public Peer {
+ public:
+  TabulatedCdf(const Material& m, std::size_t bytes)
+      : m_(m), slices_(std::max(1, m.theta_slices())),
+        n_(std::clamp(int(std::sqrt(double(bytes) / (4.0 * slices_))), 2, 1024)) {  // ≈ sqrt(bytes / 4K)
+    rows_.resize(std::size_t(slices_) * n_);
+    cells_.resize(std::size_t(slices_) * n_ * n_);
+    in_disk_.resize(std::size_t(slices_));
+    for (int k = 0; k < slices_; ++k) build(k);
+  }
+  std::string name() const override { return "tabulated cdf " + std::to_string(n_) + "x" + std::to_string(n_); }
+  PeerSample sample(const Vec3& wo, float u0, float u1, float u2) const override {
+    const int k = slice_of(wo);
+    const float* rows = &rows_[std::size_t(k) * n_];
+    const float* cells = &cells_[std::size_t(k) * n_ * n_];
+    std::uint32_t state = 0x2545f491u ^ std::uint32_t(u0 * 4294967296.0f);
+    for (int tries = 0; tries < 64; ++tries) {
+      const int row = int(std::min<std::ptrdiff_t>(std::upper_bound(rows, rows + n_, u0 * rows[n_ - 1]) - rows, n_ - 1));
+      const float* in_row = cells + std::size_t(row) * n_;
+      const int col = int(std::min<std::ptrdiff_t>(std::upper_bound(in_row, in_row + n_, u1 * in_row[n_ - 1]) - in_row, n_ - 1));
+      const float x = -1 + (col + u2) * 2.0f / n_, y = -1 + (row + next(&state)) * 2.0f / n_;
+      if (x * x + y * y < 1) {
+        const Dir local = disk_to_direction(DiskMap::equal_area, x, y);
+        const Vec3 wi = to_caller(wo, {float(local.x), float(local.y), float(local.z)});
+        return finish(m_, wo, wi, pdf(wo, wi));
+      }
+      u0 = next(&state), u1 = next(&state), u2 = next(&state);
+    }
+    return PeerSample{};
+  }
+  float pdf(const Vec3& wo, const Vec3& wi) const override {
+    if (!(wi.z > 0)) return 0.0f;
+    const float rho = std::sqrt(wo.x * wo.x + wo.y * wo.y), c = rho > 0 ? wo.x / rho : 1.0f, s = rho > 0 ? wo.y / rho : 0.0f;
+    const Dir local{c * wi.x + s * wi.y, -s * wi.x + c * wi.y, wi.z};  // turned back to azimuth 0
+    double x, y;
+    direction_to_disk(DiskMap::equal_area, local, &x, &y);
+    const int col = std::clamp(int((x + 1) * 0.5 * n_), 0, n_ - 1), row = std::clamp(int((y + 1) * 0.5 * n_), 0, n_ - 1);
+    if (!(x * x + y * y < 1)) return 0.0f;
+    const int k = slice_of(wo);
+    const float* rows = &rows_[std::size_t(k) * n_];
+    const float* in_row = &cells_[(std::size_t(k) * n_ + row) * n_];
+    // The pick's probabilities, read off the CDFs as the draw uses them.
+    const float p_row = (rows[row] - (row > 0 ? rows[row - 1] : 0.0f)) / rows[n_ - 1];
+    const float p_col = in_row[n_ - 1] > 0 ? (in_row[col] - (col > 0 ? in_row[col - 1] : 0.0f)) / in_row[n_ - 1] : 0.0f;
+    const float side = 2.0f / n_;
+    return 0.5f * p_row * p_col / (side * side * in_disk_[k]);  // dω = 2 dA
+  }
+
+ private:
+  static float next(std::uint32_t* state) {
+    *state = *state * 747796405u + 2891336453u;
+    return float(*state >> 8) * 0x1p-24f;
+  }
+  int slice_of(const Vec3& wo) const {
+    const float theta = std::acos(std::clamp(wo.z, 0.0f, 1.0f));
+    return std::min(int(theta / float(kPi / 2) * slices_ + 0.5f), slices_ - 1);
+  }
+  // wi from the slice's frame (azimuth 0) onto wo's azimuth.
+  static Vec3 to_caller(const Vec3& wo, const Vec3& local) {
+    const float rho = std::sqrt(wo.x * wo.x + wo.y * wo.y), c = rho > 0 ? wo.x / rho : 1.0f, s = rho > 0 ? wo.y / rho : 0.0f;
+    return {c * local.x - s * local.y, s * local.x + c * local.y, local.z};
+  }
+  void build(int k) {
+    const double theta = k * (kPi / 2) / slices_, side = 2.0 / n_;
+    const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))};
+    std::vector<double> weight(std::size_t(n_) * n_, 0.0);
+    double total = 0;
+    for (int row = 0; row < n_; ++row)
+      for (int col = 0; col < n_; ++col) {
+        double sum = 0;
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) {
+            const double x = -1 + (col + (b + 0.5) / 4) * side, y = -1 + (row + (a + 0.5) / 4) * side;
+            if (x * x + y * y >= 1) continue;
+            const Dir d = disk_to_direction(DiskMap::equal_area, x, y);
+            sum += 2 * d.z * luminance(m_.eval(wo, {float(d.x), float(d.y), float(d.z)}));
+          }
+        total += weight[std::size_t(row) * n_ + col] = sum / 16;
+      }
+    const double floor = 1e-3 * (total > 0 ? total : 1.0) / (double(n_) * n_);
+    double in_disk = 0, all = 0;
+    for (int row = 0; row < n_; ++row)
+      for (int col = 0; col < n_; ++col) {
+        const double x0 = -1 + col * side, y0 = -1 + row * side;
+        const double share = disk_share(x0, y0, x0 + side, y0 + side);
+        double& w = weight[std::size_t(row) * n_ + col];
+        w = share > 0 ? w + floor : 0.0;
+        all += w, in_disk += w * share;
+      }
+    float* rows = &rows_[std::size_t(k) * n_];
+    float* cells = &cells_[std::size_t(k) * n_ * n_];
+    double running_rows = 0;
+    for (int row = 0; row < n_; ++row) {
+      double running = 0;
+      for (int col = 0; col < n_; ++col) cells[std::size_t(row) * n_ + col] = float(running += weight[std::size_t(row) * n_ + col]);
+      rows[row] = float(running_rows += running);
+    }
+    in_disk_[k] = float(all > 0 ? in_disk / all : 1.0);  // the share of draws landing in the disk
+  }
+
+  const Material& m_;
+  int slices_, n_;
+  std::vector<float> rows_, cells_, in_disk_;  // K·N, K·N², K floats
+};
+
 // The lobes' weights of a material with diffuse and specular coefficients per channel.
 float lobe_share(double diffuse, double specular) {
   return diffuse + specular > 0 ? float(specular / (diffuse + specular)) : 1.0f;
@@ -400,6 +531,10 @@ double channel_luminance(const C& c, Get&& get) {
 }
 
 }  // namespace
+
+std::unique_ptr<Peer> tabulated_cdf(const Material& material, std::size_t bytes) {
+  return std::make_unique<TabulatedCdf>(material, bytes);
+}
 
 Vec3 cosine_hemisphere(float u0, float u1) {
   const float ox = 2 * u0 - 1, oy = 2 * u1 - 1;

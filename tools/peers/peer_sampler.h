@@ -9,6 +9,7 @@
 //   ward       the model's own: Walter's half-vector sampling of Ward's Gaussian (2005 notes)
 //   beckmann visible normals   Cook–Torrance's own: Heitz & d'Eon 2014, as pbrt-v3 draws them
 //   ashikhmin-shirley lobe     the model's own half-vector sampling (Ashikhmin & Shirley 2000)
+//   tabulated cdf NxN          the paper's uniform CDF at a memory budget (tabulated_cdf)
 // The model's own samplers are mixed with cosine sampling of the diffuse term by the lobes'
 // albedos at the normal, as renderers do: the luminance of kd against that of ks (Blinn's
 // normalised lobe), of 2π ks / (n + 2) (Phong's cos^n), of ρs (Ward's), of ks F(1)
@@ -47,6 +48,11 @@ class Peer {
 // sampler where it has one (phong, blinn, ward, cook_torrance, ashikhmin_shirley); each
 // evaluates f with `material` (borrowed: it must outlive them).
 std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
+
+// The paper's uniform CDF as a table at a given memory (`bytes`, e.g. the material's section in
+// the baked file): a piecewise-constant 2D CDF over the disk per elevation slice. Isotropic
+// materials.
+std::unique_ptr<Peer> tabulated_cdf(const Material& material, std::size_t bytes);
 
 // pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
 Vec3 cosine_hemisphere(float u0, float u1);
