@@ -7,7 +7,9 @@
 // relative_variance,product) when --csv is given. One CPU (tools/pin_to_cpu.h); 64 incident
 // directions, 4 000 samples each for the variance, 200 000 timed samples in 5 interleaved
 // rounds, the best kept.
-// Usage: brdfbake_efficiency_benchmark [LIBRARY.json] [--csv FILE] [--cpu N]
+// With --merl FILE (or --merl synthetic: tools/synthetic_library.h's noisy glossy table) a
+// measured material on that table is added, and the table's memory is printed beside it.
+// Usage: brdfbake_efficiency_benchmark [LIBRARY.json] [--merl FILE|synthetic] [--csv FILE] [--cpu N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +27,7 @@
 #include "brdfbake/runtime.h"
 #include "peer_sampler.h"
 #include "pin_to_cpu.h"
+#include "synthetic_library.h"
 
 using namespace brdfbake;
 
@@ -93,17 +96,30 @@ void time_rounds(const std::vector<Sampler>& samplers, const std::vector<Vec3>& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string library = "examples/library.json", csv;
+  std::string library = "examples/library.json", csv, merl;
   int cpu = -1;
   CLI::App app{"Weight variance, ns a sample and their product per sampler and material"};
   app.add_option("library", library, "Material library (default: examples/library.json)")->check(CLI::ExistingFile);
   app.add_option("--csv", csv, "Write the figures as CSV (efficiency.csv)");
+  app.add_option("--merl", merl, "Add a measured material: a MERL file, or 'synthetic'");
   tools::add_cpu_option(app, &cpu);
   CLI11_PARSE(app, argc, argv);
   try {
     cpu = tools::pin_as_asked(cpu);
     const std::string baked = (std::filesystem::temp_directory_path() / "brdfbake-efficiency.brdfbake").string();
-    compiler::bake_library(compiler::load_material_library(library, {}), baked, {});
+    std::vector<compiler::MaterialSpec> specs = compiler::load_material_library(library, {});
+    const auto dir = std::filesystem::temp_directory_path();
+    if (!merl.empty()) {
+      if (merl == "synthetic") {
+        merl = (dir / "brdfbake-efficiency-glossy.binary").string();
+        tools::write_synthetic_merl_file(merl, "glossy");
+      }
+      const std::string measured = (dir / "brdfbake-efficiency-merl.json").string();
+      std::ofstream(measured) << "{ \"materials\": [ { \"name\": \"measured\", \"model\": \"merl\", \"file\": \""
+                              << std::filesystem::absolute(merl).string() << "\" } ] }\n";
+      for (auto& spec : compiler::load_material_library(measured, {})) specs.push_back(std::move(spec));
+    }
+    compiler::bake_library(specs, baked, {});
     Library rejection, one_evaluation;
     std::string error;
     OpenOptions one;
@@ -127,6 +143,9 @@ int main(int argc, char** argv) {
       auto peers = peers::peers_for(m);
       // The paper's uniform CDF at the memory this material's section takes in the file.
       if (!m.brdf().anisotropic()) peers.push_back(peers::tabulated_cdf(m, rejection.stored_section_size(i)));
+      if (m.model() == ModelId::merl)
+        std::printf("(measured: its section %.1f MB in the file, the tabulated CDF at that size)\n",
+                    double(rejection.stored_section_size(i)) / (1 << 20));
       for (const auto& p : peers)
         samplers.push_back({p->name(), [&p](const Vec3& wo, float u0, float u1, float u2) {
                               const peers::PeerSample s = p->sample(wo, u0, u1, u2);
