@@ -25,12 +25,14 @@ struct MerlBin {
 inline MerlBin merl_bin(const Dir& wi, const Dir& wo) {
   const Dir h = normalize(wi + wo);
   const double theta_h = std::acos(std::clamp(h.z, -1.0, 1.0));
-  const double phi_h = std::atan2(h.y, h.x);
   // Difference vector: wi expressed in the frame where h is the pole — rotate by −φh about
-  // the normal, then by −θh about the binormal (the reader's rotate_vector calls).
-  const double cp = std::cos(phi_h), sp = std::sin(phi_h);
+  // the normal, then by −θh about the binormal (the reader's rotate_vector calls), with the
+  // rotations' cosines and sines read off h itself rather than from its angles (the same up to
+  // rounding; four fewer calls to libm, docs/performance.md).
+  const double rho = std::sqrt(h.x * h.x + h.y * h.y);
+  const double cp = rho > 0 ? h.x / rho : 1.0, sp = rho > 0 ? h.y / rho : 0.0;
   const double tx = wi.x * cp + wi.y * sp, ty = -wi.x * sp + wi.y * cp, tz = wi.z;
-  const double ct = std::cos(theta_h), st = std::sin(theta_h);
+  const double ct = h.z, st = rho;
   const double dx = tx * ct - tz * st, dy = ty, dz = tx * st + tz * ct;
   const double theta_d = std::acos(std::clamp(dz, -1.0, 1.0));
   double phi_d = std::atan2(dy, dx);
