@@ -66,9 +66,8 @@ std::vector<Vec3> draw(const Material& m, const Vec3& wo, Entry entry, std::uint
 
 // `integral_tolerance`: how far the helper's integral of the pdf over its cells may be from 1.
 // Its adaptive Simpson rule is good to 2e-3 for the rejection sampler's smooth pdfs; the
-// one-evaluation pdf jumps at every leaf edge, which it resolves less well (Ward at 0°: 1.0025,
-// where a 4000² midpoint sum over the disk gives 1.000000; that sum is
-// OneEvaluationSampler.TheDensityIntegratesToOne's check).
+// one-evaluation pdf jumps at every leaf edge, which it resolves less well; a midpoint sum over
+// the disk checks that integral instead (OneEvaluationSampler.TheDensityIntegratesToOne).
 void expect_fits(const Material& m, const Vec3& wo, Entry entry, int samples, const std::string& what,
                  double integral_tolerance = 2e-3) {
   const std::vector<Vec3> dirs = draw(m, wo, entry, 0x5eed + int(entry), samples);

@@ -22,19 +22,6 @@ const char* kMaterials[] = {
     R"({"name": "brushed", "model": "ward", "params": {"rho_d": 0.1, "rho_s": 0.4, "alpha_x": 0.08, "alpha_y": 0.3, "variant": "duer"}})",
 };
 
-// ∫ pdf dω by the midpoint rule on an n × n grid over the equal-area disk (dω = 2 dA).
-double pdf_integral(const Material& m, const Vec3& wo, int n) {
-  double sum = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = -1 + (i + 0.5) * 2.0 / n, y = -1 + (j + 0.5) * 2.0 / n, s2 = x * x + y * y;
-      if (s2 >= 1) continue;
-      const double k = std::sqrt(2 - s2);
-      sum += m.pdf(wo, Vec3{float(x * k), float(y * k), float(1 - s2)});
-    }
-  return sum * 2 * 4.0 / (double(n) * n);
-}
-
 TEST(OneEvaluationSampler, TheDensityIntegratesToOne) {
   TempDir dir;
   const std::string path = bake_json(dir, library_json({kMaterials[0], kMaterials[1], kMaterials[2], kMaterials[3]}));
@@ -43,7 +30,9 @@ TEST(OneEvaluationSampler, TheDensityIntegratesToOne) {
     for (std::size_t i = 0; i < lib->size(); ++i)
       for (const double theta : {0.0, 30.5, 87.0}) {
         // A 2000² grid: the leaves' edges cost it ~1e-5 (4000² agreed with it).
-        const double integral = pdf_integral(lib->material(i), incident(theta, 37), 2000);
+        const Material& m = lib->material(i);
+        const Vec3 wo = incident(theta, 37);
+        const double integral = pdf_integral_over_disk([&](const Vec3& wi) { return double(m.pdf(wo, wi)); }, 2000);
         EXPECT_NEAR(integral, 1.0, 3e-4) << lib->material(i).name() << " θ " << theta << (choice == SliceChoice::blend ? " blend" : "");
       }
   }
@@ -75,8 +64,8 @@ TEST(OneEvaluationSampler, ASampleReportsThePdfOfItsDirectionAndAWeightWithinThe
       ASSERT_TRUE(s.ok()) << b.name();
       ASSERT_EQ(s.pdf, b.pdf(wo, s.wi)) << b.name();
       const double expected = luminance(b.eval(wo, s.wi)) * s.wi.z / s.pdf;
-      // f at grazing pairs is ill-conditioned: eval's inlined copy of the model may round
-      // differently (the brushed Ward–Dür at cos θ 0.04 and 0.02: 2e-5), as for rejection.
+      // f at grazing pairs is ill-conditioned: the weight and eval may round differently, as
+      // for rejection.
       ASSERT_NEAR(luminance(s.weight), expected, 2e-4 * expected) << b.name();
     }
   }

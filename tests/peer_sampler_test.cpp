@@ -78,19 +78,6 @@ TEST(PeerSampler, EveryPeerFollowsItsPdf) {
   EXPECT_EQ(cases, kPeerCases);
 }
 
-// ∫ pdf dω by the midpoint rule on an n × n grid over the equal-area disk (dω = 2 dA).
-double pdf_integral(const peers::Peer& peer, const Vec3& wo, int n) {
-  double sum = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = -1 + (i + 0.5) * 2.0 / n, y = -1 + (j + 0.5) * 2.0 / n, s2 = x * x + y * y;
-      if (s2 >= 1) continue;
-      const double k = std::sqrt(2 - s2);
-      sum += peer.pdf(wo, Vec3{float(x * k), float(y * k), float(1 - s2)});
-    }
-  return sum * 2 * 4.0 / (double(n) * n);
-}
-
 // The tabulated CDF at two memory budgets, a coarse grid and a fine one, on the isotropic
 // materials (90 slices, as baked by default): its samples follow its pdf, which integrates to
 // one (a 1500² midpoint sum over the disk, at wo turned off its table's azimuth).
@@ -102,7 +89,8 @@ TEST(PeerSampler, TheTabulatedCdfFollowsItsPdfAtTwoBudgets) {
       const auto peer = peers::tabulated_cdf(lib->material(i), bytes);
       expect_follows(*peer, lib->material(i), 6, 1e-2);
       for (const double theta : kThetas)
-        EXPECT_NEAR(pdf_integral(*peer, incident(theta, 30), 1500), 1.0, 2e-3) << peer->name() << " θ " << theta;
+        EXPECT_NEAR(pdf_integral_over_disk([&](const Vec3& wi) { return double(peer->pdf(incident(theta, 30), wi)); }, 1500), 1.0, 2e-3)
+            << peer->name() << " θ " << theta;
     }
 }
 

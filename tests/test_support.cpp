@@ -74,6 +74,18 @@ double half_vector_integrand(const BrdfModel& brdf, const Dir& wo, double theta_
   return oh > 0 && wi.z > 0 ? brdf.eval_luminance(wi, wo) * wi.z * 4 * oh : 0.0;
 }
 
+double pdf_integral_over_disk(const std::function<double(const Vec3&)>& pdf, int n) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -1 + (i + 0.5) * 2.0 / n, y = -1 + (j + 0.5) * 2.0 / n, s2 = x * x + y * y;
+      if (s2 >= 1) continue;
+      const double k = std::sqrt(2 - s2);
+      sum += pdf(Vec3{float(x * k), float(y * k), float(1 - s2)});
+    }
+  return sum * 2 * 4.0 / (double(n) * n);
+}
+
 std::unique_ptr<const ParsedMaterial> parse_material(const std::string& entry) {
   TempDir dir;
   write_text(dir.path("lib.json"), library_json({entry}));

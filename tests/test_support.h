@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -58,6 +59,11 @@ Dir random_upper_direction(detail::Pcg32& rng, double min_cos);
 // dωi/dωh = 4 (wo·h) at the mirror wi = 2 (wo·h) h − wo, 0 where wi or h·wo falls below 0. The
 // brute-force references sum it times sin θh dθh dφh on grids of their own.
 double half_vector_integrand(const BrdfModel& brdf, const Dir& wo, double theta_h, double phi_h);
+
+// ∫ pdf dω over the hemisphere by the midpoint rule on an n × n grid over the equal-area disk
+// (dω = 2 dA): a check of a piecewise-constant pdf's normalisation, whose jumps the
+// chi-square helper's adaptive rule resolves less well.
+double pdf_integral_over_disk(const std::function<double(const Vec3&)>& pdf, int n);
 
 // One library entry (JSON) parsed as the compiler parses it, with its evaluator. The evaluator
 // borrows the spec's measured table, so the two are kept together, behind a pointer.

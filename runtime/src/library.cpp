@@ -153,25 +153,10 @@ void order_by_volume(const std::vector<double>& volume, std::vector<std::uint32_
   for (std::uint32_t k = 0; k < volume.size(); ++k) (*order)[start[class_of(volume[k])]++] = k;
 }
 
-// ∫_0^x ∫_0^y [u² + v² < 1] dv du for x, y in [−1, 1]: odd in each of them; for x, y ≥ 0 the
-// area under min(y, sqrt(1 − u²)), flat up to the knee u = sqrt(1 − y²) and under the circle
-// after it, where ∫ sqrt(1 − u²) du = (u sqrt(1 − u²) + asin u) / 2.
-double disk_corner_area(double x, double y) {
-  const double sign = (x < 0) != (y < 0) ? -1.0 : 1.0;
-  x = std::min(std::fabs(x), 1.0), y = std::min(std::fabs(y), 1.0);
-  const double knee = std::sqrt(std::max(0.0, 1 - y * y));
-  if (x <= knee) return sign * x * y;
-  auto under = [](double u) { return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u)); };
-  return sign * (y * knee + under(x) - under(knee));
-}
-
 // The share of a leaf's rectangle inside the unit disk.
 double disk_share(const fb::Leaf& l) {
-  const double x0 = fb::leaf_x0(l), y0 = fb::leaf_y0(l), x1 = x0 + fb::leaf_width(l), y1 = y0 + fb::leaf_height(l);
-  const double far_x = std::max(std::fabs(x0), std::fabs(x1)), far_y = std::max(std::fabs(y0), std::fabs(y1));
-  if (far_x * far_x + far_y * far_y <= 1) return 1.0;  // all of it: no root
-  const double inside = disk_corner_area(x1, y1) - disk_corner_area(x0, y1) - disk_corner_area(x1, y0) + disk_corner_area(x0, y0);
-  return std::clamp(inside / fb::leaf_area(l), 0.0, 1.0);
+  const double x0 = fb::leaf_x0(l), y0 = fb::leaf_y0(l);
+  return rect_disk_share(x0, y0, x0 + fb::leaf_width(l), y0 + fb::leaf_height(l));
 }
 
 // Slice i's densities for SliceSampler::one_evaluation, from the parts its alias table gives

@@ -209,7 +209,7 @@ bool accept(const Material::State& m, const SliceMixture& mix, int c, const Dir&
 }
 
 // f_r(wo, wi) in RGB for a sample's weight and for eval(): one out-of-line copy, so that both
-// round alike where f is ill-conditioned (grazing pairs; inlined copies differed by 2e-4).
+// round alike where f is ill-conditioned (grazing pairs, where inlined copies may differ).
 [[gnu::noinline]] Rgb f_rgb(const Material::State& m, const Vec3& wi, const Dir& wo) { return m.brdf.eval_rgb(to_dir(wi), wo); }
 
 // A sample at wi of density pdf, f its value there: the weight f · cos θi / pdf, or

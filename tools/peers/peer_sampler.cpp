@@ -391,21 +391,6 @@ class FittedCosineLobe : public Peer {
   float share_[kAngles][kShareTable];
 };
 
-// ∫_0^x ∫_0^y [u² + v² < 1] dv du for x, y in [−1, 1] (odd in each), and a rectangle's share
-// inside the unit disk from it.
-double disk_corner_area(double x, double y) {
-  const double sign = (x < 0) != (y < 0) ? -1.0 : 1.0;
-  x = std::min(std::fabs(x), 1.0), y = std::min(std::fabs(y), 1.0);
-  const double knee = std::sqrt(std::max(0.0, 1 - y * y));
-  if (x <= knee) return sign * x * y;
-  auto under = [](double u) { return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u)); };
-  return sign * (y * knee + under(x) - under(knee));
-}
-double disk_share(double x0, double y0, double x1, double y1) {
-  const double inside = disk_corner_area(x1, y1) - disk_corner_area(x0, y1) - disk_corner_area(x1, y0) + disk_corner_area(x0, y0);
-  return std::clamp(inside / ((x1 - x0) * (y1 - y0)), 0.0, 1.0);
-}
-
 // The paper's uniform CDF (§4.3), as a table: per elevation slice (as many as the baked
 // material's, θ_k = k·90°/K, the nearest serving each wo, turned onto its azimuth), an N × N
 // grid over the equal-area disk, each cell weighted by the mean of g = 2 cos θ f at its 4 × 4
@@ -499,7 +484,7 @@ class TabulatedCdf : public Peer {
     for (int row = 0; row < n_; ++row)
       for (int col = 0; col < n_; ++col) {
         const double x0 = -1 + col * side, y0 = -1 + row * side;
-        const double share = disk_share(x0, y0, x0 + side, y0 + side);
+        const double share = rect_disk_share(x0, y0, x0 + side, y0 + side);
         double& w = weight[std::size_t(row) * n_ + col];
         w = share > 0 ? w + floor : 0.0;
         all += w, in_disk += w * share;

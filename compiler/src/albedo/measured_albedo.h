@@ -1,7 +1,7 @@
 // The directional albedo of a measured table, ∫ f(wi, wo) cos θi dωi for the lookup the
 // runtime samples (models::Merl: nearest bin, unmeasured entries 0). f is constant on each bin,
-// so a rule that steps across bin edges without knowing where they are converges slowly (the
-// fixed rings it replaces were 0.1–1 % off). This one integrates over the half vector h, where
+// so a rule that steps across bin edges without knowing where they are converges slowly
+// (docs/accuracy.md). This one integrates over the half vector h, where
 // every edge has a closed form:
 //   wi = 2 (wo·h) h − wo, dωi = 4 (wo·h) dωh, cos θd = wo·h,
 // so on the ring of half vectors at a fixed θh (inside one θh bin) the θd edges, the φd edges

@@ -38,4 +38,23 @@ inline void direction_to_disk(DiskMap map, const Dir& w, double* px, double* py)
   *py = w.y * k;
 }
 
+// The share of the rectangle [x0, x1] × [y0, y1] ⊂ [−1, 1]² inside the unit disk, exactly:
+// by inclusion–exclusion over F(x, y) = ∫_0^x ∫_0^y [u² + v² < 1] dv du, odd in x and in y; for
+// x, y ≥ 0 the area under min(y, sqrt(1 − u²)), flat up to the knee u = sqrt(1 − y²) and under
+// the circle after it, where ∫ sqrt(1 − u²) du = (u sqrt(1 − u²) + asin u) / 2.
+inline double rect_disk_share(double x0, double y0, double x1, double y1) {
+  auto corner = [](double x, double y) {
+    const double sign = (x < 0) != (y < 0) ? -1.0 : 1.0;
+    x = std::min(std::fabs(x), 1.0), y = std::min(std::fabs(y), 1.0);
+    const double knee = std::sqrt(std::max(0.0, 1 - y * y));
+    if (x <= knee) return sign * x * y;
+    auto under = [](double u) { return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u)); };
+    return sign * (y * knee + under(x) - under(knee));
+  };
+  const double far_x = std::max(std::fabs(x0), std::fabs(x1)), far_y = std::max(std::fabs(y0), std::fabs(y1));
+  if (far_x * far_x + far_y * far_y <= 1) return 1.0;  // all of it: no root
+  const double inside = corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+  return std::clamp(inside / ((x1 - x0) * (y1 - y0)), 0.0, 1.0);
+}
+
 }  // namespace brdfbake

@@ -28,7 +28,7 @@ inline MerlBin merl_bin(const Dir& wi, const Dir& wo) {
   // Difference vector: wi expressed in the frame where h is the pole — rotate by −φh about
   // the normal, then by −θh about the binormal (the reader's rotate_vector calls), with the
   // rotations' cosines and sines read off h itself rather than from its angles (the same up to
-  // rounding; four fewer calls to libm, docs/performance.md).
+  // rounding; docs/performance.md).
   const double rho = std::sqrt(h.x * h.x + h.y * h.y);
   const double cp = rho > 0 ? h.x / rho : 1.0, sp = rho > 0 ? h.y / rho : 0.0;
   const double tx = wi.x * cp + wi.y * sp, ty = -wi.x * sp + wi.y * cp, tz = wi.z;
