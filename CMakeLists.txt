@@ -54,6 +54,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfbakeConfig.cmake ${CMAKE_CURRENT_B
               cmake/brdfbakeBake.cmake DESTINATION ${BRDFBAKE_PACKAGE_DIR})
 if(BRDFBAKE_BUILD_TOOLS OR BRDFBAKE_BUILD_TESTS)
   add_subdirectory(tools/peers)  # the samplers brdfbake is compared with
+  add_subdirectory(tools/render)  # the test renderer's core
 endif()
 if(BRDFBAKE_BUILD_TOOLS)
   add_subdirectory(tools)

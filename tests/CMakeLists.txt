@@ -28,6 +28,7 @@ add_executable(brdfbake_tests
   model_fuzz_test.cpp
   one_evaluation_sampler_test.cpp
   peer_sampler_test.cpp
+  render_test.cpp
   nearest_azimuth_test.cpp
   nearest_elevation_test.cpp
   poulin_fournier_test.cpp
@@ -41,7 +42,8 @@ add_executable(brdfbake_tests
   sample_consistency_test.cpp
   chi_square.cpp
   test_support.cpp)
-target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler brdfbake_peers GTest::gtest_main zstd::libzstd_shared brdfbake_warnings)
+find_package(PNG REQUIRED)  # the renderer's PNGs are read back
+target_link_libraries(brdfbake_tests PRIVATE brdfbake::compiler brdfbake_peers brdfbake_render_core PNG::PNG GTest::gtest_main zstd::libzstd_shared brdfbake_warnings)
 target_include_directories(brdfbake_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src  # white-box tests of runtime parts
   ${PROJECT_SOURCE_DIR}/tools)  # the synthetic tables the benchmarks share
 target_compile_definitions(brdfbake_tests PRIVATE BRDFBAKE_CLI="$<TARGET_FILE:brdfbake>"

@@ -21,3 +21,6 @@ add_executable(brdfbake_resident_benchmark benchmark_resident.cpp)
 target_link_libraries(brdfbake_resident_benchmark PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
 add_executable(brdfbake_efficiency_benchmark benchmark_efficiency.cpp)
 target_link_libraries(brdfbake_efficiency_benchmark PRIVATE brdfbake::compiler brdfbake_peers CLI11::CLI11 brdfbake_warnings)
+# The test renderer (tools/render) and the figures of issue 30 (figures.sh runs them).
+add_executable(brdfbake_render render/render_main.cpp)
+target_link_libraries(brdfbake_render PRIVATE brdfbake_render_core brdfbake::compiler CLI11::CLI11 brdfbake_warnings)

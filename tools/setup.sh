@@ -3,7 +3,8 @@
 # packages already present are not fetched again.
 set -euo pipefail
 packages=(cmake g++ make pkg-config libflatbuffers-dev flatbuffers-compiler libzstd-dev
-          libcli11-dev libspdlog-dev libfmt-dev libgtest-dev libxxhash-dev ninja-build)
+          libcli11-dev libspdlog-dev libfmt-dev libgtest-dev libxxhash-dev ninja-build
+          libpng-dev libopenexr-dev python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
