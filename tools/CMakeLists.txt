@@ -24,3 +24,7 @@ target_link_libraries(brdfbake_efficiency_benchmark PRIVATE brdfbake::compiler b
 # The test renderer (tools/render) and the figures of issue 30 (figures.sh runs them).
 add_executable(brdfbake_render render/render_main.cpp)
 target_link_libraries(brdfbake_render PRIVATE brdfbake_render_core brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
+add_executable(brdfbake_disk_plot render/disk_plot.cpp)
+target_link_libraries(brdfbake_disk_plot PRIVATE brdfbake_render_core brdfbake::compiler CLI11::CLI11 brdfbake_warnings)
+add_executable(brdfbake_synthetic_merl synthetic_merl.cpp)
+target_link_libraries(brdfbake_synthetic_merl PRIVATE brdfbake::compiler CLI11::CLI11 brdfbake_warnings)

@@ -9,7 +9,12 @@
 // rounds, the best kept.
 // With --merl FILE (or --merl synthetic: tools/synthetic_library.h's noisy glossy table) a
 // measured material on that table is added, and the table's memory is printed beside it.
-// Usage: brdfbake_efficiency_benchmark [LIBRARY.json] [--merl FILE|synthetic] [--csv FILE] [--cpu N]
+// With --table3 FILE the measured materials' rows go to FILE too (the paper's Table 3:
+// sampler,material,ns_per_sample,relative_variance,bytes — bytes the sampler holds beside the
+// table f reads: the section in the file for brdfbake, the CDF for the tabulated peer, none for
+// the others). --quick: 16 directions, 1 000 samples each, 20 000 timed samples in 2 rounds.
+// Usage: brdfbake_efficiency_benchmark [LIBRARY.json] [--merl FILE|synthetic] [--csv FILE]
+//          [--table3 FILE] [--quick] [--cpu N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +54,11 @@ struct Figures {
   double ns = 1e300, rvar = 0;
 };
 
+// How many samples the figures take (--quick divides them).
+struct Effort {
+  int directions = 64, per_direction = 4000, calls = 200000, rounds = 5;
+};
+
 std::vector<Vec3> incident_directions(int count) {
   std::vector<Vec3> wos(count);
   detail::Pcg32 rng(1);
@@ -60,8 +70,7 @@ std::vector<Vec3> incident_directions(int count) {
 }
 
 // Mean over the directions of Var[w]/E[w]² (failed samples weigh 0).
-double relative_variance(const std::vector<Vec3>& wos, const Weight& weight) {
-  constexpr int kPerWo = 4000;
+double relative_variance(const std::vector<Vec3>& wos, const Weight& weight, int kPerWo) {
   detail::Pcg32 rng(5);
   double total = 0;
   int counted = 0;
@@ -77,8 +86,8 @@ double relative_variance(const std::vector<Vec3>& wos, const Weight& weight) {
   return counted ? total / counted : 0.0;
 }
 
-void time_rounds(const std::vector<Sampler>& samplers, const std::vector<Vec3>& wos, std::vector<Figures>* out) {
-  constexpr int kCalls = 200000, kRounds = 5;
+void time_rounds(const std::vector<Sampler>& samplers, const std::vector<Vec3>& wos, const Effort& effort, std::vector<Figures>* out) {
+  const int kCalls = effort.calls, kRounds = effort.rounds;
   std::vector<float> us(3 * kCalls);
   detail::Pcg32 rng(3);
   for (float& u : us) u = float(rng.next_double());
@@ -96,12 +105,15 @@ void time_rounds(const std::vector<Sampler>& samplers, const std::vector<Vec3>& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string library = "examples/library.json", csv, merl;
+  std::string library = "examples/library.json", csv, merl, table3;
   int cpu = -1;
+  bool quick = false;
   CLI::App app{"Weight variance, ns a sample and their product per sampler and material"};
   app.add_option("library", library, "Material library (default: examples/library.json)")->check(CLI::ExistingFile);
   app.add_option("--csv", csv, "Write the figures as CSV (efficiency.csv)");
   app.add_option("--merl", merl, "Add a measured material: a MERL file, or 'synthetic'");
+  app.add_option("--table3", table3, "Write the measured materials' figures as CSV (table3.csv)");
+  app.add_flag("--quick", quick, "Fewer samples: a smoke run");
   tools::add_cpu_option(app, &cpu);
   CLI11_PARSE(app, argc, argv);
   try {
@@ -125,15 +137,21 @@ int main(int argc, char** argv) {
     OpenOptions one;
     one.sampler = SliceSampler::one_evaluation;
     if (!rejection.open(baked, &error) || !one_evaluation.open(baked, &error, one)) throw std::runtime_error(error);
-    std::ofstream out;
+    const Effort effort = quick ? Effort{16, 1000, 20000, 2} : Effort{};
+    std::ofstream out, measured_out;
     if (!csv.empty()) {
       out.open(csv);
       if (!out) throw std::runtime_error("cannot write " + csv);
       out << "sampler,model,material,ns_per_sample,relative_variance,product\n";
     }
+    if (!table3.empty()) {
+      measured_out.open(table3);
+      if (!measured_out) throw std::runtime_error("cannot write " + table3);
+      measured_out << "sampler,material,ns_per_sample,relative_variance,bytes\n";
+    }
     std::printf("library %s, %s\n\n%-22s %-14s %-22s %10s %12s %12s\n", library.c_str(), tools::pinned_to(cpu).c_str(), "material",
                 "model", "sampler", "ns/sample", "Var/E^2", "product");
-    const std::vector<Vec3> wos = incident_directions(64);
+    const std::vector<Vec3> wos = incident_directions(effort.directions);
     for (std::size_t i = 0; i < rejection.size(); ++i) {
       const Material& m = rejection.material(i);
       const Material& m1 = one_evaluation.material(i);
@@ -142,7 +160,8 @@ int main(int argc, char** argv) {
           {"brdfbake one-eval", [&m1](const Vec3& wo, float u0, float u1, float) { return double(luminance(m1.sample(wo, u0, u1).weight)); }}};
       auto peers = peers::peers_for(m);
       // The paper's uniform CDF at the memory this material's section takes in the file.
-      if (!m.brdf().anisotropic()) peers.push_back(peers::tabulated_cdf(m, rejection.stored_section_size(i)));
+      const std::size_t section = rejection.stored_section_size(i);
+      if (!m.brdf().anisotropic()) peers.push_back(peers::tabulated_cdf(m, section));
       if (m.model() == ModelId::merl)
         std::printf("(measured: its section %.1f MB in the file, the tabulated CDF at that size)\n",
                     double(rejection.stored_section_size(i)) / (1 << 20));
@@ -152,20 +171,26 @@ int main(int argc, char** argv) {
                               return s.ok ? double(luminance(s.weight)) : 0.0;
                             }});
       std::vector<Figures> figures(samplers.size());
-      time_rounds(samplers, wos, &figures);
+      time_rounds(samplers, wos, effort, &figures);
       const std::string model = model_name(m.model());
       for (std::size_t s = 0; s < samplers.size(); ++s) {
-        figures[s].rvar = relative_variance(wos, samplers[s].weight);
+        figures[s].rvar = relative_variance(wos, samplers[s].weight, effort.per_direction);
         const double product = figures[s].rvar * figures[s].ns;
         std::printf("%-22s %-14s %-22s %10.1f %12.4g %12.4g\n", std::string(m.name()).c_str(), model.c_str(), samplers[s].name.c_str(),
                     figures[s].ns, figures[s].rvar, product);
         if (out) out << samplers[s].name << ',' << model << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << product << '\n';
+        if (measured_out && m.model() == ModelId::merl) {
+          const std::string& n = samplers[s].name;
+          const bool holds = n.rfind("brdfbake", 0) == 0 || n.rfind("tabulated", 0) == 0;  // the CDF is built at `section` bytes
+          measured_out << n << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << (holds ? section : 0) << '\n';
+        }
       }
       std::fflush(stdout);
     }
-    std::printf("\nVar/E^2: of the luminance weight f cos / pdf, mean over 64 incident directions (4 000 samples each);\n"
+    std::printf("\nVar/E^2: of the luminance weight f cos / pdf, mean over %d incident directions (%d samples each);\n"
                 "product: the variance at equal time, ns x Var/E^2 (lower is better). No light: a renderer's error also\n"
-                "carries the incoming radiance, where the cost of a sample weighs more.\n");
+                "carries the incoming radiance, where the cost of a sample weighs more.\n",
+                effort.directions, effort.per_direction);
     std::filesystem::remove(baked);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "brdfbake_efficiency_benchmark: %s\n", e.what());

@@ -8,7 +8,9 @@
 // brushed anisotropic Ward–Dür of examples/library.json, and one measured material on each of
 // two synthetic MERL-layout tables, smooth (its section compresses to 0.1 MB) and glossy with
 // bin noise (3.9 MB; a real table's takes ~11 MB); all at 90 elevations.
-// Usage: brdfbake_resident_benchmark [--file F...]
+// --csv FILE writes the rows as library,materials,file_bytes_per_material,resident_kib_per_material,
+// mean_trials,ns_per_sample (tools/figures.sh's memory.csv).
+// Usage: brdfbake_resident_benchmark [--file F...] [--csv FILE]
 #include <unistd.h>
 
 #include <chrono>
@@ -108,8 +110,9 @@ std::vector<Baked> bake_defaults(const std::filesystem::path& dir) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> files;
-  std::string one;
+  std::string one, csv;
   CLI::App app{"Resident memory of opened materials, every slice sampled"};
+  app.add_option("--csv", csv, "Write the rows as CSV");
   app.add_option("--file", files, "Baked files (default: three libraries baked first)")->check(CLI::ExistingFile);
   app.add_option("--measure", one, "(internal) measure one file in this process");
   CLI11_PARSE(app, argc, argv);
@@ -123,6 +126,12 @@ int main(int argc, char** argv) {
   }
   for (const std::string& f : files) libraries.push_back({std::filesystem::path(f).filename().string(), f});
 
+  std::ofstream out;
+  if (!csv.empty()) {
+    out.open(csv);
+    if (!out) return std::fprintf(stderr, "cannot write %s\n", csv.c_str()), 1;
+    out << "library,materials,file_bytes_per_material,resident_kib_per_material,mean_trials,ns_per_sample\n";
+  }
   std::printf("%-34s %9s %14s %14s %8s %8s\n", "library", "materials", "file KiB/mat", "resident KiB", "trials", "ns");
   const std::string self = std::filesystem::canonical("/proc/self/exe").string();
   for (const Baked& b : libraries) {
@@ -134,6 +143,7 @@ int main(int argc, char** argv) {
     }
     const double file_kib = double(std::filesystem::file_size(b.file)) / 1024;
     std::printf("%-34s %9.0f %14.1f %14.1f %8.3f %8.1f\n", b.label.c_str(), count, file_kib / count, kib / count, trials, ns);
+    if (out) out << b.label << ',' << count << ',' << file_kib * 1024 / count << ',' << kib / count << ',' << trials << ',' << ns << '\n';
   }
   std::printf("\nresident KiB: growth of the resident set from before open() to after 64 samples (and pdfs) at every\n"
               "slice of every material, file-backed mapped pages included, a material; trials, ns: mean over 256\n"

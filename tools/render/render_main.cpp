@@ -1,11 +1,12 @@
 // brdfbake_render: the test renderer (issue 30). Renders a scene of a baked library's materials
 // with one sampler on every object, BRDF sampling only (path_tracer.h), to PNG and EXR; given a
 // reference EXR, prints and appends to a CSV the mean relative error per object and over all
-// objects (image.h), with the samples a pixel and the seconds they took.
+// objects (image.h), with the samples a pixel and the seconds they took. A row's model is the
+// object's model, "model/material" where the scene holds that model twice, "all" for the lot.
 // Usage: brdfbake_render LIBRARY.brdfbake [--scene spheres|jars] [--materials A,B,...]
 //          [--sampler rejection|one-eval|uniform|cosine|lobe-sphere|lobe-hemisphere|own|tabulated]
 //          [--samples N | --seconds S] [--width W] [--height H] [--threads T] [--bounces B]
-//          [--seed K] [--png F] [--exr F] [--exposure E] [--reference REF.exr] [--csv F]
+//          [--seed K] [--png F] [--exr F] [--exposure E] [--reference REF.exr] [--csv F] [--label L]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -71,7 +72,7 @@ void append_csv(const std::string& path, const std::vector<std::string>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string baked, scene_kind = "spheres", sampler = "rejection", choice = "nearest", png, exr, reference, csv;
+  std::string baked, scene_kind = "spheres", label, sampler = "rejection", choice = "nearest", png, exr, reference, csv;
   std::vector<std::string> names;
   render::RenderSettings settings;
   double exposure = 0;
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   CLI::App app{"brdfbake's test renderer: BRDF sampling only, one sampler on every object"};
   app.add_option("library", baked, "Baked library (.brdfbake)")->required()->check(CLI::ExistingFile);
   app.add_option("--scene", scene_kind, "spheres (a grid) or jars (a row of capped cylinders)")->check(CLI::IsMember({"spheres", "jars"}));
+  app.add_option("--label", label, "The scene's name in the CSV (default: the scene)");
   app.add_option("--materials", names, "Materials, one an object (default: every material)")->delimiter(',');
   app.add_option("--sampler", sampler, "The sampler of every object")->check(CLI::IsMember(kSamplers));
   app.add_option("--slice-choice", choice, "brdfbake's slice choice")->check(CLI::IsMember({"nearest", "blend"}));
@@ -136,13 +138,20 @@ int main(int argc, char** argv) {
       auto row = [&](const std::string& model, double e) {
         std::printf("  %-24s %-18s mean relative error %.4f %%\n", model.c_str(), sampler.c_str(), 100 * e);
         char buf[256];
-        std::snprintf(buf, sizeof buf, "%s,%s,%s,%d,%.6f,%.6g", csv_name(sampler).c_str(), model.c_str(), scene_kind.c_str(), r.samples, r.seconds, e);
+        std::snprintf(buf, sizeof buf, "%s,%s,%s,%d,%.6f,%.6g", csv_name(sampler).c_str(), model.c_str(),
+                      (label.empty() ? scene_kind : label).c_str(), r.samples, r.seconds, e);
         rows.push_back(buf);
       };
       std::vector<int> any(r.object_of_pixel.size());
       for (std::size_t p = 0; p < any.size(); ++p) any[p] = r.object_of_pixel[p] >= 0 ? 0 : -1;
-      for (std::size_t o = 0; o < order.size(); ++o)
-        row(model_name(library.material(order[o]).model()), render::mean_relative_error(r.image, ref, r.object_of_pixel, int(o)));
+      // An object's row names its model, and its material too where the scene has that model twice.
+      std::map<ModelId, int> uses;
+      for (std::size_t i : order) ++uses[library.material(i).model()];
+      for (std::size_t o = 0; o < order.size(); ++o) {
+        const Material& m = library.material(order[o]);
+        const std::string object = model_name(m.model()) + (uses[m.model()] > 1 ? "/" + std::string(m.name()) : "");
+        row(object, render::mean_relative_error(r.image, ref, r.object_of_pixel, int(o)));
+      }
       if (order.size() > 1) row("all", render::mean_relative_error(r.image, ref, any, 0));
       if (!csv.empty()) append_csv(csv, rows);
     }

@@ -97,10 +97,14 @@ std::optional<Hit> Scene::intersect(const Ray& ray) const {
   return hit;
 }
 
-// A clear sky: blue at the zenith, pale at the horizon, a dark ground below.
+// A studio sky: blue at the zenith, pale at the horizon, a dark ground below, and eight bright
+// strips 6° wide every 45° of azimuth from the horizon up to 50°, so that glossy lobes reflect
+// edges everywhere on an object rather than a smooth gradient.
 Rgb Scene::sky(V3 d) const {
   if (uniform_sky) return *uniform_sky;
   if (d.z < 0) return {0.05f, 0.045f, 0.04f};
+  const double azimuth = std::atan2(d.y, d.x) * (180 / 3.14159265358979323846) + 360;
+  if (d.z < 0.766 && std::fmod(azimuth + 3, 45.0) < 6) return {2.5f, 2.5f, 2.4f};
   const double h = std::pow(1 - d.z, 3);
   return {float(0.10 + 0.60 * h), float(0.18 + 0.52 * h), float(0.45 + 0.20 * h)};
 }
@@ -133,9 +137,10 @@ Scene make_scene(const std::string& kind, int count) {
   const double distance = extent / std::tan(s.vertical_fov_deg * 3.14159265358979323846 / 360);
   s.eye = {0, -distance, 0.35 * extent};
   s.look_at = {0, 0, 0};
-  // A square light of side 0.6 · extent above, in front and to the left.
-  const double side = 0.6 * extent;
-  s.light = {{-0.8 * extent - side / 2, -0.9 * extent - side / 2, 1.6 * extent}, {side, 0, 0}, {0, side, 0}, {25, 24, 22}};
+  // A square light of side 0.8 · extent above and behind the camera, to its left: objects show
+  // its highlight facing the viewer.
+  const double side = 0.8 * extent;
+  s.light = {{-0.6 * extent - side / 2, -1.3 * distance - side / 2, 1.2 * extent}, {side, 0, 0}, {0, side, 0}, {8, 7.7, 7.2}};
   return s;
 }
 
