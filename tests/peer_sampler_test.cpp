@@ -46,7 +46,7 @@ void expect_follows(const peers::Peer& peer, const Material& m, int cases, doubl
     for (int k = 0; k < kSamples; ++k) {
       const peers::PeerSample s = peer.sample(wo, float(rng.next_double()), float(rng.next_double()), float(rng.next_double()));
       if (!s.ok) {
-        ASSERT_LE(s.wi.z, 0.0f) << peer.name() << ": a failed sample above the horizon";
+        ASSERT_LE(s.wi.z, 0.0f) << peer.name() << ": a failed sample above the horizon, θ " << theta << " wi " << s.wi.x << " " << s.wi.y << " pdf " << peer.pdf(wo, s.wi);
         continue;
       }
       ASSERT_EQ(s.pdf, peer.pdf(wo, s.wi)) << peer.name();
@@ -92,6 +92,31 @@ TEST(PeerSampler, TheTabulatedCdfFollowsItsPdfAtTwoBudgets) {
         EXPECT_NEAR(pdf_integral_over_disk([&](const Vec3& wi) { return double(peer->pdf(incident(theta, 30), wi)); }, 1500), 1.0, 2e-3)
             << peer->name() << " θ " << theta;
     }
+}
+
+// The table peers of Lawrence et al. (2004's factorisation, 2005's adaptive CDFs) and pbrt-v4's
+// piecewise-linear 2D distribution, on isotropic materials at 90 slices: their samples follow
+// their pdf (a point off the disk, or a half vector reflecting below the horizon, is a failed
+// sample, so the pdf's mass is the share of samples that succeed), and the piecewise-linear
+// table fits the memory it was given.
+TEST(PeerSampler, TheLawrencePeersAndThePiecewiseLinearTableFollowTheirPdf) {
+  TempDir dir;
+  const auto lib = open_library(bake_json(dir, library_json({kMaterials[1], kMaterials[3], kMaterials[5]})));
+  for (std::size_t i = 0; i < lib->size(); ++i) {
+    const Material& m = lib->material(i);
+    const std::size_t budget = std::size_t(64) << 10;
+    const auto linear = peers::piecewise_linear(m, budget);
+    EXPECT_LE(linear->bytes(), budget) << linear->name();
+    EXPECT_GE(linear->bytes(), budget / 2) << linear->name();
+    expect_follows(*linear, m, 9, 1e-2);
+    const auto adaptive = peers::adaptive_cdf(m);
+    EXPECT_GT(adaptive->bytes(), 0u);
+    expect_follows(*adaptive, m, 9, 1e-2);
+    for (const double theta : kThetas)
+      EXPECT_NEAR(pdf_integral_over_disk([&](const Vec3& wi) { return double(adaptive->pdf(incident(theta, 30), wi)); }, 1500), 1.0, 2e-3)
+          << adaptive->name() << " θ " << theta << ": its CDFs cover the hemisphere";
+    expect_follows(*peers::factored(m, 2, 2), m, 9, 1e-2);
+  }
 }
 
 }  // namespace

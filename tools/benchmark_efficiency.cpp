@@ -1,6 +1,7 @@
 // Time against error without light: per material and sampler — brdfbake's rejection and
-// one-evaluation samplers, every peer of tools/peers, and for isotropic materials the tabulated
-// CDF at the bytes the material's section takes in the file — the relative variance of the f·cos
+// one-evaluation samplers, every peer of tools/peers, and for isotropic materials the table
+// peers (the tabulated and piecewise-linear grids at the bytes the material's section takes in
+// the file, Lawrence's adaptive CDFs and factorisation) — the relative variance of the f·cos
 // weight Var[w]/E[w]² (the squared relative error of a one-sample estimate of the albedo), the
 // ns a sample with its weight, and their product, the variance at equal time (lower is better).
 // Prints a table and writes efficiency.csv (sampler,model,material,ns_per_sample,
@@ -11,8 +12,8 @@
 // measured material on that table is added, and the table's memory is printed beside it.
 // With --table3 FILE the measured materials' rows go to FILE too (the paper's Table 3:
 // sampler,material,ns_per_sample,relative_variance,bytes — bytes the sampler holds beside the
-// table f reads: the section in the file for brdfbake, the CDF for the tabulated peer, none for
-// the others). --quick: 16 directions, 1 000 samples each, 20 000 timed samples in 2 rounds.
+// table f reads: the section in the file for brdfbake, its tables for a peer, none for the
+// analytic ones). --quick: 16 directions, 1 000 samples each, 20 000 timed samples in 2 rounds.
 // Usage: brdfbake_efficiency_benchmark [LIBRARY.json] [--merl FILE|synthetic] [--csv FILE]
 //          [--table3 FILE] [--quick] [--cpu N]
 #include <chrono>
@@ -161,10 +162,17 @@ int main(int argc, char** argv) {
       auto peers = peers::peers_for(m);
       // The paper's uniform CDF at the memory this material's section takes in the file.
       const std::size_t section = rejection.stored_section_size(i);
-      if (!m.brdf().anisotropic()) peers.push_back(peers::tabulated_cdf(m, section));
+      if (!m.brdf().anisotropic()) {
+        peers.push_back(peers::tabulated_cdf(m, section));
+        peers.push_back(peers::piecewise_linear(m, section));
+        peers.push_back(peers::adaptive_cdf(m));
+        peers.push_back(peers::factored(m));
+      }
       if (m.model() == ModelId::merl)
         std::printf("(measured: its section %.1f MB in the file, the tabulated CDF at that size)\n",
                     double(rejection.stored_section_size(i)) / (1 << 20));
+      std::vector<std::size_t> held = {section, section};  // each sampler's tables: brdfbake's is its section
+      for (const auto& p : peers) held.push_back(p->bytes());
       for (const auto& p : peers)
         samplers.push_back({p->name(), [&p](const Vec3& wo, float u0, float u1, float u2) {
                               const peers::PeerSample s = p->sample(wo, u0, u1, u2);
@@ -180,9 +188,7 @@ int main(int argc, char** argv) {
                     figures[s].ns, figures[s].rvar, product);
         if (out) out << samplers[s].name << ',' << model << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << product << '\n';
         if (measured_out && m.model() == ModelId::merl) {
-          const std::string& n = samplers[s].name;
-          const bool holds = n.rfind("brdfbake", 0) == 0 || n.rfind("tabulated", 0) == 0;  // the CDF is built at `section` bytes
-          measured_out << n << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << (holds ? section : 0) << '\n';
+          measured_out << samplers[s].name << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << held[s] << '\n';
         }
       }
       std::fflush(stdout);

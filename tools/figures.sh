@@ -50,7 +50,7 @@ else
   size=96 reference=16384 ladder="1 4 16 64 256" budgets="0.25 1" memory_nmax="1.3 1.5 2 3" memory_depth="4 5 6 7" memory_slices=90
   sphere_materials="ashikhmin beard-maxwell-gold blinn coupled cook-torrance he lafortune lewis phong poulin-fournier schlick-double strauss ward"
 fi
-samplers="rejection one-eval uniform cosine lobe-sphere lobe-hemisphere tabulated own"
+samplers="rejection one-eval uniform cosine lobe-sphere lobe-hemisphere factored adaptive-cdf tabulated piecewise-linear own"
 
 say "baking the paper's models and the measured materials"
 "$bin/brdfbake" bake "$root/examples/paper_models.json" -o "$work/paper.brdfbake" > "$work/bake.log" 2>&1
@@ -88,7 +88,7 @@ compare() {
       # shellcheck disable=SC2086
       if ! "$bin/brdfbake_render" "$library" "${common[@]}" --sampler "$s" $run --reference "$ref" --csv "$work/rows.csv" \
              > /dev/null 2> "$work/render.err"; then
-        grep -q "has no sampler of its own\|is for isotropic materials" "$work/render.err" && break
+        grep -q "has no sampler of its own\|peer is for isotropic materials" "$work/render.err" && break
         cat "$work/render.err" >&2; exit 1
       fi
     done

@@ -8,18 +8,12 @@
 #include "brdfbake/disk_map.h"
 #include "brdfbake/models.h"
 #include "brdfbake/models/gauss_legendre.h"
+#include "peer_common.h"
 
 namespace brdfbake::peers {
 namespace {
 
-constexpr float kPiF = float(kPi), kTwoPiF = float(2 * kPi), kInvPiF = float(kInvPi);
-
-float dot3(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 scaled(const Vec3& a, float k) { return {a.x * k, a.y * k, a.z * k}; }
-Vec3 plus(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 unit(const Vec3& a) { return scaled(a, 1 / std::sqrt(dot3(a, a))); }
-// wo reflected about the unit vector h.
-Vec3 reflect(const Vec3& wo, const Vec3& h) { return plus(scaled(h, 2 * dot3(wo, h)), scaled(wo, -1)); }
+using namespace detail;
 
 // The direction at polar angle (cos, sin) and azimuth φ about the unit axis n (Duff et al.
 // 2017's branchless orthonormal basis).
@@ -34,18 +28,6 @@ Vec3 about(const Vec3& n, float cos_t, float sin_t, float phi) {
 void elliptic_azimuth(float u, float a, float b, float* cos_phi, float* sin_phi) {
   const float turn = kTwoPiF * u, phi = std::atan2(a * std::sin(turn), b * std::cos(turn));
   *cos_phi = std::cos(phi), *sin_phi = std::sin(phi);
-}
-
-// A sample's weight from its density, with f from the material; not ok below the horizon or
-// where the density vanishes.
-PeerSample finish(const Material& m, const Vec3& wo, const Vec3& wi, float pdf) {
-  PeerSample s;
-  s.wi = wi;
-  if (!(wi.z > 0) || !(pdf > 0)) return s;
-  const Rgb f = m.eval(wo, wi);
-  const float k = wi.z / pdf;
-  s.pdf = pdf, s.weight = {f.r * k, f.g * k, f.b * k}, s.ok = true;
-  return s;
 }
 
 class Uniform : public Peer {
@@ -411,6 +393,7 @@ class TabulatedCdf : public Peer {
     for (int k = 0; k < slices_; ++k) build(k);
   }
   std::string name() const override { return "tabulated cdf " + std::to_string(n_) + "x" + std::to_string(n_); }
+  std::size_t bytes() const override { return sizeof(float) * (rows_.size() + cells_.size() + in_disk_.size()); }
   PeerSample sample(const Vec3& wo, float u0, float u1, float u2) const override {
     const int k = slice_of(wo);
     const float* rows = &rows_[std::size_t(k) * n_];
@@ -423,7 +406,7 @@ class TabulatedCdf : public Peer {
       const float x = -1 + (col + u2) * 2.0f / n_, y = -1 + (row + next(&state)) * 2.0f / n_;
       if (x * x + y * y < 1) {
         const Dir local = disk_to_direction(DiskMap::equal_area, x, y);
-        const Vec3 wi = to_caller(wo, {float(local.x), float(local.y), float(local.z)});
+        const Vec3 wi = Turn(wo).to_caller({float(local.x), float(local.y), float(local.z)});
         return finish(m_, wo, wi, pdf(wo, wi));
       }
       u0 = next(&state), u1 = next(&state), u2 = next(&state);
@@ -432,8 +415,8 @@ class TabulatedCdf : public Peer {
   }
   float pdf(const Vec3& wo, const Vec3& wi) const override {
     if (!(wi.z > 0)) return 0.0f;
-    const float rho = std::sqrt(wo.x * wo.x + wo.y * wo.y), c = rho > 0 ? wo.x / rho : 1.0f, s = rho > 0 ? wo.y / rho : 0.0f;
-    const Dir local{c * wi.x + s * wi.y, -s * wi.x + c * wi.y, wi.z};  // turned back to azimuth 0
+    const Vec3 turned = Turn(wo).to_table(wi);
+    const Dir local = to_dir(turned);
     double x, y;
     direction_to_disk(DiskMap::equal_area, local, &x, &y);
     const int col = std::clamp(int((x + 1) * 0.5 * n_), 0, n_ - 1), row = std::clamp(int((y + 1) * 0.5 * n_), 0, n_ - 1);
@@ -453,15 +436,7 @@ class TabulatedCdf : public Peer {
     *state = *state * 747796405u + 2891336453u;
     return float(*state >> 8) * 0x1p-24f;
   }
-  int slice_of(const Vec3& wo) const {
-    const float theta = std::acos(std::clamp(wo.z, 0.0f, 1.0f));
-    return std::min(int(theta / float(kPi / 2) * slices_ + 0.5f), slices_ - 1);
-  }
-  // wi from the slice's frame (azimuth 0) onto wo's azimuth.
-  static Vec3 to_caller(const Vec3& wo, const Vec3& local) {
-    const float rho = std::sqrt(wo.x * wo.x + wo.y * wo.y), c = rho > 0 ? wo.x / rho : 1.0f, s = rho > 0 ? wo.y / rho : 0.0f;
-    return {c * local.x - s * local.y, s * local.x + c * local.y, local.z};
-  }
+  int slice_of(const Vec3& wo) const { return nearest_elevation(wo, slices_); }
   void build(int k) {
     const double theta = k * (kPi / 2) / slices_, side = 2.0 / n_;
     const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))};

@@ -10,6 +10,9 @@
 //   beckmann visible normals   Cook–Torrance's own: Heitz & d'Eon 2014, as pbrt-v3 draws them
 //   ashikhmin-shirley lobe     the model's own half-vector sampling (Ashikhmin & Shirley 2000)
 //   tabulated cdf NxN          the paper's uniform CDF at a memory budget (tabulated_cdf)
+//   piecewise-linear NxN       pbrt-v4's PiecewiseLinear2D over the disk at a memory budget
+//   adaptive cdf               Lawrence et al. 2005's Douglas–Peucker-compressed cascaded CDFs
+//   factored JxK               Lawrence et al. 2004's non-negative factorisation in the half vector
 // The model's own samplers are mixed with cosine sampling of the diffuse term by the lobes'
 // albedos at the normal, as renderers do: the luminance of kd against that of ks (Blinn's
 // normalised lobe), of 2π ks / (n + 2) (Phong's cos^n), of ρs (Ward's), of ks F(1)
@@ -42,6 +45,8 @@ class Peer {
   virtual PeerSample sample(const Vec3& wo, float u0, float u1, float u2) const = 0;
   // The density sample() draws wi from; 0 below the horizon.
   virtual float pdf(const Vec3& wo, const Vec3& wi) const = 0;
+  // The bytes of tables it holds (0 for the analytic samplers).
+  virtual std::size_t bytes() const { return 0; }
 };
 
 // uniform, cosine and the two fitted cosine lobes for any material, and the model's own
@@ -53,6 +58,22 @@ std::vector<std::unique_ptr<Peer>> peers_for(const Material& material);
 // the baked file): a piecewise-constant 2D CDF over the disk per elevation slice. Isotropic
 // materials.
 std::unique_ptr<Peer> tabulated_cdf(const Material& material, std::size_t bytes);
+
+// pbrt-v4's PiecewiseLinear2D (Dupuy & Jakob 2018): g on an (N+1)² grid of vertices over the
+// equal-area disk per elevation slice, sampled by the marginal–conditional warp of its bilinear
+// interpolant, N chosen so that its tables take `bytes`. Isotropic materials.
+std::unique_ptr<Peer> piecewise_linear(const Material& material, std::size_t bytes);
+
+// Lawrence, Rusinkiewicz & Ramamoorthi 2005: per elevation slice a marginal CDF over
+// 1 − cos θi and a conditional over the azimuth, each compressed by Douglas–Peucker
+// (adaptive_cdf_peer.cpp). Isotropic materials.
+std::unique_ptr<Peer> adaptive_cdf(const Material& material);
+
+// Lawrence, Rusinkiewicz & Ramamoorthi 2004: f·cos in the half vector factored by NMF into
+// `j_terms` products of a function of θo and one of h, each of the latter into `k_terms`
+// products of 1D functions of θh and φh, sampled by their 1D CDFs (factored_peer.cpp; the
+// paper used J × K = 2 × 3, 2 × 1 and 2 × 2 for its jars). Isotropic materials.
+std::unique_ptr<Peer> factored(const Material& material, int j_terms = 2, int k_terms = 2);
 
 // pbrt-v4's SampleCosineHemisphere in float: Shirley's concentric map, then z = sqrt(1 − r²).
 Vec3 cosine_hemisphere(float u0, float u1);

@@ -4,7 +4,8 @@
 // objects (image.h), with the samples a pixel and the seconds they took. A row's model is the
 // object's model, "model/material" where the scene holds that model twice, "all" for the lot.
 // Usage: brdfbake_render LIBRARY.brdfbake [--scene spheres|jars] [--materials A,B,...]
-//          [--sampler rejection|one-eval|uniform|cosine|lobe-sphere|lobe-hemisphere|own|tabulated]
+//          [--sampler rejection|one-eval|uniform|cosine|lobe-sphere|lobe-hemisphere|own|tabulated|
+//                     piecewise-linear|adaptive-cdf|factored]
 //          [--samples N | --seconds S] [--width W] [--height H] [--threads T] [--bounces B]
 //          [--seed K] [--png F] [--exr F] [--exposure E] [--reference REF.exr] [--csv F] [--label L]
 #include <algorithm>
@@ -26,7 +27,8 @@ using namespace brdfbake;
 
 namespace {
 
-const std::vector<std::string> kSamplers = {"rejection", "one-eval", "uniform", "cosine", "lobe-sphere", "lobe-hemisphere", "own", "tabulated"};
+const std::vector<std::string> kSamplers = {"rejection", "one-eval", "uniform", "cosine", "lobe-sphere", "lobe-hemisphere", "own",
+                                           "tabulated", "piecewise-linear", "adaptive-cdf", "factored"};
 
 std::string model_name(ModelId id) {
   for (const compiler::ModelTable& t : compiler::model_tables())
@@ -43,9 +45,12 @@ std::unique_ptr<render::SurfaceSampler> make_sampler(const std::string& key, con
     *shown = "brdfbake " + key;
     return render::material_sampler(m);
   }
-  if (key == "tabulated") {
-    if (m.brdf().anisotropic()) throw std::runtime_error(std::string(m.name()) + ": the tabulated CDF is for isotropic materials");
-    auto p = peers::tabulated_cdf(m, library.stored_section_size(index));
+  if (key == "tabulated" || key == "piecewise-linear" || key == "adaptive-cdf" || key == "factored") {
+    if (m.brdf().anisotropic()) throw std::runtime_error(std::string(m.name()) + ": the " + key + " peer is for isotropic materials");
+    // The two grids take the memory the material's section takes in the file.
+    const std::size_t bytes = library.stored_section_size(index);
+    auto p = key == "tabulated" ? peers::tabulated_cdf(m, bytes) : key == "piecewise-linear" ? peers::piecewise_linear(m, bytes)
+           : key == "adaptive-cdf" ? peers::adaptive_cdf(m) : peers::factored(m);
     *shown = p->name();
     return render::peer_sampler(std::move(p));
   }
