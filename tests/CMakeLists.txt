@@ -22,6 +22,7 @@ add_executable(brdfbake_tests
   evaluation_image_test.cpp
   material_library_test.cpp
   measured_albedo_test.cpp
+  measured_half_test.cpp
   merl_test.cpp
   model_id_test.cpp
   model_stress_test.cpp

@@ -3,11 +3,12 @@
 // after sampling every slice of every material (64 samples a slice at the slice's own incident
 // direction, each with its pdf), divided by the materials; beside it the file's bytes a material,
 // and, over the same sweep, the mean rejection trials and ns a sample. Each file is measured in
-// a fresh process (this program again, with --measure). Without --file, four libraries are
+// a fresh process (this program again, with --measure). Without --file, five libraries are
 // baked first: 200 isotropic analytic materials (five models, tools/synthetic_library.h), the
 // brushed anisotropic Ward–Dür of examples/library.json, and one measured material on each of
 // two synthetic MERL-layout tables, smooth (its section compresses to 0.1 MB) and glossy with
-// bin noise (3.9 MB; a real table's takes ~11 MB); all at 90 elevations.
+// bin noise (3.9 MB; a real table's takes ~11 MB), the glossy one also at measured_precision
+// half; all at 90 elevations.
 // --csv FILE writes the rows as library,materials,file_bytes_per_material,resident_kib_per_material,
 // mean_trials,ns_per_sample (tools/figures.sh's memory.csv).
 // Usage: brdfbake_resident_benchmark [--file F...] [--csv FILE]
@@ -96,8 +97,11 @@ std::vector<Baked> bake_defaults(const std::filesystem::path& dir) {
   tools::write_measured_library((dir / "smooth.json").string(), "smooth.binary", 1);
   tools::write_synthetic_merl_file((dir / "glossy.binary").string(), "glossy");
   tools::write_measured_library((dir / "glossy.json").string(), "glossy.binary", 1);
+  std::ofstream((dir / "glossy_half.json").string())
+      << R"({ "defaults": { "measured_precision": "half" }, "materials": [ { "name": "m", "model": "merl", "file": "glossy.binary" } ] })" << "\n";
   for (const auto& [label, name] : {std::pair{"isotropic analytic", "analytic"}, {"anisotropic (brushed Ward-Duer)", "brushed"},
-                                    {"measured, smooth table", "smooth"}, {"measured, noisy glossy table", "glossy"}}) {
+                                    {"measured, smooth table", "smooth"}, {"measured, noisy glossy table", "glossy"},
+                                    {"measured, glossy, half precision", "glossy_half"}}) {
     const std::string file = (dir / (std::string(name) + ".brdfbake")).string();
     std::fprintf(stderr, "baking %s ...\n", name);
     compiler::bake_library(compiler::load_material_library((dir / (std::string(name) + ".json")).string(), {}), file, {});
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
   std::string one, csv;
   CLI::App app{"Resident memory of opened materials, every slice sampled"};
   app.add_option("--csv", csv, "Write the rows as CSV");
-  app.add_option("--file", files, "Baked files (default: three libraries baked first)")->check(CLI::ExistingFile);
+  app.add_option("--file", files, "Baked files (default: five libraries baked first)")->check(CLI::ExistingFile);
   app.add_option("--measure", one, "(internal) measure one file in this process");
   CLI11_PARSE(app, argc, argv);
   if (!one.empty()) return measure(one);

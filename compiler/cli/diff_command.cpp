@@ -102,11 +102,15 @@ MaterialDiff compare(const Material& a, const Material& b, std::size_t bytes_a, 
   if (da.model() != db.model()) d.model.push_back({"model", fb::EnumNameModel(da.model()), fb::EnumNameModel(db.model())});
   compare_maps(parameters_of(da), parameters_of(db), &d.parameters);
   compare_maps(settings_of(da), settings_of(db), &d.settings);
-  const auto* ma = da.measured_rgb();
-  const auto* mb = db.measured_rgb();
-  const bool same_table = (ma == nullptr) == (mb == nullptr) &&
-                          (ma == nullptr || (ma->size() == mb->size() && std::equal(ma->begin(), ma->end(), mb->begin())));
-  if (!same_table) d.measured.push_back({"measured table", ma ? std::to_string(ma->size()) + " values" : "(none)", mb ? "other values" : "(none)"});
+  auto same = [](const auto* x, const auto* y) {
+    return (x == nullptr) == (y == nullptr) && (x == nullptr || (x->size() == y->size() && std::equal(x->begin(), x->end(), y->begin())));
+  };
+  auto describe = [](const fb::MaterialData& m) {
+    if (m.measured_rgb()) return std::to_string(m.measured_rgb()->size()) + " values";
+    return m.measured_half() ? std::to_string(m.measured_half()->size()) + " half-precision values" : std::string("(none)");
+  };
+  if (!same(da.measured_rgb(), db.measured_rgb()) || !same(da.measured_half(), db.measured_half()))
+    d.measured.push_back({"measured table", describe(da), describe(db) == describe(da) ? "other values" : describe(db)});
   for (std::size_t s = 0; s < a.slice_count(); ++s) d.nodes[0] += a.slice_info(s).node_count, d.leaves[0] += a.slice_info(s).leaf_count;
   for (std::size_t s = 0; s < b.slice_count(); ++s) d.nodes[1] += b.slice_info(s).node_count, d.leaves[1] += b.slice_info(s).leaf_count;
   d.bytes[0] = bytes_a, d.bytes[1] = bytes_b;

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   b->add_option("--max-depth", bake.overrides.max_depth, "Quadtree depth limit")->check(CLI::Range(0, 8));
   b->add_option("--disk-map", bake.overrides.disk_map, "Disk parameterisation: equal_area (default) or projected (the paper's)")
       ->check(CLI::IsMember({"projected", "equal_area"}));
+  b->add_option("--measured-precision", bake.overrides.measured_precision, "Measured tables as float (default) or half (IEEE binary16)")
+      ->check(CLI::IsMember({"float", "half"}));
   // CLI::Range lets NaN through (every comparison with it is false); the library's rule does not.
   const CLI::Validator n_max_range(
       [](std::string& v) {

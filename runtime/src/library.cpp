@@ -259,12 +259,23 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   if (!(set->phi_period() >= 1e-6f) || !(set->phi_period() <= 6.2832f)) return "has an azimuthal period outside [1e-6, 2π]";
   if (!std::isfinite(set->phi_origin())) return "has a non-finite symmetry axis";
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
-  const float* measured = nullptr;
+  models::Merl measured;
   if (d.model() == fb::Model::merl) {
-    if (d.measured_rgb() == nullptr || d.measured_rgb()->size() != 3 * models::kMerlChannelSize) return "merl material without a complete measured table";
-    measured = d.measured_rgb()->data();
-    for (std::size_t i = 0; i < 3 * models::kMerlChannelSize; ++i)
-      if (!finite_nonnegative(measured[i])) return "measured table has a negative or non-finite value at index " + std::to_string(i);
+    constexpr std::size_t kValues = 3 * models::kMerlChannelSize;
+    const auto* rgb = d.measured_rgb();
+    const auto* half = d.measured_half();
+    if ((rgb == nullptr) == (half == nullptr)) return "merl material without exactly one measured table (float or half)";
+    if ((rgb ? rgb->size() : half->size()) != kValues) return "merl material without a complete measured table";
+    if (rgb != nullptr) {
+      measured.rgb = rgb->data();
+      for (std::size_t i = 0; i < kValues; ++i)
+        if (!finite_nonnegative(measured.rgb[i])) return "measured table has a negative or non-finite value at index " + std::to_string(i);
+    } else {
+      measured.rgb_half = half->data();
+      for (std::size_t i = 0; i < kValues; ++i)  // sign bit clear, exponent field below 31
+        if ((measured.rgb_half[i] & 0x8000u) != 0 || (measured.rgb_half[i] & 0x7c00u) == 0x7c00u)
+          return "measured half-precision table has a negative or non-finite value at index " + std::to_string(i);
+    }
   }
   const auto* coef = d.coefficients();
   if (!BrdfModel::from_coefficients(static_cast<ModelId>(d.model()), coef ? coef->data() : nullptr, coef ? coef->size() : 0,

@@ -64,6 +64,7 @@ BakeKey bake_key(const MaterialSpec& spec) {
   h.value(spec.azimuths.symmetry.mirror);
   h.value(spec.azimuths.symmetry.origin);
   h.value(spec.measured_digest);
+  h.value(spec.measured_half);  // a table exact in half precision has the same digest either way
   return h.digest();
 }
 

@@ -82,6 +82,12 @@ void read_settings(const Map& m, BakeSettings* s, const std::string& label) {
     s->n_max = number(m["n_max"], label, "n_max");
     if (!valid_n_max(s->n_max)) throw InputError(label + ": 'n_max' must be in (1, 1000]");
   }
+  if (has(m, "measured_precision")) {
+    if (!m["measured_precision"].IsString()) throw InputError(label + ": 'measured_precision' must be a string");
+    s->measured_precision = m["measured_precision"].AsString().str();
+  }
+  if (s->measured_precision != "float" && s->measured_precision != "half")
+    throw InputError(label + ": 'measured_precision' = '" + s->measured_precision + "' is not one of: float, half");
 }
 
 void apply(const SettingOverrides& o, BakeSettings* s) {
@@ -93,6 +99,7 @@ void apply(const SettingOverrides& o, BakeSettings* s) {
   }
   if (o.phi_slices) s->phi_slices = *o.phi_slices;
   if (o.disk_map) s->disk_map = *o.disk_map;
+  if (o.measured_precision) s->measured_precision = *o.measured_precision;
 }
 
 // A number or an RGB triple [r, g, b], each component in the parameter's range.
@@ -216,12 +223,14 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
   spec.name = m["name"].AsString().str();
   label += " '" + spec.name + "'";
   spec.label = label;
-  require_known_keys(m, {"name", "model", "params", "file", "slices", "phi_slices", "max_depth", "n_max", "disk_map"}, label, "key");
+  require_known_keys(m, {"name", "model", "params", "file", "slices", "phi_slices", "max_depth", "n_max", "disk_map", "measured_precision"}, label,
+                    "key");
   if (!has(m, "model") || !m["model"].IsString()) throw InputError(label + ": entry needs a string 'model'");
   spec.model_name = m["model"].AsString().str();
   const ModelTable* table = find_model_table(spec.model_name);
   if (!table) throw InputError(label + ": unknown model '" + spec.model_name + "' (known: " + model_names() + ")");
   spec.model = table->model;
+  if (has(m, "measured_precision") && spec.model != ModelId::merl) throw InputError(label + ": 'measured_precision' is only for merl materials");
   if (has(m, "file") && spec.model != ModelId::merl) throw InputError(label + ": 'file' is only for merl materials");
   Map params = Map::EmptyMap();
   const bool has_params = has(m, "params");
@@ -238,7 +247,9 @@ MaterialSpec read_material(const Reference& r, size_t index, const BakeSettings&
     const std::filesystem::path file(spec.parameters[0].text);
     const std::filesystem::path base = std::filesystem::path(path).parent_path();
     spec.measured_path = file.is_absolute() ? file.string() : (base / file).string();
+    spec.measured_half = spec.settings.measured_precision == "half";
     spec.measured_rgb = read_merl_file(spec.measured_path, label);
+    if (spec.measured_half) round_table_to_half(&spec.measured_rgb, spec.measured_path, label);
     spec.measured_digest = digest_of(spec.measured_rgb);
   }
   const BrdfModel brdf = make_brdf(spec);
@@ -276,7 +287,7 @@ std::vector<MaterialSpec> load_material_library(const std::string& path, const S
   if (has(top, "defaults")) {
     if (!top["defaults"].IsMap()) throw InputError(path + ": 'defaults' must be an object");
     const Map d = top["defaults"].AsMap();
-    require_known_keys(d, {"slices", "phi_slices", "max_depth", "n_max", "disk_map"}, path + ": defaults", "key");
+    require_known_keys(d, {"slices", "phi_slices", "max_depth", "n_max", "disk_map", "measured_precision"}, path + ": defaults", "key");
     read_settings(d, &defaults, path + ": defaults");
   }
   if (!has(top, "materials") || !top["materials"].IsVector()) throw InputError(path + ": needs a 'materials' array");
@@ -297,6 +308,7 @@ std::vector<MaterialSpec> load_material_library(const std::string& path, const S
 std::vector<float> load_measured_table(const MaterialSpec& spec) {
   if (spec.model != ModelId::merl) return {};
   std::vector<float> table = read_merl_file(spec.measured_path, spec.label);
+  if (spec.measured_half) round_table_to_half(&table, spec.measured_path, spec.label);
   if (digest_of(table) != spec.measured_digest)
     throw InputError(spec.label + ": measured file " + spec.measured_path + " changed after the library was read");
   return table;

@@ -51,6 +51,35 @@ std::vector<float> read_merl_file(const std::string& path, const std::string& la
   return rgb;
 }
 
+std::uint16_t float_to_half(float f) {
+  if (!(f <= 65504.0f)) return 0x7c00u;
+  if (!(f > 0)) return 0;
+  // The largest half not above f, then the nearer of it and the next (ties to the even one).
+  std::uint16_t low;
+  if (f < 0x1p-14f) {
+    low = static_cast<std::uint16_t>(f * 0x1p24f);  // subnormal steps of 2^-24, exact in float
+  } else {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    low = static_cast<std::uint16_t>((((bits >> 23) - 112u) << 10) | ((bits >> 13) & 0x3ffu));
+  }
+  if (low == 0x7bffu) return low;
+  const float below = models::half_to_float(low), above = models::half_to_float(static_cast<std::uint16_t>(low + 1));
+  if (f - below < above - f) return low;
+  if (f - below > above - f) return static_cast<std::uint16_t>(low + 1);
+  return (low & 1u) ? static_cast<std::uint16_t>(low + 1) : low;
+}
+
+void round_table_to_half(std::vector<float>* rgb, const std::string& path, const std::string& label) {
+  for (std::size_t i = 0; i < rgb->size(); ++i) {
+    const std::uint16_t h = float_to_half((*rgb)[i]);
+    if (h == 0x7c00u)
+      throw InputError(label + ": measured file '" + path + "' has a value (" + std::to_string((*rgb)[i]) + ", scaled) above 65504 at entry " +
+                       std::to_string(i) + " (" + bin_name(i) + "): measured_precision half cannot hold it");
+    (*rgb)[i] = models::half_to_float(h);
+  }
+}
+
 void write_merl_file(const std::string& path, const std::vector<double>& unscaled_rgb) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   const std::int32_t dims[3] = {models::kMerlThetaH, models::kMerlThetaD, models::kMerlPhiD};

@@ -11,6 +11,7 @@
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/checksums.h"
+#include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/file_layout.h"
 #include "brdfbake/section_filter.h"
 #include "brdfbake/runtime.h"
@@ -56,6 +57,7 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
   h.add_value(spec.azimuths.symmetry.origin);
   h.add_value(static_cast<std::uint8_t>(spec.disk_map));
   h.add_value(spec.measured_digest);
+  h.add_value(spec.measured_half);
   return h.value();
 }
 
@@ -80,10 +82,15 @@ MaterialSection serialize_material(const MaterialSpec& spec, const std::vector<f
       static_cast<float>(spec.azimuths.symmetry.period), static_cast<std::uint8_t>(spec.settings.max_depth),
       static_cast<float>(spec.settings.n_max), static_cast<std::uint16_t>(EvaluationImage::resolution_for(spec.settings.max_depth)),
       static_cast<fb::DiskMap>(spec.disk_map), spec.azimuths.symmetry.mirror, static_cast<float>(spec.azimuths.symmetry.origin));
-  const auto table = measured.empty() ? 0 : b.CreateVector(measured);
+  // A half-precision table was rounded when it was loaded: each value converts exactly.
+  std::vector<std::uint16_t> halves;
+  if (spec.measured_half)
+    for (float v : measured) halves.push_back(float_to_half(v));
+  const auto table = measured.empty() || spec.measured_half ? 0 : b.CreateVector(measured);
+  const auto half_table = halves.empty() ? 0 : b.CreateVector(halves);
   const auto root = fb::CreateMaterialData(b, b.CreateString(spec.name), static_cast<fb::Model>(spec.model),
                                            b.CreateVector(spec.coefficients), b.CreateVector(params), settings,
-                                           b.CreateVector(slice_offsets), table, evaluations);
+                                           b.CreateVector(slice_offsets), table, evaluations, half_table);
   b.Finish(root);
 
   MaterialSection out;

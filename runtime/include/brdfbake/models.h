@@ -235,6 +235,8 @@ class BrdfModel {
   // Builds the model from the coefficient vector stored in a baked file (layout documented in
   // each models/*.h). Returns false when the count or a value does not fit the model.
   static bool from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb, BrdfModel* out);
+  // The same with the measured table as models::Merl holds it (float or half precision).
+  static bool from_coefficients(ModelId id, const double* c, std::size_t n, const models::Merl& measured, BrdfModel* out);
 
   ModelId id() const { return id_; }
   // True when f(wi, wo) depends on the azimuth of wo, not only on the angle between azimuths.
@@ -331,6 +333,11 @@ class BrdfModel {
 
 inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const float* measured_rgb,
                                          BrdfModel* out) {
+  return from_coefficients(id, c, n, models::Merl{measured_rgb, nullptr}, out);
+}
+
+inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_t n, const models::Merl& measured,
+                                         BrdfModel* out) {
   if (static_cast<int>(id) >= kModelCount) return false;
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(c[i])) return false;
@@ -338,8 +345,8 @@ inline bool BrdfModel::from_coefficients(ModelId id, const double* c, std::size_
   m.id_ = id;
   bool ok = false;
   if (id == ModelId::merl) {
-    ok = n == 0 && measured_rgb != nullptr;
-    m.merl_.table = models::Merl{measured_rgb};
+    ok = n == 0 && (measured.rgb != nullptr || measured.rgb_half != nullptr);
+    m.merl_.table = measured;
   } else {
     ok = visit_member(m, [&](auto& channels) {
       if constexpr (std::is_same_v<std::decay_t<decltype(channels)>, models::MerlChannels>) {

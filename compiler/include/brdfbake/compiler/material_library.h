@@ -27,6 +27,7 @@ struct BakeSettings {
   int max_depth = 5;       // quadtree depth limit (paper default 5)
   double n_max = 2.0;      // split while n_max · I / V < 1 (paper default 2)
   std::string disk_map = "equal_area";  // or "projected", the paper's map (runtime/.../disk_map.h)
+  std::string measured_precision = "float";  // or "half": a merl table stored in IEEE half precision
 };
 
 // n_max's range, (1, 1000]: at 1 no leaf could ever stop splitting; NaN is refused.
@@ -36,7 +37,7 @@ inline bool valid_n_max(double n_max) { return n_max > 1 && n_max <= 1000; }
 struct SettingOverrides {
   std::optional<int> theta_slices, phi_slices, max_depth;
   std::optional<double> n_max;
-  std::optional<std::string> disk_map;
+  std::optional<std::string> disk_map, measured_precision;
 };
 
 // One parameter as the library gave it, or its default.
@@ -74,7 +75,9 @@ struct MaterialSpec {
   AzimuthSlices azimuths;             // incident azimuths baked (one for isotropic materials)
   DiskMap disk_map = DiskMap::equal_area;  // resolved from settings.disk_map
   std::string measured_path;          // merl: resolved path of the measured file
-  std::vector<float> measured_rgb;    // merl: the loaded table (empty if let go: MeasuredTables)
+  std::vector<float> measured_rgb;    // merl: the loaded table (empty if let go: MeasuredTables),
+                                      // rounded to half precision where measured_half
+  bool measured_half = false;         // merl with settings.measured_precision "half"
   std::array<std::uint64_t, 2> measured_digest{};  // merl: XXH3-128 of the table's values
   std::string label;                  // "FILE: materials[i] 'name'" for messages
 };

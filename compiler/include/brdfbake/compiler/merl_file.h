@@ -15,6 +15,15 @@ inline constexpr std::uint64_t kMerlFileBytes = 12 + 3ull * 90 * 90 * 180 * 8;  
 // with `label`) on a missing file, a wrong size or dimensions, or a NaN/Inf entry.
 std::vector<float> read_merl_file(const std::string& path, const std::string& label);
 
+// The IEEE 754 binary16 number nearest to f (ties to even), for finite f in [0, 65504]; 0x7c00
+// (infinity) above. models::half_to_float (runtime/include/brdfbake/models/merl.h) inverts it.
+std::uint16_t float_to_half(float f);
+
+// Rounds every value of a loaded table to its nearest half-precision number (measured_precision
+// half), so that the bake samples exactly the lookup the file will hold. Throws InputError
+// (prefixed with `label`, naming `path` and the entry) for a value above 65504, the largest half.
+void round_table_to_half(std::vector<float>* rgb, const std::string& path, const std::string& label);
+
 // Writes a table (3 planar channels of unscaled values) in the MERL layout; for tests and tools.
 void write_merl_file(const std::string& path, const std::vector<double>& unscaled_rgb);
 

@@ -4,11 +4,14 @@
 //   φd folded to [0, π) (reciprocity), bin = int(φd / π · 180), each clamped to its range
 //   (and φd within 1e-12 of π taken as 0: see merl_bin).
 // The table is 3 planar channels of 90 · 90 · 180 values, already scaled by the reader's
-// 1/1500, 1.15/1500, 1.66/1500, with unmeasured (negative) entries set to 0.
+// 1/1500, 1.15/1500, 1.66/1500, with unmeasured (negative) entries set to 0; as floats, or as
+// IEEE 754 half-precision numbers where the material was baked with measured_precision half.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include "brdfbake/vec.h"
 
 namespace brdfbake::models {
@@ -57,16 +60,34 @@ inline std::size_t merl_index(const Dir& wi, const Dir& wo) {
   return merl_offset(b.theta_h, b.theta_d, b.phi_d);
 }
 
+// The float value of an IEEE 754 binary16 number that is finite (exponent field below 31),
+// exactly: zero and subnormals are the mantissa times 2^-24, normals move their exponent and
+// mantissa into a float's fields.
+inline float half_to_float(std::uint16_t h) {
+  const std::uint32_t sign = std::uint32_t(h & 0x8000u) << 16, exponent = (h >> 10) & 0x1fu, mantissa = h & 0x3ffu;
+  if (exponent == 0) return (sign ? -1.0f : 1.0f) * float(mantissa) * 0x1p-24f;
+  const std::uint32_t bits = sign | ((exponent + 112u) << 23) | (mantissa << 13);
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
 struct Merl {
-  const float* rgb = nullptr;  // 3 * kMerlChannelSize values, borrowed
+  const float* rgb = nullptr;            // 3 * kMerlChannelSize values, borrowed; or
+  const std::uint16_t* rgb_half = nullptr;  // the same in half precision (finite, non-negative)
 
   Rgb eval_rgb(const Dir& wi, const Dir& wo) const {
-    if (wi.z <= 0 || wo.z <= 0 || rgb == nullptr) return {};
+    if (wi.z <= 0 || wo.z <= 0 || (rgb == nullptr && rgb_half == nullptr)) return {};
     return rgb_at(merl_index(wi, wo));
   }
   double eval(const Dir& wi, const Dir& wo) const { return luminance(eval_rgb(wi, wo)); }
   // The bin at `offset` (merl_offset) and its luminance: what eval_rgb and eval return for its pairs.
-  Rgb rgb_at(std::size_t offset) const { return {rgb[offset], rgb[offset + kMerlChannelSize], rgb[offset + 2 * kMerlChannelSize]}; }
+  Rgb rgb_at(std::size_t offset) const {
+    if (rgb_half != nullptr)
+      return {half_to_float(rgb_half[offset]), half_to_float(rgb_half[offset + kMerlChannelSize]),
+              half_to_float(rgb_half[offset + 2 * kMerlChannelSize])};
+    return {rgb[offset], rgb[offset + kMerlChannelSize], rgb[offset + 2 * kMerlChannelSize]};
+  }
   double luminance_at(std::size_t offset) const { return luminance(rgb_at(offset)); }
 };
 
