@@ -108,7 +108,7 @@ cp "$work/rows.csv" "$table2"
 say "pictures"
 picture() {  # picture NAME LIBRARY SCENE MATERIALS WIDTH HEIGHT
   "$bin/brdfbake_render" "$work/$2.brdfbake" --scene "$3" ${4:+--materials "$4"} --width "$5" --height "$6" \
-    --samples $((reference / 4)) --png "$out/render_$1.png" --exr "$out/render_$1.exr" --quiet > /dev/null
+    --samples $((reference / 16)) --png "$out/render_$1.png" --exr "$out/render_$1.exr" --quiet > /dev/null
 }
 picture spheres paper spheres "" $((size * 4)) $((size * 4))
 picture jars paper jars beard-maxwell-gold,he,blinn $((size * 6)) $((size * 4))

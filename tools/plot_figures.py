@@ -37,7 +37,8 @@ def main():
     if not data:
         sys.exit(f"{sys.argv[1]}: no rows to plot")
     samplers = sorted({s for p in data.values() for s in p})
-    style = {s: (f"C{i % 10}", "os^vDpx*h+"[i % 10]) for i, s in enumerate(samplers)}
+    palette = plt.get_cmap("tab20").colors  # 20 distinct colours: more samplers than the default 10
+    style = {s: (palette[(2 * i) % 20 + (i >= 10)], "os^vDpx*h+<>"[i % 12]) for i, s in enumerate(samplers)}
     columns = min(4, len(data))
     rows = math.ceil(len(data) / columns)
     fig, axes = plt.subplots(rows, columns, figsize=(4 * columns, 3.3 * rows), squeeze=False)
