@@ -33,13 +33,24 @@ const EdgeTables& edge_tables() {
   return t;
 }
 
-// A point of a ring where the bin changes: its azimuth φ, the antiderivative of the ring's
-// integrand there, and which index (kThetaD, kPhiD, kAbove: wi above the horizon) becomes `after`.
+// A point of a ring where the bin changes: its azimuth φ ∈ (0, π] as (sin φ, cos φ) — on that
+// half cos φ falls as φ grows, so −cos φ orders the cuts without the angle — and which index
+// (kThetaD, kPhiD, kAbove: wi above the horizon) becomes `after`.
 enum Index { kThetaD = 0, kPhiD = 1, kAbove = 2, kNothing = 3 };
 struct Cut {
-  double phi, g;
+  double s, c;
   int what, after;
 };
+
+// The angle from (s0, c0) to (s1, c1), both on the upper half circle and in that order. A
+// ring's cuts are ~0.01 rad apart, where asin's series of the cross product to x⁹ is exact to
+// rounding (the next term, 63x¹¹/2816, is below 1e-16 for |x| < 0.04); atan2 elsewhere.
+double angle_between(double s0, double c0, double s1, double c1) {
+  const double x = s1 * c0 - c1 * s0, y = c1 * c0 + s1 * s0;
+  if (!(std::fabs(x) < 0.04 && y > 0)) return std::atan2(x, y);
+  const double x2 = x * x;
+  return x * (1 + x2 * (1.0 / 6 + x2 * (3.0 / 40 + x2 * (5.0 / 112 + x2 * (35.0 / 1152)))));
+}
 
 // The integral over one ring of half vectors, h = (sin θh cos φ, sin θh sin φ, cos θh), for
 // wo = (sin θo, 0, cos θo). With k = wo·h = b + a cos φ (a = sin θo sin θh, b = cos θo cos θh):
@@ -52,7 +63,7 @@ class Ring {
  public:
   Ring(const models::Merl& table, double theta_o, double theta_h)
       : table_(table), so_(std::sin(theta_o)), co_(std::cos(theta_o)), sh_(std::sin(theta_h)), ch_(std::cos(theta_h)),
-        a_(so_ * sh_), b_(co_ * ch_),
+        a_(so_ * sh_), b_(co_ * ch_), linear_part_(4 * sh_ * (2 * ch_ * (b_ * b_ + 0.5 * a_ * a_) - co_ * b_)),
         theta_h_bin_(std::clamp(int(std::sqrt(theta_h / (kPi / 2)) * models::kMerlThetaH), 0, models::kMerlThetaH - 1)) {}
 
   // ∫ f(wi, wo) cos θi · 4 (wo·h) sin θh dφ over φ ∈ (−π, π]; adds the pieces looked up. The
@@ -61,17 +72,20 @@ class Ring {
   // each piece counts both bins.
   double integral(std::vector<Cut>* cuts, std::uint64_t* evaluations) const {
     collect_cuts(cuts);
-    State state = state_at(0.5 * cuts->front().phi);
-    double total = 0, g_previous = 0;  // the antiderivative is 0 at φ = 0
+    // The first piece's indices at its middle, the half angle of its end.
+    const double c_first = cuts->front().c;
+    State state = state_at(std::sqrt(std::max(0.0, 0.5 * (1 - c_first))), std::sqrt(std::max(0.0, 0.5 * (1 + c_first))));
+    double total = 0, s_previous = 0, c_previous = 1, t_previous = 0;  // from φ = 0
     for (const Cut& cut : *cuts) {
+      const double t = periodic_part(cut.s, cut.c);
       if (state.index[kAbove]) {
         const std::size_t row = models::merl_offset(theta_h_bin_, state.index[kThetaD], 0);
         const int mirror = so_ > 0 ? models::kMerlPhiD - 1 - state.index[kPhiD] : state.index[kPhiD];
         const double f = table_.luminance_at(row + state.index[kPhiD]) + table_.luminance_at(row + mirror);
-        total += f * (cut.g - g_previous);
+        total += f * (linear_part_ * angle_between(s_previous, c_previous, cut.s, cut.c) + t - t_previous);
         *evaluations += 2;
       }
-      g_previous = cut.g;
+      s_previous = cut.s, c_previous = cut.c, t_previous = t;
       if (cut.what != kNothing) state.index[cut.what] = cut.after;
     }
     return total;
@@ -83,11 +97,12 @@ class Ring {
     int index[3];
   };
 
-  // The indices at φ, by the formulas above: for wi above the horizon, what models::merl_bin
-  // finds (below it, where the reader's angles differ, they only seed the pieces that follow).
-  State state_at(double phi) const {
-    const double k = b_ + a_ * std::cos(phi);
-    const double x = co_ * sh_ - so_ * ch_ * std::cos(phi), y = so_ * std::sin(phi);
+  // The indices at φ = atan2(s, c), by the formulas above: for wi above the horizon, what
+  // models::merl_bin finds (below it, where the reader's angles differ, they only seed the
+  // pieces that follow).
+  State state_at(double sin_phi, double cos_phi) const {
+    const double k = b_ + a_ * cos_phi;
+    const double x = co_ * sh_ - so_ * ch_ * cos_phi, y = so_ * sin_phi;
     double psi = std::atan2(y, x);
     if (psi < 0) psi += kPi;
     if (psi > kPi - models::kMerlFoldSnap) psi = 0;  // as merl_bin folds
@@ -98,10 +113,7 @@ class Ring {
     return s;
   }
 
-  void add(std::vector<Cut>* cuts, double s, double c, int what, int after) const {
-    const double phi = std::atan2(s, c);
-    cuts->push_back({phi, antiderivative(phi, s, c), what, after});
-  }
+  static void add(std::vector<Cut>* cuts, double s, double c, int what, int after) { cuts->push_back({s, c, what, after}); }
 
   // Every φ in (0, π) where an index changes, sorted, closed by φ = π.
   void collect_cuts(std::vector<Cut>* cuts) const {
@@ -118,8 +130,8 @@ class Ring {
     }
     if (so_ > 0)
       for (int j = 1; j < models::kMerlPhiD; ++j) add_phi_d_roots(cuts, e.cos_phi_d[j], e.sin_phi_d[j], j);
-    std::sort(cuts->begin(), cuts->end(), [](const Cut& p, const Cut& q) { return p.phi < q.phi; });
-    cuts->push_back({kPi, antiderivative(kPi, 0.0, -1.0), kNothing, 0});
+    std::sort(cuts->begin(), cuts->end(), [](const Cut& p, const Cut& q) { return p.c > q.c; });  // φ ascending
+    cuts->push_back({0.0, -1.0, kNothing, 0});  // φ = π
   }
 
   // ψ ≡ e (mod π) where Y cos e − X sin e = A sin φ + B cos φ − C = 0: (sin φ, cos φ) =
@@ -141,15 +153,12 @@ class Ring {
     }
   }
 
-  // ∫ 4 sin θh k (2 k cos θh − cos θo) dφ from 0 to φ (sin φ = s, cos φ = c), with
-  // ∫ k = bφ + a sin φ and ∫ k² = b²φ + 2ab sin φ + a² (φ + sin φ cos φ) / 2.
-  double antiderivative(double phi, double s, double c) const {
-    const double k1 = b_ * phi + a_ * s, k2 = b_ * b_ * phi + 2 * a_ * b_ * s + 0.5 * a_ * a_ * (phi + s * c);
-    return 4 * sh_ * (2 * ch_ * k2 - co_ * k1);
-  }
+  // ∫ 4 sin θh k (2 k cos θh − cos θo) dφ from 0 to φ, with ∫ k = bφ + a sin φ and
+  // ∫ k² = b²φ + 2ab sin φ + a² (φ + sin φ cos φ) / 2, is linear_part_ · φ + periodic_part(sin φ, cos φ).
+  double periodic_part(double s, double c) const { return 4 * sh_ * s * (2 * ch_ * (2 * a_ * b_ + 0.5 * a_ * a_ * c) - co_ * a_); }
 
   const models::Merl& table_;
-  double so_, co_, sh_, ch_, a_, b_;
+  double so_, co_, sh_, ch_, a_, b_, linear_part_;
   int theta_h_bin_;
 };
 
