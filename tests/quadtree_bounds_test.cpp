@@ -12,6 +12,7 @@
 #include "brdfbake/slice_half.h"
 #include "brdfbake/random.h"
 #include "brdfbake/slice_incident.h"
+#include "brdfbake/compiler/bake.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -33,11 +34,10 @@ double leaf_integral(const Material& m, DiskMap map, const Dir& wo, const fb::Le
 
 class Bounds : public ::testing::TestWithParam<CatalogueEntry> {};
 
-TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
-  const CatalogueEntry& c = GetParam();
-  TempDir dir;
-  auto lib = open_library(bake_json(dir, library_json({c.json}, R"({"slices": 30})")));
-  const Material& m = lib->material(0);
+// The slices of `m`: every probe is within its leaf's bound, every leaf lies in its square, the
+// mean trials stay under n_max where the depth allows it, and (`split_only`: baked without
+// merging leaves back) every leaf above the depth limit accepts at least 1/n_max of its trials.
+void check_slices(const Material& m, const CatalogueEntry& c, bool split_only) {
   const auto* data = flatbuffers::GetRoot<fb::MaterialData>(m.section_data());
   const auto map = static_cast<DiskMap>(data->settings()->disk_map());
   const double n_max = data->settings()->n_max();
@@ -79,7 +79,7 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
       // leaf above the depth limit must accept at least 1/n_max of its trials, up to 5 % for
       // the difference between this rule and the builder's evaluation image.
       const double integral = leaf_integral(m, map, wo, *leaf);
-      if (volume > 0 && n_max * integral * 1.05 < volume) {
+      if (split_only && volume > 0 && n_max * integral * 1.05 < volume) {
         EXPECT_EQ(leaf_depth[i], max_depth) << c.name << " θ=" << s->theta() << " leaf " << i << ": above the depth limit it accepts less than 1/n_max";
       }
       if (volume > 0 && n_max * integral < volume * 1.05 && leaf_depth[i] == max_depth) depth_limited = true;
@@ -106,7 +106,7 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
           ++probes;
           EXPECT_LE(g, double(leaf->bound())) << c.name << " θ=" << s->theta() << " leaf " << i << " of " << s->leaves()->size() << " at (" << x << ", " << y << ") rect " << fb::leaf_x0(*leaf) << " " << fb::leaf_y0(*leaf) << " " << fb::leaf_width(*leaf) << " " << fb::leaf_height(*leaf);
         });
-        if (HasFailure()) return;
+        if (::testing::Test::HasFailure()) return;
       }
     }
     if (s->integral() == 0) {  // f = 0 at every wi (a horizon lobe at normal incidence): nothing to pick
@@ -119,6 +119,30 @@ TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
     }
   }
   EXPECT_GT(probes, 2000u * data->slices()->size());  // those near the sides fall outside the disk more often
+}
+
+TEST_P(Bounds, NoProbeExceedsItsLeafBoundAndTrialsStayUnderNMax) {
+  const CatalogueEntry& c = GetParam();
+  TempDir dir;
+  auto lib = open_library(bake_json(dir, library_json({c.json}, R"({"slices": 30})")));
+  // The same bake without merging leaves back: the split alone, whose leaves each meet n_max.
+  std::vector<compiler::MaterialSpec> specs = compiler::load_material_library(dir.path("library.json"), {});
+  for (compiler::MaterialSpec& spec : specs) spec.settings.merge_budget = 0;
+  compiler::bake_library(specs, dir.path("split.brdfbake"), {});
+  auto split = open_library(dir.path("split.brdfbake"));
+  check_slices(split->material(0), c, true);
+  check_slices(lib->material(0), c, false);
+  if (HasFailure()) return;
+  // Merging costs at most merge_budget of each slice's envelope.
+  const double budget = compiler::BakeSettings{}.merge_budget;
+  std::uint32_t leaves = 0, split_leaves = 0;
+  for (std::size_t k = 0; k < lib->material(0).slice_count(); ++k) {
+    const SliceInfo merged = lib->material(0).slice_info(k), alone = split->material(0).slice_info(k);
+    EXPECT_LE(merged.envelope, alone.envelope * (1 + budget) * (1 + 1e-6)) << c.name << " slice " << k;
+    EXPECT_GE(merged.envelope, alone.envelope * (1 - 1e-6)) << c.name << " slice " << k;
+    leaves += merged.leaf_count, split_leaves += alone.leaf_count;
+  }
+  EXPECT_LE(leaves, split_leaves) << c.name;
 }
 
 // Lafortune lobes with cz < 0, alive only in a band along the horizon (compiler::hugs_horizon):

@@ -58,6 +58,7 @@ BakeKey bake_key(const MaterialSpec& spec) {
   h.value(spec.settings.phi_slices);
   h.value(spec.settings.max_depth);
   h.value(spec.settings.n_max);
+  h.value(spec.settings.merge_budget);
   h.value(static_cast<std::uint8_t>(spec.disk_map));
   h.value(spec.azimuths.count);
   h.value(spec.azimuths.symmetry.period);

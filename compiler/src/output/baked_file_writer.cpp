@@ -51,6 +51,7 @@ std::uint64_t content_hash(const MaterialSpec& spec) {
   h.add_value(spec.settings.phi_slices);
   h.add_value(spec.settings.max_depth);
   h.add_value(spec.settings.n_max);
+  h.add_value(spec.settings.merge_budget);
   h.add_value(spec.azimuths.count);
   h.add_value(spec.azimuths.symmetry.period);
   h.add_value(spec.azimuths.symmetry.mirror);

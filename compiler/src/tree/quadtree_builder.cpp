@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <queue>
+#include <tuple>
 #include <unordered_map>
 
 #include "brdfbake/leaf_rect.h"
@@ -99,6 +101,107 @@ void keep_half(fb::SliceHalf half, BuiltSlice* s) {
   s->leaves = std::move(leaves);
   s->envelope = 2 * kept;
   s->half = half;
+}
+
+
+// Merges four sibling leaves back into their parent, cheapest first, while the slice's envelope
+// grows by at most settings.merge_budget of itself and stays within n_max of the integral. Exactness
+// holds: the parent's bound is its children's largest, which bounds g on the parent's
+// rectangle (a point of it in a child's square but outside that child's rectangle is off the
+// disk, where g is 0). The split rule asks each leaf alone to accept 1/n_max of its trials, so
+// it splits the disk's rim, where g is small, as finely as the peak; merging back what costs the
+// envelope least removes those leaves (docs/performance.md): mostly the rim's, split to the
+// depth limit because g falls to 0 there. The root stays split, and a half slice's mirror
+// links stay where they are. `integral_kept`: the kept side's share of the integral.
+void merge_cheap_leaves(const EvaluationImage& image, const BakeSettings& settings, double integral_kept, BuiltSlice* s) {
+  const std::size_t n = s->nodes.size();
+  if (!(settings.merge_budget > 0) || n < 5 || (s->nodes[0].link() & kLeafLinkBit)) return;
+  std::vector<PendingNode> square(n);   // each node's square
+  std::vector<std::uint32_t> parent(n, 0);
+  std::vector<char> is_leaf(n, 0);
+  std::vector<fb::Leaf> leaf_of(n, fb::Leaf(0, 0, 0, 0, 0.0f));
+  square[0] = {0, 0, 0, 0};
+  double kept = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {  // parents come before their children
+    const std::uint32_t link = s->nodes[i].link();
+    if (link == fb::kMirrorLink) continue;
+    if (link & kLeafLinkBit) {
+      is_leaf[i] = 1, leaf_of[i] = s->leaves[link & ~kLeafLinkBit], kept += fb::leaf_volume(leaf_of[i]);
+      continue;
+    }
+    for (std::uint32_t c = 0; c < 4; ++c) {
+      square[link + c] = {link + c, square[i].depth + 1, 2 * square[i].ix + int(c & 1), 2 * square[i].iy + int(c >> 1)};
+      parent[link + c] = i;
+    }
+  }
+  // The parent's leaf if all four children are leaves, and what merging them costs.
+  auto merged = [&](std::uint32_t i, fb::Leaf* out) {
+    const std::uint32_t link = s->nodes[i].link();
+    float bound = 0;
+    double children = 0;
+    for (std::uint32_t c = 0; c < 4; ++c) {
+      if (!is_leaf[link + c]) return -1.0;
+      bound = std::max(bound, leaf_of[link + c].bound());
+      children += fb::leaf_volume(leaf_of[link + c]);
+    }
+    *out = fb::Leaf(0, 0, 0, 0, 0.0f);
+    store_rect(out, square[i]);
+    out->mutate_bound(bound);
+    return fb::leaf_volume(*out) - children;
+  };
+  using Candidate = std::tuple<double, std::uint32_t>;  // cost, node: ties by node, deterministic
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+  fb::Leaf scratch(0, 0, 0, 0, 0.0f);
+  auto offer = [&](std::uint32_t i) {
+    if (i == 0 || is_leaf[i]) return;
+    const double cost = merged(i, &scratch);
+    if (cost >= 0) queue.push({cost, i});
+  };
+  for (std::uint32_t i = 1; i < n; ++i)
+    if (s->nodes[i].link() != fb::kMirrorLink && !(s->nodes[i].link() & kLeafLinkBit)) offer(i);
+  double left = std::min(settings.merge_budget * kept, settings.n_max * integral_kept - kept);
+  while (!queue.empty()) {
+    const auto [cost, i] = queue.top();
+    queue.pop();
+    if (!(cost <= left)) break;
+    left -= cost;
+    merged(i, &leaf_of[i]);
+    is_leaf[i] = 1;
+    offer(parent[i]);
+  }
+  // The tree again in breadth-first order, a merged node a leaf, its children gone.
+  std::vector<fb::Node> nodes{fb::Node(0)};
+  std::vector<fb::Leaf> leaves;
+  std::deque<std::pair<std::uint32_t, std::uint32_t>> order{{0, 0}};  // (old index, new index)
+  s->leaves_over_n_max = 0;
+  s->envelope = 0;
+  while (!order.empty()) {
+    const auto [from, to] = order.front();
+    order.pop_front();
+    if (s->nodes[from].link() == fb::kMirrorLink) {
+      nodes[to] = fb::Node(fb::kMirrorLink);
+      continue;
+    }
+    if (is_leaf[from]) {
+      nodes[to] = fb::Node(kLeafLinkBit | static_cast<std::uint32_t>(leaves.size()));
+      const fb::Leaf& l = leaf_of[from];
+      const PendingNode& q = square[from];
+      if (q.depth == settings.max_depth && fb::leaf_volume(l) > settings.n_max * image.node_integral(q.depth, q.ix, q.iy))
+        ++s->leaves_over_n_max;
+      s->envelope += fb::leaf_volume(l);
+      leaves.push_back(l);
+      continue;
+    }
+    const auto first = static_cast<std::uint32_t>(nodes.size());
+    nodes[to] = fb::Node(first);
+    for (std::uint32_t c = 0; c < 4; ++c) {
+      nodes.push_back(fb::Node(0));
+      order.push_back({s->nodes[from].link() + c, first + c});
+    }
+  }
+  if (s->half != fb::SliceHalf::whole) s->envelope *= 2;
+  s->nodes = std::move(nodes);
+  s->leaves = std::move(leaves);
 }
 
 }  // namespace
@@ -255,6 +358,7 @@ BuiltSlice build_slice(const BrdfModel& brdf, float theta, float phi, DiskMap ma
     if (image_checks_albedo(brdf) && disagrees(image.integral()) &&
         disagrees(image.checked_integral(brdf, wo, label, &out.evaluations)))
       out.integral = directional_albedo(brdf, wo, true, &out.evaluations, &image);
+    merge_cheap_leaves(image, settings, out.half == fb::SliceHalf::whole ? out.integral : 0.5 * out.integral, &out);
   }
   return out;
 }

@@ -28,6 +28,10 @@ struct BakeSettings {
   double n_max = 2.0;      // split while n_max · I / V < 1 (paper default 2)
   std::string disk_map = "equal_area";  // or "projected", the paper's map (runtime/.../disk_map.h)
   std::string measured_precision = "float";  // or "half": a merl table stored in IEEE half precision
+  // After the split, sibling leaves merge back into their parent, cheapest first, while a
+  // slice's envelope (its mean trials) grows by at most this share and stays within n_max of
+  // its integral (tree/quadtree_builder.cpp). Not a library key: 0 (no merging) is for tests.
+  double merge_budget = 0.02;
 };
 
 // n_max's range, (1, 1000]: at 1 no leaf could ever stop splitting; NaN is refused.
