@@ -55,9 +55,10 @@ TEST(SectionFilter, ACompiledTreeFiltersToZeroResidualsAndRestoresExactly) {
       }
     }
     // Above the first elevation, many bounds are within 16 steps of 8 significant bits (13 %)
-    // of their prediction, even with slices 15° apart: 57 % (anisotropic) and 73 % here; with
-    // no prediction, none would be.
-    EXPECT_GT(small_bounds, with_prediction * 2 / 5) << m.name();
+    // of their prediction, even with slices 15° apart: 19 % (anisotropic) and 34 % here since
+    // sibling leaves merge back (57 % and 73 % before: a merged bound is its children's
+    // largest, where the slice below may keep them apart); with no prediction, none would be.
+    EXPECT_GT(small_bounds, with_prediction / 8) << m.name();
     fb::filter_section(d, false);
     EXPECT_EQ(bytes, original) << m.name();
   }
