@@ -6,6 +6,9 @@
 // (enum ranges, tree links, leaf rectangles, finite bounds, envelopes against the leaves, sizes
 // against the settings), so the sampling code can read without checks.
 #include <zstd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -322,6 +325,18 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   return build_alias_tables(st);
 }
 
+// Returns the heap's free memory to the system (glibc), so that what opening a material freed
+// (a measured table's restore scratch is as large as the table) does not stay resident: glibc
+// keeps freed blocks below its raised mmap threshold in the heap (docs/performance.md).
+// A lazy load trims after sections this large (a measured table's, an anisotropic material's);
+// an eager open trims once, at its end.
+constexpr std::uint64_t kTrimAfterBytes = 1u << 20;
+void release_free_heap() noexcept {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 // Loads one material: its section's checksum, then inflate, verify, restore and check, then
 // its tables. Returns the problem, or "" with slot->state set.
 std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, SliceChoice choice, SliceSampler sampler) {
@@ -472,6 +487,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       impl->materials[k] = Material(slot.state.get());
     }
     impl_ = std::move(impl);
+    if (!options.lazy) release_free_heap();
     return true;
   } catch (const std::bad_alloc&) {
     *error = path + ": out of memory while opening";
@@ -503,6 +519,7 @@ const Material* Library::loaded(std::size_t i, std::string* error) const noexcep
       std::call_once(slot.once, [&] {
         slot.error = load_slot(&slot, impl_->file, impl_->slice_choice, impl_->sampler);
         if (slot.error.empty()) impl_->materials[i] = Material(slot.state.get());
+        if (slot.entry->raw_size() >= kTrimAfterBytes) release_free_heap();
       });
     } catch (const std::bad_alloc&) {
       slot.error = "out of memory while loading";  // call_once lets a throw try again next time
