@@ -12,7 +12,6 @@
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/models/merl.h"
-#include "chi_square.h"
 #include "output/baked_file_writer.h"
 #include "synthetic_library.h"
 #include "test_support.h"
@@ -80,19 +79,7 @@ TEST(HalfPrecision, AHalfTableIsTheFloatTableRoundedAndTheBakeSamplesItExactly) 
     EXPECT_NE(h.slice_info(s).integral, f.slice_info(s).integral) << "slice " << s;
     EXPECT_NEAR(h.slice_info(s).integral / f.slice_info(s).integral, 1.0, 0x1p-11) << "slice " << s;
   }
-  for (double theta : {0.0, 40.0}) {
-    const Vec3 wo = incident(theta, 15);
-    std::vector<Vec3> dirs;
-    detail::Pcg32 rng(3);
-    for (int i = 0; i < 300000; ++i) {
-      const BsdfSample s = h.sample(wo, UniformSource(rng));
-      ASSERT_TRUE(s.ok());
-      dirs.push_back(s.wi);
-    }
-    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(h.pdf(wo, wi)); });
-    EXPECT_GE(r.p_value, sidak(0.01, 2)) << "θ=" << theta << ": " << r.detail;
-    EXPECT_NEAR(r.pdf_integral, 1.0, 5e-3) << "θ=" << theta;
-  }
+  expect_samples_follow_pdf(h, {0.0, 40.0}, 15, 300000);
 }
 
 TEST(HalfPrecision, TheSettingIsCheckedAndKeysTheBake) {

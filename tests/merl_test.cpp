@@ -10,7 +10,6 @@
 #include "brdfbake/compiler/bake.h"
 #include "brdfbake/compiler/merl_file.h"
 #include "brdfbake/random.h"
-#include "chi_square.h"
 #include "test_support.h"
 
 namespace brdfbake::test {
@@ -123,19 +122,7 @@ TEST(Merl, MeasuredMaterialSamplesItsPdf) {
   auto lib = open_library(bake_json(dir, library_json({R"({"name": "m", "model": "merl", "file": "m.binary"})"}, R"({"slices": 30})")));
   const Material& m = *lib->find("m");
   EXPECT_EQ(m.model(), ModelId::merl);
-  for (double theta : {0.0, 30.0, 40.5, 86.0}) {
-    const Vec3 wo = incident(theta, 15);
-    std::vector<Vec3> dirs;
-    detail::Pcg32 rng(3);
-    for (int i = 0; i < 300000; ++i) {
-      const BsdfSample s = m.sample(wo, UniformSource(rng));
-      ASSERT_TRUE(s.ok());
-      dirs.push_back(s.wi);
-    }
-    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
-    EXPECT_GE(r.p_value, sidak(0.01, 4)) << "θ=" << theta << ": " << r.detail;
-    EXPECT_NEAR(r.pdf_integral, 1.0, 5e-3) << "θ=" << theta;
-  }
+  expect_samples_follow_pdf(m, {0.0, 30.0, 40.5, 86.0}, 15, 300000);
 }
 
 }  // namespace

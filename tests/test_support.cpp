@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "brdfbake/compiler/bake.h"
+#include "chi_square.h"
 
 namespace brdfbake::test {
 
@@ -207,6 +208,22 @@ std::vector<std::string> lines(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
+}
+
+void expect_samples_follow_pdf(const Material& m, const std::vector<double>& thetas_deg, double phi_deg, int samples) {
+  for (const double theta : thetas_deg) {
+    const Vec3 wo = incident(theta, phi_deg);
+    std::vector<Vec3> dirs;
+    detail::Pcg32 rng(3);
+    for (int i = 0; i < samples; ++i) {
+      const BsdfSample s = m.sample(wo, UniformSource(rng));
+      ASSERT_TRUE(s.ok()) << m.name() << " θ=" << theta;
+      dirs.push_back(s.wi);
+    }
+    const ChiSquareResult r = chi_square(dirs, [&](const Vec3& wi) { return double(m.pdf(wo, wi)); });
+    EXPECT_GE(r.p_value, sidak(0.01, int(thetas_deg.size()))) << m.name() << " θ=" << theta << ": " << r.detail;
+    EXPECT_NEAR(r.pdf_integral, 1.0, 5e-3) << m.name() << " θ=" << theta;
+  }
 }
 
 }  // namespace brdfbake::test

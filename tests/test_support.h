@@ -49,6 +49,11 @@ std::string bake_json(const TempDir& dir, const std::string& library_json, int t
 std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choice = SliceChoice::nearest,
                                       SliceSampler sampler = SliceSampler::rejection);
 
+// At each elevation of `thetas_deg` (azimuth `phi_deg`), `samples` draws of m.sample() (PCG32
+// seed 3) all succeed and follow m.pdf(): chi-square at Šidák-corrected 1 % over the
+// elevations, the pdf integrating to 1 within 5e-3.
+void expect_samples_follow_pdf(const Material& m, const std::vector<double>& thetas_deg, double phi_deg, int samples);
+
 // Unit incident direction for angles in degrees; in double precision, for the compiler's parts.
 Vec3 incident(double theta_deg, double phi_deg = 0);
 Dir incident_dir(double theta_deg, double phi_deg = 0);

@@ -50,6 +50,7 @@ using Weight = std::function<double(const Vec3&, float, float, float)>;
 struct Sampler {
   std::string name;
   Weight weight;
+  std::size_t bytes = 0;  // the tables it holds beside f's own (brdfbake: its section in the file)
 };
 struct Figures {
   double ns = 1e300, rvar = 0;
@@ -156,12 +157,14 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < rejection.size(); ++i) {
       const Material& m = rejection.material(i);
       const Material& m1 = one_evaluation.material(i);
-      std::vector<Sampler> samplers = {
-          {"brdfbake rejection", [&m](const Vec3& wo, float u0, float u1, float) { return double(luminance(m.sample(wo, u0, u1).weight)); }},
-          {"brdfbake one-eval", [&m1](const Vec3& wo, float u0, float u1, float) { return double(luminance(m1.sample(wo, u0, u1).weight)); }}};
-      auto peers = peers::peers_for(m);
       // The paper's uniform CDF at the memory this material's section takes in the file.
       const std::size_t section = rejection.stored_section_size(i);
+      std::vector<Sampler> samplers = {
+          {"brdfbake rejection", [&m](const Vec3& wo, float u0, float u1, float) { return double(luminance(m.sample(wo, u0, u1).weight)); },
+           section},
+          {"brdfbake one-eval", [&m1](const Vec3& wo, float u0, float u1, float) { return double(luminance(m1.sample(wo, u0, u1).weight)); },
+           section}};
+      auto peers = peers::peers_for(m);
       if (!m.brdf().anisotropic()) {
         peers.push_back(peers::tabulated_cdf(m, section));
         peers.push_back(peers::piecewise_linear(m, section));
@@ -170,14 +173,14 @@ int main(int argc, char** argv) {
       }
       if (m.model() == ModelId::merl)
         std::printf("(measured: its section %.1f MB in the file, the tabulated CDF at that size)\n",
-                    double(rejection.stored_section_size(i)) / (1 << 20));
-      std::vector<std::size_t> held = {section, section};  // each sampler's tables: brdfbake's is its section
-      for (const auto& p : peers) held.push_back(p->bytes());
+                    double(section) / (1 << 20));
       for (const auto& p : peers)
-        samplers.push_back({p->name(), [&p](const Vec3& wo, float u0, float u1, float u2) {
+        samplers.push_back({p->name(),
+                            [&p](const Vec3& wo, float u0, float u1, float u2) {
                               const peers::PeerSample s = p->sample(wo, u0, u1, u2);
                               return s.ok ? double(luminance(s.weight)) : 0.0;
-                            }});
+                            },
+                            p->bytes()});
       std::vector<Figures> figures(samplers.size());
       time_rounds(samplers, wos, effort, &figures);
       const std::string model = model_name(m.model());
@@ -188,7 +191,7 @@ int main(int argc, char** argv) {
                     figures[s].ns, figures[s].rvar, product);
         if (out) out << samplers[s].name << ',' << model << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << product << '\n';
         if (measured_out && m.model() == ModelId::merl) {
-          measured_out << samplers[s].name << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << held[s] << '\n';
+          measured_out << samplers[s].name << ',' << m.name() << ',' << figures[s].ns << ',' << figures[s].rvar << ',' << samplers[s].bytes << '\n';
         }
       }
       std::fflush(stdout);

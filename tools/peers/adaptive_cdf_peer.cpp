@@ -104,8 +104,7 @@ class AdaptiveCdf : public Peer {
   }
 
   void build(int k) {
-    const double theta = k * (kPi / 2) / slices_;
-    const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))};
+    const Vec3 wo = table_incident(k, slices_);
     std::vector<double> cells(std::size_t(kRows) * kColumns);
     double total = 0;
     for (int r = 0; r < kRows; ++r)

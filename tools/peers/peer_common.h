@@ -39,6 +39,12 @@ inline int nearest_elevation(const Vec3& wo, int slices) {
   return std::min(int(theta / float(kPi / 2) * slices + 0.5f), slices - 1);
 }
 
+// The incident direction of table k of `slices`: elevation k·90°/slices, azimuth 0.
+inline Vec3 table_incident(int k, int slices) {
+  const double theta = k * (kPi / 2) / slices;
+  return {float(std::sin(theta)), 0, float(std::cos(theta))};
+}
+
 // The turn about the normal that takes azimuth 0 onto wo's, as (cos, sin).
 struct Turn {
   float c = 1, s = 0;

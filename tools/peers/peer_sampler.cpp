@@ -438,8 +438,8 @@ class TabulatedCdf : public Peer {
   }
   int slice_of(const Vec3& wo) const { return nearest_elevation(wo, slices_); }
   void build(int k) {
-    const double theta = k * (kPi / 2) / slices_, side = 2.0 / n_;
-    const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))};
+    const double side = 2.0 / n_;
+    const Vec3 wo = table_incident(k, slices_);
     std::vector<double> weight(std::size_t(n_) * n_, 0.0);
     double total = 0;
     for (int row = 0; row < n_; ++row)

@@ -87,8 +87,7 @@ class PiecewiseLinear : public Peer {
   const float* row_cdf(int k, int row) const { return &row_cdf_[(std::size_t(k) * v_ + row) * n_]; }
 
   void build(int k) {
-    const double theta = k * (kPi / 2) / slices_;
-    const Vec3 wo{float(std::sin(theta)), 0, float(std::cos(theta))};
+    const Vec3 wo = table_incident(k, slices_);
     float* values = &values_[std::size_t(k) * v_ * v_];
     double sum = 0;
     for (int row = 0; row < v_; ++row)

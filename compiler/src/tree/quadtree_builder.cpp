@@ -63,6 +63,47 @@ void store_rect(fb::Leaf* leaf, const PendingNode& n) {
   leaf->mutate_height(h);
 }
 
+// The tree of *s again in breadth-first order from the root (a node's four children adjacent
+// and after it): a node for which leaf_at(its old index) gives a leaf becomes that leaf and its
+// old subtree is dropped; a mirror link stays one; leaves are numbered in that order. Returns
+// each new leaf's old node index.
+template <class LeafAt>
+std::vector<std::uint32_t> copy_breadth_first(BuiltSlice* s, LeafAt&& leaf_at) {
+  std::vector<fb::Node> nodes{fb::Node(0)};
+  std::vector<fb::Leaf> leaves;
+  std::vector<std::uint32_t> origin;
+  std::deque<std::pair<std::uint32_t, std::uint32_t>> queue{{0, 0}};  // (old index, new index)
+  while (!queue.empty()) {
+    const auto [from, to] = queue.front();
+    queue.pop_front();
+    const std::uint32_t link = s->nodes[from].link();
+    if (link == fb::kMirrorLink) {
+      nodes[to] = fb::Node(fb::kMirrorLink);
+    } else if (const fb::Leaf* leaf = leaf_at(from)) {
+      nodes[to] = fb::Node(kLeafLinkBit | static_cast<std::uint32_t>(leaves.size()));
+      leaves.push_back(*leaf);
+      origin.push_back(from);
+    } else {
+      const auto first = static_cast<std::uint32_t>(nodes.size());
+      nodes[to] = fb::Node(first);
+      for (std::uint32_t c = 0; c < 4; ++c) {
+        nodes.push_back(fb::Node(0));
+        queue.push_back({link + c, first + c});
+      }
+    }
+  }
+  s->nodes = std::move(nodes);
+  s->leaves = std::move(leaves);
+  return origin;
+}
+
+// Σ area · bound of the stored leaves over the whole disk: a half's mirror counted too.
+double whole_disk_envelope(const BuiltSlice& s) {
+  double kept = 0;
+  for (const fb::Leaf& l : s.leaves) kept += fb::leaf_volume(l);
+  return s.half == fb::SliceHalf::whole ? kept : 2 * kept;
+}
+
 // Keeps the side of a symmetric slice's tree that `half` names and links the dropped root
 // children to the mirror (fb::SliceHalf). The tree was built whole, so the kept leaves are the
 // whole tree's, in the same order, and the side kept is the one whose leaves were probed (the
@@ -71,38 +112,16 @@ void store_rect(fb::Leaf* leaf, const PendingNode& n) {
 // anyway, by the same split tests on mirrored squares and the twins' shared bounds: the
 // isotropic example materials keep exactly half their leaves.)
 void keep_half(fb::SliceHalf half, BuiltSlice* s) {
-  std::vector<fb::Node> nodes{fb::Node(1)};
-  std::vector<fb::Leaf> leaves;
-  std::deque<std::pair<std::uint32_t, std::uint32_t>> queue;  // (old index, new index), breadth first
   const std::uint32_t root_children = s->nodes[0].link();
-  for (int c = 0; c < 4; ++c) {
-    nodes.push_back(fb::Node(drops_root_child(half, c) ? fb::kMirrorLink : 0));
-    if (!drops_root_child(half, c)) queue.push_back({root_children + c, 1 + c});
-  }
-  while (!queue.empty()) {
-    const auto [from, to] = queue.front();
-    queue.pop_front();
-    const std::uint32_t link = s->nodes[from].link();
-    if (link & kLeafLinkBit) {
-      nodes[to] = fb::Node(kLeafLinkBit | static_cast<std::uint32_t>(leaves.size()));
-      leaves.push_back(s->leaves[link & ~kLeafLinkBit]);
-      continue;
-    }
-    const auto first = static_cast<std::uint32_t>(nodes.size());
-    nodes[to] = fb::Node(first);
-    for (std::uint32_t c = 0; c < 4; ++c) {
-      nodes.push_back(fb::Node(0));
-      queue.push_back({link + c, first + c});
-    }
-  }
-  double kept = 0;
-  for (const fb::Leaf& l : leaves) kept += fb::leaf_volume(l);
-  s->nodes = std::move(nodes);
-  s->leaves = std::move(leaves);
-  s->envelope = 2 * kept;
+  for (int c = 0; c < 4; ++c)
+    if (drops_root_child(half, c)) s->nodes[root_children + c] = fb::Node(fb::kMirrorLink);
+  copy_breadth_first(s, [&](std::uint32_t i) {
+    const std::uint32_t link = s->nodes[i].link();
+    return link & kLeafLinkBit ? &s->leaves[link & ~kLeafLinkBit] : nullptr;
+  });
   s->half = half;
+  s->envelope = whole_disk_envelope(*s);
 }
-
 
 // Merges four sibling leaves back into their parent, cheapest first, while the slice's envelope
 // grows by at most settings.merge_budget of itself and stays within n_max of the integral. Exactness
@@ -169,39 +188,15 @@ void merge_cheap_leaves(const EvaluationImage& image, const BakeSettings& settin
     is_leaf[i] = 1;
     offer(parent[i]);
   }
-  // The tree again in breadth-first order, a merged node a leaf, its children gone.
-  std::vector<fb::Node> nodes{fb::Node(0)};
-  std::vector<fb::Leaf> leaves;
-  std::deque<std::pair<std::uint32_t, std::uint32_t>> order{{0, 0}};  // (old index, new index)
+  // The tree again, a merged node a leaf, its children gone.
+  const std::vector<std::uint32_t> origin = copy_breadth_first(s, [&](std::uint32_t i) { return is_leaf[i] ? &leaf_of[i] : nullptr; });
   s->leaves_over_n_max = 0;
-  s->envelope = 0;
-  while (!order.empty()) {
-    const auto [from, to] = order.front();
-    order.pop_front();
-    if (s->nodes[from].link() == fb::kMirrorLink) {
-      nodes[to] = fb::Node(fb::kMirrorLink);
-      continue;
-    }
-    if (is_leaf[from]) {
-      nodes[to] = fb::Node(kLeafLinkBit | static_cast<std::uint32_t>(leaves.size()));
-      const fb::Leaf& l = leaf_of[from];
-      const PendingNode& q = square[from];
-      if (q.depth == settings.max_depth && fb::leaf_volume(l) > settings.n_max * image.node_integral(q.depth, q.ix, q.iy))
-        ++s->leaves_over_n_max;
-      s->envelope += fb::leaf_volume(l);
-      leaves.push_back(l);
-      continue;
-    }
-    const auto first = static_cast<std::uint32_t>(nodes.size());
-    nodes[to] = fb::Node(first);
-    for (std::uint32_t c = 0; c < 4; ++c) {
-      nodes.push_back(fb::Node(0));
-      order.push_back({s->nodes[from].link() + c, first + c});
-    }
+  for (std::size_t k = 0; k < s->leaves.size(); ++k) {
+    const PendingNode& q = square[origin[k]];
+    if (q.depth == settings.max_depth && fb::leaf_volume(s->leaves[k]) > settings.n_max * image.node_integral(q.depth, q.ix, q.iy))
+      ++s->leaves_over_n_max;
   }
-  if (s->half != fb::SliceHalf::whole) s->envelope *= 2;
-  s->nodes = std::move(nodes);
-  s->leaves = std::move(leaves);
+  s->envelope = whole_disk_envelope(*s);
 }
 
 }  // namespace
