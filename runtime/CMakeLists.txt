@@ -6,6 +6,7 @@ add_library(brdfbake_runtime
   src/nearest_elevation.cpp
   src/library.cpp
   src/mapped_file.cpp
+  src/measured_table.cpp
   src/material.cpp)
 add_library(brdfbake::runtime ALIAS brdfbake_runtime)
 target_include_directories(brdfbake_runtime

@@ -41,6 +41,7 @@ add_executable(brdfbake_tests
   runtime_header_test.cpp
   sample_allocation_test.cpp
   sample_consistency_test.cpp
+  shared_table_test.cpp
   chi_square.cpp
   test_support.cpp)
 find_package(PNG REQUIRED)  # the renderer's PNGs are read back

@@ -158,12 +158,13 @@ std::string with_sections_placed(const std::string& bytes, Place&& place, std::u
     const fb::MaterialEntry* e = lib->materials()->Get(i);
     std::uint64_t offset = e->section_offset(), size = e->section_size();
     place(i, &offset, &size);
-    sum.add_entry(e->name()->str(), e->model(), e->content_hash(), e->compression(), e->raw_size(), offset, size, e->section_checksum(), e->bake_key());
+    sum.add_entry(e->name()->str(), e->model(), e->content_hash(), e->compression(), e->raw_size(), offset, size, e->section_checksum(),
+                  e->bake_key(), e->measured_table());
     entries.push_back(fb::CreateMaterialEntry(b, b.CreateString(e->name()->str()), e->model(), e->content_hash(), e->compression(),
-                                              e->raw_size(), e->bake_key(), e->section_checksum(), offset, size));
+                                              e->raw_size(), e->bake_key(), e->section_checksum(), offset, size, e->measured_table()));
   }
   const auto root = fb::CreateLibrary(b, format_version, b.CreateString(lib->generator()->str()), b.CreateVector(entries),
-                                      sum.digest(), lib->sections_size());
+                                      sum.digest(), lib->sections_size());  // (the files here hold no measured table)
   fb::FinishSizePrefixedLibraryBuffer(b, root);
   std::string out(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
   out.resize(std::size_t(fb::section_area_start(out.size())), '\0');

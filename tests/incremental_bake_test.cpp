@@ -147,7 +147,7 @@ TEST(IncrementalBake, OnlyAndSceneBakeJustTheNamedMaterials) {
 // `from`'s materials written to `to` as another generator made them, checksums and all.
 void write_other_generator_copy(const std::string& from, const std::string& to, const std::string& generator) {
   compiler::StoredLibrary stored = compiler::read_baked_file(from);
-  compiler::write_library_file(to, std::move(stored.sections), generator);
+  compiler::write_library_file(to, std::move(stored.sections), std::move(stored.tables), generator);
 }
 
 TEST(Shards, MergeInAnyOrderIntoTheFullBakesBytes) {

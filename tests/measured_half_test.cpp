@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "brdfbake/baked_library_generated.h"
@@ -59,16 +60,13 @@ TEST(HalfPrecision, AHalfTableIsTheFloatTableRoundedAndTheBakeSamplesItExactly) 
   TwoBakes t;
   const Material& f = t.single->material(0);
   const Material& h = t.half->material(0);
-  const auto* df = flatbuffers::GetRoot<fb::MaterialData>(f.section_data());
-  const auto* dh = flatbuffers::GetRoot<fb::MaterialData>(h.section_data());
-  ASSERT_EQ(dh->measured_rgb(), nullptr);
-  ASSERT_NE(dh->measured_half(), nullptr);
-  ASSERT_EQ(dh->measured_half()->size(), kValues);
-  // 2 bytes a value instead of 4, give or take the trees (the rounded values move a few leaves).
-  EXPECT_NEAR(double(f.section_size()) - double(h.section_size()), double(kValues * 2), 64 << 10);
+  const models::Merl tf = measured_table_of(f), th = measured_table_of(h);
+  ASSERT_NE(tf.rgb, nullptr);
+  ASSERT_EQ(th.rgb, nullptr);
+  ASSERT_NE(th.rgb_half, nullptr);
   double worst = 0;
   for (std::size_t i = 0; i < kValues; ++i) {
-    const double v = df->measured_rgb()->Get(flatbuffers::uoffset_t(i)), r = models::half_to_float(dh->measured_half()->Get(flatbuffers::uoffset_t(i)));
+    const double v = tf.rgb[i], r = models::half_to_float(th.rgb_half[i]);
     ASSERT_LE(std::fabs(r - v), std::max(v * 0x1p-11, 0x1p-25)) << "entry " << i;
     if (v >= 0x1p-14) worst = std::max(worst, std::fabs(r - v) / v);
   }
@@ -113,13 +111,14 @@ TEST(HalfPrecision, TheSettingIsCheckedAndKeysTheBake) {
   ASSERT_EQ(r.status, 0) << r.err;
   {
     auto lib = open_library(out);
-    EXPECT_NE(flatbuffers::GetRoot<fb::MaterialData>(lib->material(0).section_data())->measured_half(), nullptr);
+    EXPECT_NE(measured_table_of(lib->material(0)).rgb_half, nullptr);
   }
   r = brdfbake(dir, "bake " + dir.path("lib.json") + " -o " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(lines(r.out).back(), "rebuilt 1, reused 0, removed 0");
   auto lib = open_library(out);
-  EXPECT_EQ(flatbuffers::GetRoot<fb::MaterialData>(lib->material(0).section_data())->measured_half(), nullptr);
+  EXPECT_EQ(measured_table_of(lib->material(0)).rgb_half, nullptr);
+  EXPECT_NE(measured_table_of(lib->material(0)).rgb, nullptr);
 }
 
 TEST(HalfPrecision, ADamagedHalfIsRefusedByItsIndex) {
@@ -128,20 +127,25 @@ TEST(HalfPrecision, ADamagedHalfIsRefusedByItsIndex) {
   auto lib = open_library(bake_json(dir, library_json({R"({"name": "g", "model": "merl", "file": "g.binary"})"},
                                                       R"({"slices": 2, "measured_precision": "half"})")));
   const Material& m = lib->material(0);
+  const models::Merl table = measured_table_of(m);
   for (const std::uint16_t bad : {std::uint16_t(0x7e00u), std::uint16_t(0x7c00u), std::uint16_t(0xbc00u)}) {
-    std::vector<std::uint8_t> copy(m.section_data(), m.section_data() + m.section_size());
-    flatbuffers::GetMutableRoot<fb::MaterialData>(copy.data())->mutable_measured_half()->Mutate(7, bad);
-    compiler::MaterialSection s;
+    compiler::MaterialSection s;  // the material as it is, its table stored raw with one value damaged
     s.name = std::string(m.name());
     s.model = m.model();
     s.content_hash = m.content_hash();
-    s.raw_size = copy.size();
-    s.bytes = copy;
-    compiler::write_library_file(dir.path("bad.bb"), {std::move(s)});
-    Library t;
+    s.raw_size = m.section_size();
+    s.bytes.assign(m.section_data(), m.section_data() + m.section_size());
+    compiler::TableSection t;
+    t.key.half = true;
+    s.table = t.key;
+    t.raw_size = kValues * 2;
+    t.bytes.assign(reinterpret_cast<const std::uint8_t*>(table.rgb_half), reinterpret_cast<const std::uint8_t*>(table.rgb_half + kValues));
+    std::memcpy(&t.bytes[7 * 2], &bad, 2);
+    compiler::write_library_file(dir.path("bad.bb"), {std::move(s)}, {std::move(t)});
+    Library l;
     std::string error;
-    EXPECT_FALSE(t.open(dir.path("bad.bb"), &error));
-    EXPECT_NE(error.find("measured half-precision table has a negative or non-finite value at index 7"), std::string::npos) << error;
+    EXPECT_FALSE(l.open(dir.path("bad.bb"), &error));
+    EXPECT_NE(error.find("'g': measured table 0: has a negative or non-finite value at index 7"), std::string::npos) << error;
     EXPECT_NE(error.find("bad.bb"), std::string::npos) << error;
   }
 }

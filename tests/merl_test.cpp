@@ -70,19 +70,18 @@ TEST(Merl, ASliceAtNormalIncidenceReadsOnePhiDBin) {
   }
 }
 
-// The table the runtime evaluates is the file's, bit for bit, after the compressed section's
-// round trip (the filter puts it in byte planes before zstd and back after).
+// The table the runtime evaluates is the file's, bit for bit, after the compressed table's
+// round trip (the writer puts it in byte planes before zstd, the runtime back as it inflates).
 TEST(Merl, TheBakedTableIsTheFilesTableBitForBit) {
   TempDir dir;
   compiler::write_merl_file(dir.path("m.binary"), synthetic_table());
   const std::string baked = bake_json(dir, library_json({R"({"name": "m", "model": "merl", "file": "m.binary"})"}, R"({"slices": 4})"));
   const std::vector<float> rgb = compiler::read_merl_file(dir.path("m.binary"), "test");
-  EXPECT_LT(std::filesystem::file_size(baked), rgb.size() * sizeof(float)) << "the section is compressed, so filtered";
+  EXPECT_LT(std::filesystem::file_size(baked), rgb.size() * sizeof(float)) << "the table is compressed";
   auto lib = open_library(baked);
-  const auto* d = flatbuffers::GetRoot<fb::MaterialData>(lib->find("m")->section_data());
-  ASSERT_NE(d->measured_rgb(), nullptr);
-  ASSERT_EQ(d->measured_rgb()->size(), rgb.size());
-  EXPECT_EQ(std::memcmp(d->measured_rgb()->data(), rgb.data(), rgb.size() * sizeof(float)), 0);
+  const models::Merl table = measured_table_of(*lib->find("m"));
+  ASSERT_NE(table.rgb, nullptr);
+  EXPECT_EQ(std::memcmp(table.rgb, rgb.data(), rgb.size() * sizeof(float)), 0);
 }
 
 // A bake that let the tables go after checking them (as `brdfbake bake` does) reads each again

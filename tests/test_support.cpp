@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "brdfbake/compiler/bake.h"
 #include "chi_square.h"
@@ -51,6 +52,14 @@ std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choic
   options.sampler = sampler;
   EXPECT_TRUE(lib->open(path, &error, options)) << error;
   return lib;
+}
+
+models::Merl measured_table_of(const Material& m) {
+  models::Merl out;
+  m.brdf().visit([&](const auto& channels) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(channels)>, models::MerlChannels>) out = channels.table;
+  });
+  return out;
 }
 
 Vec3 incident(double theta_deg, double phi_deg) {

@@ -12,6 +12,7 @@
 
 #include "brdfbake/compiler/material_library.h"
 #include "brdfbake/leaf_rect.h"
+#include "brdfbake/models.h"
 #include "brdfbake/random.h"
 #include "brdfbake/runtime.h"
 
@@ -53,6 +54,9 @@ std::unique_ptr<Library> open_library(const std::string& path, SliceChoice choic
 // seed 3) all succeed and follow m.pdf(): chi-square at Šidák-corrected 1 % over the
 // elevations, the pdf integrating to 1 within 5e-3.
 void expect_samples_follow_pdf(const Material& m, const std::vector<double>& thetas_deg, double phi_deg, int samples);
+
+// The measured table m samples, as the runtime holds it (none unless merl).
+models::Merl measured_table_of(const Material& m);
 
 // Unit incident direction for angles in degrees; in double precision, for the compiler's parts.
 Vec3 incident(double theta_deg, double phi_deg = 0);

@@ -8,7 +8,7 @@
 // brushed anisotropic Ward–Dür of examples/library.json, and one measured material on each of
 // two synthetic MERL-layout tables, smooth (its section compresses to 0.1 MB) and glossy with
 // bin noise (3.9 MB; a real table's takes ~11 MB), the glossy one also at measured_precision
-// half; all at 90 elevations.
+// half and as four materials naming it (which share its one table); all at 90 elevations.
 // --csv FILE writes the rows as library,materials,file_bytes_per_material,resident_kib_per_material,
 // mean_trials,ns_per_sample (tools/figures.sh's memory.csv).
 // Usage: brdfbake_resident_benchmark [--file F...] [--csv FILE]
@@ -85,7 +85,7 @@ struct Baked {
   std::string label, file;
 };
 
-// The three default libraries, baked into `dir`.
+// The default libraries, baked into `dir`.
 std::vector<Baked> bake_defaults(const std::filesystem::path& dir) {
   std::vector<Baked> out;
   const std::string analytic = (dir / "analytic.json").string();
@@ -97,11 +97,13 @@ std::vector<Baked> bake_defaults(const std::filesystem::path& dir) {
   tools::write_measured_library((dir / "smooth.json").string(), "smooth.binary", 1);
   tools::write_synthetic_merl_file((dir / "glossy.binary").string(), "glossy");
   tools::write_measured_library((dir / "glossy.json").string(), "glossy.binary", 1);
+  tools::write_measured_library((dir / "glossy4.json").string(), "glossy.binary", 4);
   std::ofstream((dir / "glossy_half.json").string())
       << R"({ "defaults": { "measured_precision": "half" }, "materials": [ { "name": "m", "model": "merl", "file": "glossy.binary" } ] })" << "\n";
   for (const auto& [label, name] : {std::pair{"isotropic analytic", "analytic"}, {"anisotropic (brushed Ward-Duer)", "brushed"},
                                     {"measured, smooth table", "smooth"}, {"measured, noisy glossy table", "glossy"},
-                                    {"measured, glossy, half precision", "glossy_half"}}) {
+                                    {"measured, glossy, half precision", "glossy_half"},
+                                    {"measured, glossy, 4 on one table", "glossy4"}}) {
     const std::string file = (dir / (std::string(name) + ".brdfbake")).string();
     std::fprintf(stderr, "baking %s ...\n", name);
     compiler::bake_library(compiler::load_material_library((dir / (std::string(name) + ".json")).string(), {}), file, {});

@@ -12,10 +12,12 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/disk_map.h"
+#include "brdfbake/models.h"
 #include "brdfbake/runtime.h"
 #include "commands.h"
 #include "json_text.h"
@@ -95,6 +97,29 @@ double total_variation(const Material& a, const Material& b, const Vec3& wo) {
   return 0.5 * sum;
 }
 
+// The measured table a material samples (none unless merl), which the file holds once for every
+// material that names it.
+models::Merl measured_table(const Material& m) {
+  models::Merl out;
+  m.brdf().visit([&](const auto& channels) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(channels)>, models::MerlChannels>) out = channels.table;
+  });
+  return out;
+}
+
+constexpr std::size_t kTableValues = 3 * models::kMerlChannelSize;
+
+bool same_table(const models::Merl& a, const models::Merl& b) {
+  if ((a.rgb == nullptr) != (b.rgb == nullptr) || (a.rgb_half == nullptr) != (b.rgb_half == nullptr)) return false;
+  if (a.rgb != nullptr) return std::equal(a.rgb, a.rgb + kTableValues, b.rgb);
+  return a.rgb_half == nullptr || std::equal(a.rgb_half, a.rgb_half + kTableValues, b.rgb_half);
+}
+
+std::string describe(const models::Merl& t) {
+  if (t.rgb != nullptr) return std::to_string(kTableValues) + " values";
+  return t.rgb_half != nullptr ? std::to_string(kTableValues) + " half-precision values" : std::string("(none)");
+}
+
 MaterialDiff compare(const Material& a, const Material& b, std::size_t bytes_a, std::size_t bytes_b) {
   MaterialDiff d;
   d.name = std::string(a.name());
@@ -102,15 +127,9 @@ MaterialDiff compare(const Material& a, const Material& b, std::size_t bytes_a, 
   if (da.model() != db.model()) d.model.push_back({"model", fb::EnumNameModel(da.model()), fb::EnumNameModel(db.model())});
   compare_maps(parameters_of(da), parameters_of(db), &d.parameters);
   compare_maps(settings_of(da), settings_of(db), &d.settings);
-  auto same = [](const auto* x, const auto* y) {
-    return (x == nullptr) == (y == nullptr) && (x == nullptr || (x->size() == y->size() && std::equal(x->begin(), x->end(), y->begin())));
-  };
-  auto describe = [](const fb::MaterialData& m) {
-    if (m.measured_rgb()) return std::to_string(m.measured_rgb()->size()) + " values";
-    return m.measured_half() ? std::to_string(m.measured_half()->size()) + " half-precision values" : std::string("(none)");
-  };
-  if (!same(da.measured_rgb(), db.measured_rgb()) || !same(da.measured_half(), db.measured_half()))
-    d.measured.push_back({"measured table", describe(da), describe(db) == describe(da) ? "other values" : describe(db)});
+  const models::Merl ta = measured_table(a), tb = measured_table(b);
+  if (!same_table(ta, tb))
+    d.measured.push_back({"measured table", describe(ta), describe(tb) == describe(ta) ? "other values" : describe(tb)});
   for (std::size_t s = 0; s < a.slice_count(); ++s) d.nodes[0] += a.slice_info(s).node_count, d.leaves[0] += a.slice_info(s).leaf_count;
   for (std::size_t s = 0; s < b.slice_count(); ++s) d.nodes[1] += b.slice_info(s).node_count, d.leaves[1] += b.slice_info(s).leaf_count;
   d.bytes[0] = bytes_a, d.bytes[1] = bytes_b;
@@ -132,7 +151,8 @@ std::map<std::string, std::size_t> index_of(const Library& lib) {
 }
 
 bool same_content(const Material& a, const Material& b) {
-  return a.section_size() == b.section_size() && std::equal(a.section_data(), a.section_data() + a.section_size(), b.section_data());
+  return a.section_size() == b.section_size() && std::equal(a.section_data(), a.section_data() + a.section_size(), b.section_data()) &&
+         same_table(measured_table(a), measured_table(b));
 }
 
 std::string changes_json(const char* key, const std::vector<Change>& changes) {

@@ -11,6 +11,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/runtime.h"
 #include "commands.h"
+#include "output/baked_file_reader.h"
 #include "json_text.h"
 
 namespace brdfbake::cli {
@@ -38,6 +39,23 @@ flexbuffers::Map read_timings(const std::string& path, std::vector<std::uint8_t>
   *storage = fbb.GetBuffer();
   const auto root = flexbuffers::GetRoot(*storage);
   return root.IsMap() && root.AsMap()["materials"].IsMap() ? root.AsMap()["materials"].AsMap() : flexbuffers::Map::EmptyMap();
+}
+
+// A measured table as the file stores it, and how many materials sample it.
+struct TableFigures {
+  bool half = false, compressed = false;
+  std::uint64_t stored_bytes = 0, raw_bytes = 0;
+  std::vector<std::string> materials;
+};
+
+std::vector<TableFigures> table_figures(const std::string& path) {
+  const compiler::StoredLibrary stored = compiler::read_baked_file(path);
+  std::vector<TableFigures> out;
+  for (const compiler::TableSection& t : stored.tables) out.push_back({t.key.half, t.compressed, t.size, t.raw_size, {}});
+  for (const compiler::MaterialSection& s : stored.sections)
+    for (std::size_t k = 0; k < stored.tables.size(); ++k)
+      if (s.table && *s.table == stored.tables[k].key) out[k].materials.push_back(s.name);
+  return out;
 }
 
 MaterialFigures figures(const Library& lib, std::size_t index, const flexbuffers::Map& timings) {
@@ -84,7 +102,19 @@ void print_table(const std::vector<MaterialFigures>& all) {
   }
 }
 
-void print_json(const std::vector<MaterialFigures>& all, std::size_t file_size) {
+void print_tables(const std::vector<TableFigures>& tables) {
+  if (tables.empty()) return;
+  std::printf("\n%-14s %-9s %-11s %10s %10s %s\n", "measured table", "precision", "compression", "bytes", "raw bytes", "materials");
+  for (std::size_t k = 0; k < tables.size(); ++k) {
+    const TableFigures& t = tables[k];
+    std::string names;
+    for (const std::string& n : t.materials) names += (names.empty() ? "" : ", ") + n;
+    std::printf("%-14zu %-9s %-11s %10llu %10llu %s\n", k, t.half ? "half" : "float", t.compressed ? "zstd" : "none",
+                static_cast<unsigned long long>(t.stored_bytes), static_cast<unsigned long long>(t.raw_bytes), names.c_str());
+  }
+}
+
+void print_json(const std::vector<MaterialFigures>& all, const std::vector<TableFigures>& tables, std::size_t file_size) {
   std::printf("{\n  \"file_bytes\": %zu,\n  \"materials\": [", file_size);
   for (std::size_t i = 0; i < all.size(); ++i) {
     const auto& f = all[i];
@@ -98,7 +128,16 @@ void print_json(const std::vector<MaterialFigures>& all, std::size_t file_size) 
     if (f.bake_seconds >= 0) std::printf("%.6g}", f.bake_seconds);
     else std::printf("null}");
   }
-  std::printf("\n  ]\n}\n");
+  std::printf("\n  ],\n  \"measured_tables\": [");
+  for (std::size_t k = 0; k < tables.size(); ++k) {
+    const TableFigures& t = tables[k];
+    std::string names;
+    for (const std::string& n : t.materials) names += (names.empty() ? "" : ", ") + json_string(n);
+    std::printf("%s\n    {\"precision\": \"%s\", \"compression\": \"%s\", \"bytes\": %llu, \"raw_bytes\": %llu, \"materials\": [%s]}",
+                k ? "," : "", t.half ? "half" : "float", t.compressed ? "zstd" : "none", static_cast<unsigned long long>(t.stored_bytes),
+                static_cast<unsigned long long>(t.raw_bytes), names.c_str());
+  }
+  std::printf("%s]\n}\n", tables.empty() ? "" : "\n  ");
 }
 
 }  // namespace
@@ -111,8 +150,13 @@ int run_inspect(const InspectArgs& args) {
   const auto timings = read_timings(args.file, &storage);
   std::vector<MaterialFigures> all;
   for (std::size_t i = 0; i < lib.size(); ++i) all.push_back(figures(lib, i, timings));
-  if (args.json) print_json(all, lib.file_size());
-  else print_table(all);
+  const std::vector<TableFigures> tables = table_figures(args.file);
+  if (args.json) {
+    print_json(all, tables, lib.file_size());
+  } else {
+    print_table(all);
+    print_tables(tables);
+  }
   return 0;
 }
 

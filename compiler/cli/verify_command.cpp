@@ -1,6 +1,7 @@
 // `brdfbake verify FILE`: the whole file checked as the runtime checks what it loads (the
-// directory's and every section's checksum, the FlatBuffers verifier, every tree, rectangle,
-// bound and size). Exit 0 when sound; otherwise the error, naming the file and the material.
+// directory's, every section's and every measured table's checksum, the FlatBuffers verifier,
+// every tree, rectangle, bound, size and table value). Exit 0 when sound; otherwise the error,
+// naming the file and the material.
 #include <cstdio>
 #include <stdexcept>
 

@@ -1,4 +1,5 @@
-// Library: map the baked file, verify it once, inflate compressed sections, index materials.
+// Library: map the baked file, verify it once, inflate compressed sections, index materials;
+// load each measured table once, for every material that samples it.
 //
 // Untrusted input is the normal case: the FlatBuffers verifier checks every offset of the
 // directory and of each section, open() that every section lies in the file's section area,
@@ -28,6 +29,7 @@
 #include "brdfbake/slice_half.h"
 #include "brdfbake/slice_incident.h"
 #include "mapped_file.h"
+#include "measured_table.h"
 #include "material_state.h"
 
 namespace brdfbake {
@@ -47,8 +49,19 @@ static_assert(int(fb::Model::MAX) + 1 == kModelCount, "ModelId and fb::Model hol
 // One slot per material the Library lists, in name order. A slot is loaded (checksum, inflate,
 // verify, tables) once: at open, or with OpenOptions::lazy at its first lookup, under its
 // once_flag; after that it is only read.
+// One slot per measured table the listed materials name, loaded with the first of them.
+struct TableSlot {
+  const fb::MeasuredTable* entry = nullptr;
+  const std::uint8_t* stored = nullptr;  // its section as stored, in the mapped file
+  std::once_flag once;
+  std::unique_ptr<std::uint64_t[]> inflated;  // a zstd table's values
+  models::Merl table;                         // set once loaded
+  std::string error;                          // why loading failed ("" if it did not)
+};
+
 struct Library::Slot {
   const fb::MaterialEntry* entry = nullptr;
+  TableSlot* table = nullptr;                          // the measured table it samples, if any
   const std::uint8_t* stored = nullptr;                // its section as stored, in the mapped file
   std::string label;                                   // "material i 'name'"
   std::once_flag once;
@@ -65,6 +78,7 @@ struct Library::Impl {
   SliceSampler sampler = SliceSampler::rejection;
   std::size_t count = 0;
   std::unique_ptr<Slot[]> slots;
+  std::unique_ptr<TableSlot[]> tables;  // one for each of Library.tables
   std::vector<Material> materials;  // materials[i] serves slots[i] once it is loaded
 };
 
@@ -250,7 +264,8 @@ std::string build_alias_tables(Material::State* st) {
   return {};
 }
 
-std::string verify_material(const fb::MaterialData& d, Material::State* st) {
+// Checks a material's data, with `measured` its table (none unless merl), and fills *st.
+std::string verify_material(const fb::MaterialData& d, const models::Merl& measured, Material::State* st) {
   if (d.name() == nullptr) return "section has no name";
   if (d.model() > fb::Model::MAX) return "unknown model id " + std::to_string(int(d.model()));
   const fb::BakeSettings* set = d.settings();
@@ -262,24 +277,8 @@ std::string verify_material(const fb::MaterialData& d, Material::State* st) {
   if (!(set->phi_period() >= 1e-6f) || !(set->phi_period() <= 6.2832f)) return "has an azimuthal period outside [1e-6, 2π]";
   if (!std::isfinite(set->phi_origin())) return "has a non-finite symmetry axis";
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
-  models::Merl measured;
-  if (d.model() == fb::Model::merl) {
-    constexpr std::size_t kValues = 3 * models::kMerlChannelSize;
-    const auto* rgb = d.measured_rgb();
-    const auto* half = d.measured_half();
-    if ((rgb == nullptr) == (half == nullptr)) return "merl material without exactly one measured table (float or half)";
-    if ((rgb ? rgb->size() : half->size()) != kValues) return "merl material without a complete measured table";
-    if (rgb != nullptr) {
-      measured.rgb = rgb->data();
-      for (std::size_t i = 0; i < kValues; ++i)
-        if (!finite_nonnegative(measured.rgb[i])) return "measured table has a negative or non-finite value at index " + std::to_string(i);
-    } else {
-      measured.rgb_half = half->data();
-      for (std::size_t i = 0; i < kValues; ++i)  // sign bit clear, exponent field below 31
-        if ((measured.rgb_half[i] & 0x8000u) != 0 || (measured.rgb_half[i] & 0x7c00u) == 0x7c00u)
-          return "measured half-precision table has a negative or non-finite value at index " + std::to_string(i);
-    }
-  }
+  if ((d.model() == fb::Model::merl) != (measured.rgb != nullptr || measured.rgb_half != nullptr))
+    return d.model() == fb::Model::merl ? "merl material without a measured table" : "names a measured table but is not merl";
   const auto* coef = d.coefficients();
   if (!BrdfModel::from_coefficients(static_cast<ModelId>(d.model()), coef ? coef->data() : nullptr, coef ? coef->size() : 0,
                                     measured, &st->brdf))
@@ -337,10 +336,25 @@ void release_free_heap() noexcept {
 #endif
 }
 
-// Loads one material: its section's checksum, then inflate, verify, restore and check, then
-// its tables. Returns the problem, or "" with slot->state set.
+// Loads a measured table once (its slot's once_flag); returns its problem, or "".
+std::string load_table(TableSlot* t, const detail::MappedFile& file) {
+  std::call_once(t->once, [&] {
+    t->error = detail::load_measured_table(*t->entry, t->stored, file, &t->inflated, &t->table);
+    if (t->entry->raw_size() >= kTrimAfterBytes) release_free_heap();
+  });
+  return t->error;
+}
+
+// Loads one material: its measured table, its section's checksum, then inflate, verify, restore
+// and check, then its tables. Returns the problem, or "" with slot->state set.
 std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, SliceChoice choice, SliceSampler sampler) {
   const fb::MaterialEntry* e = slot->entry;
+  models::Merl measured;
+  if (slot->table != nullptr) {
+    const std::string problem = load_table(slot->table, file);
+    if (!problem.empty()) return "measured table " + std::to_string(e->measured_table()) + ": " + problem;
+    measured = slot->table->table;
+  }
   const std::uint8_t* section = slot->stored;
   std::size_t section_size = static_cast<std::size_t>(e->section_size());  // within the mapped file: checked at open
   if (fb::section_checksum(section, section_size) != e->section_checksum())
@@ -375,7 +389,7 @@ std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, Slice
     if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification once its quadtrees are restored";
   }
   const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
-  const std::string problem = verify_material(*md, st.get());
+  const std::string problem = verify_material(*md, measured, st.get());
   if (!problem.empty()) return problem;
   if (st->name != e->name()->str()) return "section names another material";
   if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return "section has another model than the directory";
@@ -398,15 +412,32 @@ bool directory_intact(const fb::Library& lib) {
   for (const fb::MaterialEntry* e : *lib.materials()) {
     if (e->name() == nullptr) return true;
     sum.add_entry(view(e->name()), e->model(), e->content_hash(), e->compression(), e->raw_size(), e->section_offset(),
-                  e->section_size(), e->section_checksum(), e->bake_key());
+                  e->section_size(), e->section_checksum(), e->bake_key(), e->measured_table());
   }
+  if (lib.tables() != nullptr)
+    for (const fb::MeasuredTable* t : *lib.tables())
+      sum.add_table(t->digest(), t->half(), t->compression(), t->raw_size(), t->section_offset(), t->section_size(), t->section_checksum());
   return sum.digest() == lib.directory_checksum();
 }
 
-// Whether an entry's section lies in a section area of `area_size` bytes, at an aligned offset.
-bool section_in_area(const fb::MaterialEntry& e, std::uint64_t area_size) {
-  return e.section_offset() % fb::kSectionAlignment == 0 && e.section_offset() <= area_size &&
-         e.section_size() <= area_size - e.section_offset();
+// Whether a section of `size` bytes at `offset` lies in a section area of `area_size` bytes,
+// at an aligned offset.
+bool section_in_area(std::uint64_t offset, std::uint64_t size, std::uint64_t area_size) {
+  return offset % fb::kSectionAlignment == 0 && offset <= area_size && size <= area_size - offset;
+}
+
+// Checks the directory's measured tables and fills one slot for each; returns "" or the problem.
+std::string index_tables(const fb::Library& lib, const std::uint8_t* area, std::unique_ptr<TableSlot[]>* slots) {
+  const std::size_t n = lib.tables() ? lib.tables()->size() : 0;
+  *slots = std::make_unique<TableSlot[]>(n);
+  for (flatbuffers::uoffset_t k = 0; k < n; ++k) {
+    const fb::MeasuredTable* t = lib.tables()->Get(k);
+    if (!section_in_area(t->section_offset(), t->section_size(), lib.sections_size()))
+      return "measured table " + std::to_string(k) + ": section out of the file's bounds or misaligned";
+    (*slots)[k].entry = t;
+    (*slots)[k].stored = area + t->section_offset();
+  }
+  return {};
 }
 
 }  // namespace
@@ -459,8 +490,11 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       const std::string label = entry_label(i, e);
       if (e->name() == nullptr) return fail(label + ": entry without a name");
       if (i > 0 && !(entries.Get(i - 1)->name()->str() < e->name()->str())) return fail(label + ": directory not sorted by unique name");
-      if (!section_in_area(*e, lib->sections_size())) return fail(label + ": section out of the file's bounds or misaligned");
+      if (!section_in_area(e->section_offset(), e->section_size(), lib->sections_size()))
+        return fail(label + ": section out of the file's bounds or misaligned");
       if (e->raw_size() > kMaxSectionBytes) return fail(label + ": section size out of range");
+      if (e->measured_table() < -1 || (e->measured_table() >= 0 && std::uint32_t(e->measured_table()) >= (lib->tables() ? lib->tables()->size() : 0)))
+        return fail(label + ": names a measured table the file does not hold");
       if (!wanted.empty()) {
         const auto it = std::lower_bound(wanted.begin(), wanted.end(), e->name()->str());
         if (it == wanted.end() || *it != e->name()->str()) continue;  // not needed: left as stored
@@ -470,6 +504,8 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
     }
     for (std::size_t k = 0; k < wanted.size(); ++k)  // the first name asked for that the directory lacks
       if (!wanted_found[k]) return fail("no material '" + wanted[k] + "'");
+    problem = index_tables(*lib, data + area_start, &impl->tables);
+    if (!problem.empty()) return fail(problem);
     impl->lazy = options.lazy;
     impl->slice_choice = options.slice_choice;
     impl->sampler = options.sampler;
@@ -481,6 +517,7 @@ bool Library::open(const std::string& path, std::string* error, const OpenOption
       slot.entry = listed[k].second;
       slot.stored = data + area_start + slot.entry->section_offset();
       slot.label = entry_label(listed[k].first, listed[k].second);
+      if (slot.entry->measured_table() >= 0) slot.table = &impl->tables[std::size_t(slot.entry->measured_table())];
       if (options.lazy) continue;
       std::call_once(slot.once, [&] { slot.error = load_slot(&slot, impl->file, options.slice_choice, options.sampler); });
       if (!slot.error.empty()) return fail(slot.label + ": " + slot.error);

@@ -19,9 +19,10 @@ struct StoredLibrary {
   std::string generator;                  // generator_id() of the bake that wrote it
   std::unique_ptr<StoredFile> file;       // the sections' store: keep it while they are used
   std::vector<MaterialSection> sections;  // in the file's order (by name), each in `file`
+  std::vector<TableSection> tables;       // the measured tables they name, each in `file`
 };
 
-// The directory of `path` and where each section's stored bytes are. Throws InputError naming
+// The directory of `path` and where each section's and table's stored bytes are. Throws InputError naming
 // the file (and the material) when it cannot be read or is damaged.
 StoredLibrary read_baked_file(const std::string& path);
 

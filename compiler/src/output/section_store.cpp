@@ -71,7 +71,7 @@ SectionSpill::SectionSpill(const std::string& output) : SectionStore(nullptr, ou
   ::unlink(path_.c_str());  // gone from the folder now; the space is freed when it is closed
 }
 
-void SectionSpill::park(MaterialSection* s) {
+void SectionSpill::park(StoredBytes* s) {
   s->size = s->bytes.size();
   s->checksum = fb::section_checksum(s->bytes.data(), s->bytes.size());
   std::lock_guard<std::mutex> lock(mutex_);

@@ -12,7 +12,7 @@
 
 namespace brdfbake::compiler {
 
-struct MaterialSection;
+struct StoredBytes;
 
 class SectionStore {
  public:
@@ -61,7 +61,7 @@ class SectionSpill : public SectionStore {
 
   // Moves s->bytes to the spill (thread-safe): s keeps their size and checksum, and where
   // they are.
-  void park(MaterialSection* s);
+  void park(StoredBytes* s);
 
  private:
   std::uint64_t end_ = 0;

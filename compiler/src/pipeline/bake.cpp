@@ -23,11 +23,12 @@
 namespace brdfbake::compiler {
 namespace {
 
-// The sections of the reuse files, by name (an earlier file's first), the files that hold them,
-// and the names of the first file. Files of another version or generator offer nothing;
-// unreadable ones are warned of.
+// The sections of the reuse files, by name (an earlier file's first), their measured tables,
+// the files that hold them, and the names of the first file. Files of another version or
+// generator offer nothing; unreadable ones are warned of.
 struct ReusePool {
   std::map<std::string, MaterialSection> sections;
+  std::vector<TableSection> tables;
   std::vector<std::unique_ptr<StoredFile>> files;
   std::set<std::string> first_file_names;
 };
@@ -51,6 +52,7 @@ ReusePool load_reuse_pool(const BakeOptions& options) {
       continue;
     }
     for (MaterialSection& s : stored.sections) pool.sections.emplace(s.name, std::move(s));
+    for (TableSection& t : stored.tables) pool.tables.push_back(std::move(t));
     pool.files.push_back(std::move(stored.file));
   }
   return pool;
@@ -70,10 +72,11 @@ MaterialBakeSummary reused_summary(const MaterialSpec& spec, const MaterialSecti
   return s;
 }
 
-// Bakes every slice of `materials` over the thread pool and appends their sections, each
-// parked in `spill` as it finishes.
+// Bakes every slice of `materials` over the thread pool and appends their sections and the
+// measured tables they name (each once), each parked in `spill` as it finishes.
 std::vector<MaterialBakeSummary> build_materials(const std::vector<const MaterialSpec*>& materials, const BakeOptions& options,
-                                                 SectionSpill* spill, std::vector<MaterialSection>* sections);
+                                                 SectionSpill* spill, std::vector<MaterialSection>* sections,
+                                                 std::vector<TableSection>* tables);
 
 }  // namespace
 
@@ -96,7 +99,8 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
     }
   }
   SectionSpill spill(out_path);
-  std::vector<MaterialBakeSummary> baked = build_materials(to_bake, options, &spill, &sections);
+  std::vector<TableSection> tables;
+  std::vector<MaterialBakeSummary> baked = build_materials(to_bake, options, &spill, &sections, &tables);
   for (std::size_t k = 0; k < baked.size(); ++k) report.materials[baked_at[k]] = std::move(baked[k]);
   report.rebuilt = to_bake.size();
   report.reused = all.size() - to_bake.size();
@@ -104,7 +108,9 @@ BakeReport bake(const std::vector<MaterialSpec>& all, const std::string& out_pat
   if (library.empty())
     for (const MaterialSpec& m : all) library.insert(m.name);
   for (const std::string& name : pool.first_file_names) report.removed += library.count(name) == 0;
-  write_library_file(out_path, std::move(sections));
+  // A reused material's table is in the file it came from, if no material baked now made it.
+  for (TableSection& t : pool.tables) tables.push_back(std::move(t));
+  write_library_file(out_path, std::move(sections), std::move(tables));
   return report;
 }
 
@@ -120,6 +126,13 @@ namespace {
 // One material in flight: it exists only from its first slice's job to its last (which
 // serialises it), and so do its evaluator, measured table and slices; so a bake holds the
 // trees of the few materials the threads are working on, not of the whole library.
+// The measured tables of a bake, each serialised once, by the first material to finish with it.
+struct TableWork {
+  std::mutex mutex;
+  std::set<TableKey> claimed;
+  std::vector<TableSection> made;
+};
+
 struct MaterialWork {
   explicit MaterialWork(std::size_t slice_count) : remaining(slice_count) {}
   std::mutex mutex;                         // guards the creation of brdf, measured and slices
@@ -166,9 +179,23 @@ MaterialBakeSummary summarize(const MaterialSpec& spec, const std::vector<BuiltS
   return s;
 }
 
+// Serialises spec's measured table and parks it in the spill, unless another material claimed it.
+void finish_table(const MaterialSpec& spec, const std::vector<float>& measured, SectionSpill* spill, TableWork* tables) {
+  const TableKey key{spec.measured_digest, spec.measured_half};
+  {
+    std::lock_guard<std::mutex> lock(tables->mutex);
+    if (!tables->claimed.insert(key).second) return;
+  }
+  TableSection table = serialize_table(spec, measured);
+  spill->park(&table);
+  std::lock_guard<std::mutex> lock(tables->mutex);
+  tables->made.push_back(std::move(table));
+}
+
 // The last slice of `spec` is built: copies the normal-incidence slice to every azimuth,
-// serialises the material, parks its section in the spill and gives its summary.
-MaterialBakeSummary finish_material(const MaterialSpec& spec, SectionSpill* spill, MaterialWork* w, MaterialSection* section) {
+// serialises the material (and its table), parks its section in the spill and gives its summary.
+MaterialBakeSummary finish_material(const MaterialSpec& spec, SectionSpill* spill, MaterialWork* w, MaterialSection* section,
+                                    TableWork* tables) {
   for (int p = 1; p < spec.azimuths.count; ++p) {
     BuiltSlice& copy = w->slices[std::size_t(p)];
     copy = w->slices[0];
@@ -177,7 +204,8 @@ MaterialBakeSummary finish_material(const MaterialSpec& spec, SectionSpill* spil
   }
   MaterialBakeSummary summary = summarize(spec, w->slices, w->seconds);
   const std::vector<float>& measured = spec.measured_rgb.empty() ? w->measured : spec.measured_rgb;
-  *section = serialize_material(spec, measured, w->slices, summary.evaluations);
+  *section = serialize_material(spec, w->slices, summary.evaluations);
+  if (section->table) finish_table(spec, measured, spill, tables);
   summary.stored_bytes = section->bytes.size();
   summary.raw_bytes = section->raw_size;
   spill->park(section);
@@ -204,7 +232,8 @@ MaterialWork& work_of(std::vector<std::unique_ptr<MaterialWork>>* work, std::mut
 }
 
 std::vector<MaterialBakeSummary> build_materials(const std::vector<const MaterialSpec*>& materials, const BakeOptions& options,
-                                                 SectionSpill* spill, std::vector<MaterialSection>* sections) {
+                                                 SectionSpill* spill, std::vector<MaterialSection>* sections,
+                                                 std::vector<TableSection>* tables) {
   // Job k is a built slice; first_job[m] is material m's first (jobs run in index order, so
   // materials finish nearly in order and few are in flight at once).
   std::vector<std::size_t> first_job(materials.size() + 1, 0);
@@ -214,6 +243,7 @@ std::vector<MaterialBakeSummary> build_materials(const std::vector<const Materia
   std::vector<MaterialBakeSummary> summaries(materials.size());
   std::vector<MaterialSection> finished(materials.size());
   std::atomic<std::size_t> done{0};
+  TableWork table_work;
   const std::size_t total = first_job.back();
   parallel_for(total, options.threads, [&](std::size_t k) {
     const std::size_t m = std::size_t(std::upper_bound(first_job.begin(), first_job.end(), k) - first_job.begin()) - 1;
@@ -231,13 +261,14 @@ std::vector<MaterialBakeSummary> build_materials(const std::vector<const Materia
                                  spec.label + " slice " + std::to_string(slot));
     w.seconds[slot] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (w.remaining.fetch_sub(1) == 1) {  // the last slice: every other write to w happened before
-      summaries[m] = finish_material(spec, spill, &w, &finished[m]);
+      summaries[m] = finish_material(spec, spill, &w, &finished[m], &table_work);
       std::lock_guard<std::mutex> lock(work_mutex);
       work[m].reset();
     }
     if (options.progress) options.progress(++done, total);
   });
   for (MaterialSection& s : finished) sections->push_back(std::move(s));
+  for (TableSection& t : table_work.made) tables->push_back(std::move(t));
   return summaries;
 }
 
@@ -256,6 +287,7 @@ std::vector<MaterialSpec> shard_of(const std::vector<MaterialSpec>& materials, i
 
 void merge_baked_files(const std::vector<std::string>& inputs, const std::string& out_path) {
   std::vector<MaterialSection> sections;
+  std::vector<TableSection> tables;  // every input's: the writer keeps each once
   std::vector<std::unique_ptr<StoredFile>> files;  // where the sections are
   std::map<std::string, std::string> source;  // material name → the input holding it
   std::string version_from, generator;
@@ -273,12 +305,13 @@ void merge_baked_files(const std::vector<std::string>& inputs, const std::string
       if (!fresh) throw InputError(path + ": material '" + s.name + "' is also in " + it->second);
       sections.push_back(std::move(s));
     }
+    for (TableSection& t : stored.tables) tables.push_back(std::move(t));
     files.push_back(std::move(stored.file));
   }
   if (version != kFormatVersion || generator != generator_id())
     throw InputError(version_from + ": format version " + std::to_string(version) + " of " + generator + ", but this brdfbake writes " +
                      std::to_string(kFormatVersion) + " as " + generator_id());
-  write_library_file(out_path, std::move(sections));
+  write_library_file(out_path, std::move(sections), std::move(tables));
 }
 
 }  // namespace brdfbake::compiler

@@ -25,8 +25,9 @@ class BrdfModel;  // brdfbake/models.h: the evaluators, for tools that call them
 // 6: every section and the directory carry an XXH3-64 checksum, checked as they are loaded.
 // 7: the sections follow the directory instead of lying inside it (schema/baked_library.fbs);
 //    a measured table's lookup at normal incidence reads one φd bin (models/merl.h).
-// 8: a measured table may be stored in half precision (MaterialData.measured_half).
-inline constexpr std::uint32_t kFormatVersion = 8;
+// 8: a measured table may be stored in half precision.
+// 9: measured tables have sections of their own, one shared by every material that names it.
+inline constexpr std::uint32_t kFormatVersion = 9;
 
 enum class SampleStatus : std::uint8_t {
   ok = 0,

@@ -23,7 +23,8 @@ inline std::uint64_t section_checksum(const std::uint8_t* bytes, std::size_t siz
 
 // The directory's values, each framed by its size: the format version, the generator and the
 // section area's size, then every entry's name, model, content hash, compression, sizes, place,
-// section checksum and bake key.
+// section checksum, bake key and measured table, then every measured table's digest, precision,
+// compression, sizes, place and checksum.
 class DirectoryChecksum {
  public:
   DirectoryChecksum(std::uint32_t format_version, std::string_view generator, std::uint64_t sections_size) {
@@ -34,7 +35,8 @@ class DirectoryChecksum {
   }
 
   void add_entry(std::string_view name, Model model, std::uint64_t content_hash, Compression compression, std::uint64_t raw_size,
-                 std::uint64_t section_offset, std::uint64_t section_size, std::uint64_t section_checksum, const Hash128* bake_key) {
+                 std::uint64_t section_offset, std::uint64_t section_size, std::uint64_t section_checksum, const Hash128* bake_key,
+                 std::int32_t measured_table) {
     text(name);
     value(static_cast<std::uint8_t>(model));
     value(content_hash);
@@ -45,6 +47,18 @@ class DirectoryChecksum {
     value(section_checksum);
     value(bake_key ? bake_key->lo() : 0);
     value(bake_key ? bake_key->hi() : 0);
+    value(measured_table);
+  }
+  void add_table(const Hash128* digest, bool half, Compression compression, std::uint64_t raw_size, std::uint64_t section_offset,
+                 std::uint64_t section_size, std::uint64_t section_checksum) {
+    value(digest ? digest->lo() : 0);
+    value(digest ? digest->hi() : 0);
+    value(static_cast<std::uint8_t>(half));
+    value(static_cast<std::uint8_t>(compression));
+    value(raw_size);
+    value(section_offset);
+    value(section_size);
+    value(section_checksum);
   }
   std::uint64_t digest() const { return XXH3_64bits_digest(&state_); }
 

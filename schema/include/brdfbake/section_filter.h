@@ -1,7 +1,8 @@
 // The reversible filter a compressed section passes through before zstd
-// (fb::Compression::zstd): the compiler applies it to every slice's nodes and leaves and to a
-// measured table, the runtime undoes it after inflating, so the MaterialData it verifies and
-// samples from is the one the compiler built, byte for byte.
+// (fb::Compression::zstd): the compiler applies it to every slice's nodes and leaves, the
+// runtime undoes it after inflating, so the MaterialData it verifies and samples from is the
+// one the compiler built, byte for byte. (A measured table has its own section and planes:
+// table_planes.h.)
 //
 // What zstd gains, in three steps:
 // - Leaves from the tree: walking the links gives every leaf its square, and a leaf's
@@ -14,7 +15,7 @@
 //   leaf node names leaf j, so links become residuals from that prediction, zero for every
 //   tree the compiler writes but a half's two mirror links.
 // - Byte planes: links as 4 planes; leaves as their 8 rectangle bytes, then the bounds as 4
-//   planes, most significant first; a measured table's floats as 4 planes (halves as 2).
+//   planes, most significant first.
 // Together they take the brushed Ward–Dür example to about half its unfiltered size after zstd
 // (docs/performance.md).
 // Every step is a bijection on any bytes (residuals modulo 2^16, 2^32 or 2^31 under the kept
@@ -207,21 +208,12 @@ inline void arrays(const Arrays& a, const Arrays* const below[2], bool forward, 
 
 }  // namespace filter_detail
 
-// Filters (forward) or restores (!forward) every slice's arrays and the measured table of a
-// MaterialData in place.
+// Filters (forward) or restores (!forward) every slice's arrays of a MaterialData in place.
 // Restoring needs a buffer the FlatBuffers verifier has passed, and the verifier again after:
 // a damaged file's arrays may overlap each other or the sizes and offsets around them, so every
 // array's span is read before any is written (writes stay inside the buffer), and what the
 // writes did to the structure is for the second verification to judge.
 inline void filter_section(MaterialData* d, bool forward) {
-  // A measured table's floats as 4 byte planes: their sign-and-exponent bytes and high
-  // mantissas are alike from bin to bin where their low bytes are noise (docs/performance.md);
-  // a half-precision table's numbers as 2 planes, for the same reason.
-  std::uint8_t* table = nullptr;
-  std::size_t table_count = 0, table_width = 4;
-  if (auto* t = d->mutable_measured_rgb()) table = reinterpret_cast<std::uint8_t*>(t->Data()), table_count = t->size();
-  if (auto* t = d->mutable_measured_half(); t && !table)
-    table = reinterpret_cast<std::uint8_t*>(t->Data()), table_count = t->size(), table_width = 2;
   std::vector<filter_detail::Arrays> spans;
   if (auto* slices = d->mutable_slices())
     for (flatbuffers::uoffset_t i = 0; i < slices->size(); ++i) {
@@ -244,7 +236,6 @@ inline void filter_section(MaterialData* d, bool forward) {
     }
     filter_detail::arrays(spans[i], below, forward, &scratch, &squares);
   }
-  if (table) filter_detail::planes(table, table_count, table_width, forward, &scratch);
 }
 
 }  // namespace brdfbake::fb
