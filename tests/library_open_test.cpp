@@ -151,5 +151,34 @@ TEST(LibraryOpen, ANameTheFileLacksFailsTheOpen) {
   EXPECT_EQ(library.find("b-ward"), nullptr);
 }
 
+// Rejection sampling lets the inflated section go after open; section_data() inflates it again
+// on its first call, once for all threads, into the bytes a one-evaluation library keeps, and
+// the material samples as it did before.
+TEST(LibraryOpen, SectionDataIsInflatedAgainAfterOpenLetItGo) {
+  TempDir dir;
+  const std::string path = bake_three(dir);
+  auto kept = open_library(path, SliceChoice::nearest, SliceSampler::one_evaluation);
+  auto let_go = open_library(path);
+  for (std::size_t i = 0; i < let_go->size(); ++i) {
+    const Material& m = let_go->material(i);
+    const Vec3 wo = incident(30);
+    detail::Pcg32 before_rng(9), after_rng(9);
+    const BsdfSample before = m.sample(wo, UniformSource(before_rng));
+    std::vector<const std::uint8_t*> seen(8);
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < seen.size(); ++t) threads.emplace_back([&, t] { seen[t] = m.section_data(); });
+    for (std::thread& t : threads) t.join();
+    ASSERT_NE(seen[0], nullptr);
+    for (const std::uint8_t* p : seen) EXPECT_EQ(p, seen[0]) << "one copy for all threads";
+    const Material& k = kept->material(i);
+    ASSERT_EQ(m.section_size(), k.section_size());
+    EXPECT_TRUE(std::equal(seen[0], seen[0] + m.section_size(), k.section_data())) << m.name();
+    EXPECT_EQ(m.slice_info(3).node_count, flatbuffers::GetRoot<fb::MaterialData>(seen[0])->slices()->Get(3)->nodes()->size());
+    const BsdfSample after = m.sample(wo, UniformSource(after_rng));
+    EXPECT_EQ(before.wi.x, after.wi.x);
+    EXPECT_EQ(before.pdf, after.pdf);
+  }
+}
+
 }  // namespace
 }  // namespace brdfbake::test

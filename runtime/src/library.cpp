@@ -187,16 +187,18 @@ void build_one_evaluation(Material::State* st, std::size_t i, const std::vector<
   const fb::Slice* s = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i));
   detail::OneEvaluationSlice& oe = st->one_evaluation_slices[i];
   oe.nodes = reinterpret_cast<const fb::Node*>(s->nodes()->Data());
+  oe.stored_leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
   oe.half = s->half();
+  const std::uint32_t stored_count = s->leaves()->size();
   float* sampled = &st->leaf_densities[*at];
   float* stored = sampled + ss.leaf_count;
-  *at += ss.leaf_count + ss.stored_leaf_count;
+  *at += ss.leaf_count + stored_count;
   const double whole = double(ss.leaf_count) * detail::kSlotParts;
   double in_disk = 0;
-  for (std::uint32_t j = 0; j < ss.leaf_count; ++j) in_disk += double(parts[j]) / whole * disk_share(ss.stored_leaves[order[j]]);
-  std::fill(stored, stored + ss.stored_leaf_count, 0.0f);
+  for (std::uint32_t j = 0; j < ss.leaf_count; ++j) in_disk += double(parts[j]) / whole * disk_share(oe.stored_leaves[order[j]]);
+  std::fill(stored, stored + stored_count, 0.0f);
   for (std::uint32_t j = 0; j < ss.leaf_count; ++j) {
-    const double area = fb::leaf_area(ss.stored_leaves[order[j]]) * (1 + ss.fold_x + ss.fold_y);
+    const double area = fb::leaf_area(oe.stored_leaves[order[j]]) * (1 + ss.fold_x + ss.fold_y);
     sampled[j] = in_disk > 0 ? static_cast<float>(double(parts[j]) / whole / (area * in_disk)) : 0.0f;
     stored[order[j]] = sampled[j];
   }
@@ -210,18 +212,20 @@ void build_one_evaluation(Material::State* st, std::size_t i, const std::vector<
 // parts_i / (n · 65536); bound_i becomes parts_i · c / area_i, with c the least factor at which
 // no bound falls below the stored one, so that pick probability and area · bound stay in one
 // ratio (up to rounding the bound up to a float) and the samples stay exactly ∝ g. That raises
-// the mean trials by at most 1/65535. The stored leaves and envelope stay as they are, for
-// the batch's stratified pass and for the figures a file reports.
+// the mean trials by at most 1/65535. These leaves are all sampling reads, the batch's
+// stratified pass included; the file's leaves stay as they are, for SliceSampler::
+// one_evaluation's pdf and for section_data().
 std::string build_alias_tables(Material::State* st) {
+  auto stored_leaves = [st](std::size_t i) { return st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i))->leaves(); };
   // Leaves without volume (the slivers standing for squares off the disk: 14 % of a brushed
   // Ward–Dür's) are never picked, so sampling leaves them out, and its slots with them.
-  auto picked = [](const detail::SliceState& ss) {
-    std::uint32_t with_volume = 0;
-    for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) with_volume += ss.stored_leaves[k].bound() > 0;
-    return with_volume > 0 ? with_volume : ss.stored_leaf_count;
-  };
   std::size_t total = 0, stored_total = 0;
-  for (detail::SliceState& ss : st->slices) total += ss.leaf_count = picked(ss), stored_total += ss.stored_leaf_count;
+  for (std::size_t i = 0; i < st->slices.size(); ++i) {
+    std::uint32_t with_volume = 0;
+    for (const fb::Leaf* l : *stored_leaves(i)) with_volume += l->bound() > 0;
+    st->slices[i].leaf_count = with_volume > 0 ? with_volume : stored_leaves(i)->size();
+    total += st->slices[i].leaf_count, stored_total += stored_leaves(i)->size();
+  }
   st->alias.resize(total);
   st->sampled_leaves.resize(total);
   if (st->one_evaluation) st->one_evaluation_slices.resize(st->slices.size()), st->leaf_densities.resize(total + stored_total);
@@ -233,12 +237,13 @@ std::string build_alias_tables(Material::State* st) {
   std::size_t at = 0;
   for (std::size_t i = 0; i < st->slices.size(); ++i) {
     detail::SliceState& ss = st->slices[i];
-    volume.resize(ss.stored_leaf_count);
+    const fb::Leaf* stored = reinterpret_cast<const fb::Leaf*>(stored_leaves(i)->Data());
+    volume.resize(stored_leaves(i)->size());
     double sum = 0;
-    for (std::uint32_t k = 0; k < ss.stored_leaf_count; ++k) sum += volume[k] = fb::leaf_volume(ss.stored_leaves[k]);
-    ss.stored_envelope = sum;
+    for (std::size_t k = 0; k < volume.size(); ++k) sum += volume[k] = fb::leaf_volume(stored[k]);
     const double envelope = st->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i))->envelope();
-    if (!(std::fabs(ss.envelope() - envelope) <= 1e-9 * envelope)) return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
+    if (!(std::fabs(sum * (1 + ss.fold_x + ss.fold_y) - envelope) <= 1e-9 * envelope))
+      return "slice " + std::to_string(i) + " has an envelope that does not match its leaves";
     order_by_volume(volume, &order);
     const std::uint32_t n = ss.leaf_count;  // the first n of `order`: the leaves with volume
     sorted.resize(n);
@@ -249,11 +254,13 @@ std::string build_alias_tables(Material::State* st) {
     for (std::uint32_t k = 0; k < n; ++k)
       if (parts[k] > 0) c = std::max(c, sorted[k] / double(parts[k]));
     fb::Leaf* out = &st->sampled_leaves[at];
+    ss.kept_envelope = 0;
     for (std::uint32_t k = 0; k < n; ++k) {
-      const fb::Leaf& leaf = ss.stored_leaves[order[k]];
+      const fb::Leaf& leaf = stored[order[k]];
       const float bound = parts[k] > 0 ? float_at_least(double(parts[k]) * c / fb::leaf_area(leaf)) : 0.0f;
       if (!std::isfinite(bound)) return "slice " + std::to_string(i) + " leaf " + std::to_string(order[k]) + " has a bound too large to sample";
       out[k] = fb::Leaf(leaf.x0(), leaf.y0(), leaf.width(), leaf.height(), bound);
+      ss.kept_envelope += fb::leaf_volume(out[k]);
     }
     builder.build(parts.data(), n, &st->alias[at]);
     if (st->one_evaluation) build_one_evaluation(st, i, order, parts, &density_at);
@@ -279,9 +286,9 @@ std::string verify_material(const fb::MaterialData& d, const models::Merl& measu
   if (d.slices() == nullptr || d.slices()->size() != std::size_t(nt) * np) return "has a slice count that does not match its settings";
   if ((d.model() == fb::Model::merl) != (measured.rgb != nullptr || measured.rgb_half != nullptr))
     return d.model() == fb::Model::merl ? "merl material without a measured table" : "names a measured table but is not merl";
-  const auto* coef = d.coefficients();
-  if (!BrdfModel::from_coefficients(static_cast<ModelId>(d.model()), coef ? coef->data() : nullptr, coef ? coef->size() : 0,
-                                    measured, &st->brdf))
+  if (d.coefficients() != nullptr) st->coefficients.assign(d.coefficients()->begin(), d.coefficients()->end());
+  if (!BrdfModel::from_coefficients(static_cast<ModelId>(d.model()), st->coefficients.data(), st->coefficients.size(), measured,
+                                    &st->brdf))
     return "has coefficients that do not fit its model";
   st->name = d.name()->str();
   st->theta_slices = nt;
@@ -298,6 +305,7 @@ std::string verify_material(const fb::MaterialData& d, const models::Merl& measu
   if (st->half_turn_mirror) st->nearest_phi.build(set->phi_origin(), np);
   st->data = &d;
   st->slices.resize(d.slices()->size());
+  st->infos.reserve(d.slices()->size());
   for (flatbuffers::uoffset_t i = 0; i < d.slices()->size(); ++i) {
     const fb::Slice* s = d.slices()->Get(i);
     if (s == nullptr) return "slice " + std::to_string(i) + " is missing";
@@ -310,8 +318,7 @@ std::string verify_material(const fb::MaterialData& d, const models::Merl& measu
     ss.wo = incident.wo;
     ss.integral = s->integral();
     ss.inv_integral = s->integral() > 0 ? 1.0 / s->integral() : 0.0;
-    ss.stored_leaves = reinterpret_cast<const fb::Leaf*>(s->leaves()->Data());
-    ss.stored_leaf_count = s->leaves()->size();
+    st->infos.push_back({s->theta(), s->phi(), s->integral(), s->envelope(), s->nodes()->size(), s->leaves()->size()});
     ss.map = static_cast<DiskMap>(set->disk_map());
     ss.fold_x = s->half() == fb::SliceHalf::left ? 1.0 : 0.0;
     ss.fold_y = s->half() == fb::SliceHalf::lower ? 1.0 : 0.0;
@@ -345,8 +352,46 @@ std::string load_table(TableSlot* t, const detail::MappedFile& file) {
   return t->error;
 }
 
-// Loads one material: its measured table, its section's checksum, then inflate, verify, restore
-// and check, then its tables. Returns the problem, or "" with slot->state set.
+// Material e's section from its stored bytes: the checksum, then inflate (into *owned) and
+// restore for a zstd section, the FlatBuffers verifier on what the runtime reads. Returns "" with
+// *section and *size set, or the problem.
+std::string read_section(const fb::MaterialEntry& e, const std::uint8_t* stored, const detail::MappedFile& file,
+                         std::unique_ptr<std::uint64_t[]>* owned, const std::uint8_t** section, std::size_t* size) {
+  std::size_t stored_size = static_cast<std::size_t>(e.section_size());  // within the mapped file: checked at open
+  if (fb::section_checksum(stored, stored_size) != e.section_checksum()) return "section checksum mismatch: the section is damaged";
+  if (e.raw_size() > kMaxSectionBytes) return "section size out of range";
+  *section = stored, *size = stored_size;
+  if (e.compression() == fb::Compression::zstd) {
+    const unsigned long long frame = ZSTD_getFrameContentSize(stored, stored_size);
+    if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e.raw_size())
+      return "compressed section does not declare the promised size";
+    auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
+    const std::size_t got = ZSTD_decompress(buffer.get(), frame, stored, stored_size);
+    if (ZSTD_isError(got) || got != frame) return "compressed section is corrupt";
+    file.release(stored, stored_size);  // read once: its pages need not stay resident
+    *section = reinterpret_cast<const std::uint8_t*>(buffer.get());
+    *size = static_cast<std::size_t>(frame);
+    *owned = std::move(buffer);
+  } else if (e.compression() != fb::Compression::none) {
+    return "unknown compression";
+  } else if (stored_size != e.raw_size()) {
+    return "section size does not match the directory";
+  }
+  if (reinterpret_cast<std::uintptr_t>(*section) % 8 != 0) return "section is misaligned";
+  flatbuffers::Verifier inner(*section, *size);
+  if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification";
+  if (*owned) {  // the inflated copy's quadtrees are still filtered
+    fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(owned->get()), false);
+    flatbuffers::Verifier restored(*section, *size);
+    if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification once its quadtrees are restored";
+  }
+  return {};
+}
+
+// Loads one material: its measured table, its section, checked, then its tables. Rejection
+// sampling reads only those tables after, so an inflated section is let go (section_data()
+// inflates it again if asked) and a raw one's pages are; SliceSampler::one_evaluation keeps the
+// section for pdf(). Returns the problem, or "" with slot->state set.
 std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, SliceChoice choice, SliceSampler sampler) {
   const fb::MaterialEntry* e = slot->entry;
   models::Merl measured;
@@ -355,47 +400,31 @@ std::string load_slot(Library::Slot* slot, const detail::MappedFile& file, Slice
     if (!problem.empty()) return "measured table " + std::to_string(e->measured_table()) + ": " + problem;
     measured = slot->table->table;
   }
-  const std::uint8_t* section = slot->stored;
-  std::size_t section_size = static_cast<std::size_t>(e->section_size());  // within the mapped file: checked at open
-  if (fb::section_checksum(section, section_size) != e->section_checksum())
-    return "section checksum mismatch: the section is damaged";
-  if (e->raw_size() > kMaxSectionBytes) return "section size out of range";
+  std::unique_ptr<std::uint64_t[]> owned;
+  const std::uint8_t* section = nullptr;
+  std::size_t section_size = 0;
+  std::string problem = read_section(*e, slot->stored, file, &owned, &section, &section_size);
+  if (!problem.empty()) return problem;
   auto st = std::make_unique<Material::State>();
   st->blend_slices = choice == SliceChoice::blend;
   st->one_evaluation = sampler == SliceSampler::one_evaluation;
-  std::uint8_t* inflated = nullptr;  // a zstd section's copy, whose quadtrees are still filtered
-  if (e->compression() == fb::Compression::zstd) {
-    const unsigned long long frame = ZSTD_getFrameContentSize(section, section_size);
-    if (frame == ZSTD_CONTENTSIZE_ERROR || frame == ZSTD_CONTENTSIZE_UNKNOWN || frame != e->raw_size())
-      return "compressed section does not declare the promised size";
-    auto buffer = std::unique_ptr<std::uint64_t[]>(new std::uint64_t[(frame + 7) / 8]);
-    const std::size_t got = ZSTD_decompress(buffer.get(), frame, section, section_size);
-    if (ZSTD_isError(got) || got != frame) return "compressed section is corrupt";
-    file.release(section, section_size);  // read once: its pages need not stay resident
-    section = inflated = reinterpret_cast<std::uint8_t*>(buffer.get());
-    section_size = static_cast<std::size_t>(frame);
-    slot->inflated = std::move(buffer);
-  } else if (e->compression() != fb::Compression::none) {
-    return "unknown compression";
-  } else if (section_size != e->raw_size()) {
-    return "section size does not match the directory";
-  }
-  if (reinterpret_cast<std::uintptr_t>(section) % 8 != 0) return "section is misaligned";
-  flatbuffers::Verifier inner(section, section_size);
-  if (!inner.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification";
-  if (inflated) {
-    fb::filter_section(flatbuffers::GetMutableRoot<fb::MaterialData>(inflated), false);
-    flatbuffers::Verifier restored(section, section_size);
-    if (!restored.VerifyBuffer<fb::MaterialData>(nullptr)) return "section fails FlatBuffers verification once its quadtrees are restored";
-  }
   const fb::MaterialData* md = flatbuffers::GetRoot<fb::MaterialData>(section);
-  const std::string problem = verify_material(*md, measured, st.get());
+  problem = verify_material(*md, measured, st.get());
   if (!problem.empty()) return problem;
   if (st->name != e->name()->str()) return "section names another material";
   if (static_cast<int>(md->model()) != static_cast<int>(e->model())) return "section has another model than the directory";
   st->content_hash = e->content_hash();
-  st->section = section;
+  st->entry = e;
+  st->stored = slot->stored;
+  st->file = &file;
   st->section_size = section_size;
+  if (!st->one_evaluation && owned) {
+    st->data = nullptr;  // let go with `owned`
+  } else {
+    st->section = section;
+    if (!st->one_evaluation) file.release(section, section_size);
+    slot->inflated = std::move(owned);
+  }
   slot->state = std::move(st);
   return "";
 }
@@ -441,6 +470,20 @@ std::string index_tables(const fb::Library& lib, const std::uint8_t* area, std::
 }
 
 }  // namespace
+
+const std::uint8_t* detail::reload_section(const Material::State& st) noexcept {
+  try {
+    std::call_once(st.reload_once, [&] {
+      std::unique_ptr<std::uint64_t[]> owned;
+      const std::uint8_t* section = nullptr;
+      std::size_t size = 0;
+      if (read_section(*st.entry, st.stored, *st.file, &owned, &section, &size).empty()) st.reloaded = std::move(owned);
+    });
+  } catch (...) {
+    return nullptr;  // out of memory: call_once lets a later call try again
+  }
+  return reinterpret_cast<const std::uint8_t*>(st.reloaded.get());
+}
 
 Library::Library() noexcept = default;
 Library::~Library() = default;

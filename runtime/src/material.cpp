@@ -281,7 +281,7 @@ double leaf_density(const Material::State& m, const SliceMixture& mix, int c, co
     if (link == fb::kMirrorLink) return 0.0;  // a point on a half's axis
     if (link & fb::kLeafLinkBit) {
       const std::uint32_t k = link & ~fb::kLeafLinkBit;
-      return in_rect(s.stored_leaves[k], p) ? solid_angle_density(s.map, p, oe.stored_density[k]) : 0.0;
+      return in_rect(oe.stored_leaves[k], p) ? solid_angle_density(s.map, p, oe.stored_density[k]) : 0.0;
     }
     side *= 0.5;
     const std::uint32_t cx = p.x >= x0 + side, cy = p.y >= y0 + side;
@@ -391,13 +391,11 @@ int Material::theta_slices() const noexcept { return state_->theta_slices; }
 int Material::phi_slices() const noexcept { return state_->phi_slices; }
 SliceChoice Material::slice_choice() const noexcept { return state_->blend_slices ? SliceChoice::blend : SliceChoice::nearest; }
 SliceSampler Material::sampler() const noexcept { return state_->one_evaluation ? SliceSampler::one_evaluation : SliceSampler::rejection; }
-const std::uint8_t* Material::section_data() const noexcept { return state_->section; }
-std::size_t Material::section_size() const noexcept { return state_->section_size; }
-
-SliceInfo Material::slice_info(std::size_t i) const noexcept {
-  const fb::Slice* s = state_->data->slices()->Get(static_cast<flatbuffers::uoffset_t>(i));
-  return {s->theta(), s->phi(), s->integral(), s->envelope(), s->nodes()->size(), s->leaves()->size()};
+const std::uint8_t* Material::section_data() const noexcept {
+  return state_->section != nullptr ? state_->section : detail::reload_section(*state_);
 }
+std::size_t Material::section_size() const noexcept { return state_->section_size; }
+SliceInfo Material::slice_info(std::size_t i) const noexcept { return state_->infos[i]; }
 
 BsdfSample Material::sample(Vec3 wo, float u0, float u1) const noexcept {
   // A hash of everything the call depends on (the words of wo spread by odd multipliers, then
@@ -486,10 +484,10 @@ std::size_t Material::sample_batch(Vec3 wo_in, std::uint64_t seed, BsdfSample* o
     // endless), where the independent sampler below gives up sample by sample.
     if (share >= 64 && target > 0 && expected_rate * Material::kMaxTrials >= 1) {
       const double trials = std::floor(target / expected_rate);
-      const double stride = s.stored_envelope / trials;
+      const double stride = s.kept_envelope / trials;
       double next_at = rng.next_double() * stride, running = 0;
-      for (std::uint32_t i = 0; i < s.stored_leaf_count; ++i) {
-        const fb::Leaf& leaf = s.stored_leaves[i];
+      for (std::uint32_t i = 0; i < s.leaf_count; ++i) {
+        const fb::Leaf& leaf = s.leaves[i];
         running += fb::leaf_volume(leaf);
         for (; next_at < running; next_at += stride) {
           double px, py;

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "brdfbake/models.h"
 #include "brdfbake/runtime.h"
 #include "alias_table.h"
+#include "mapped_file.h"
 #include "nearest_azimuth.h"
 #include "nearest_elevation.h"
 
@@ -39,11 +42,11 @@ struct alignas(64) SliceState {
   // square root of every trial.
   const BrdfModel::Incident* incident = nullptr;
   double inv_integral = 0;
-  double stored_envelope = 0;  // Σ V of the stored leaves: the envelope, or half of it for a half
-  const fb::Leaf* stored_leaves = nullptr;  // as the file stores them (the batch's stratified pass)
-  std::uint32_t stored_leaf_count = 0;
-  // Σ V over the whole disk, as the file records it: a half's mirror has the same volume.
-  double envelope() const { return stored_envelope * (1 + fold_x + fold_y); }
+  // Σ V of `leaves` (their bounds as sampling uses them): the file's envelope, or half of it for
+  // a half, raised by at most 1/65535 (build_alias_tables in library.cpp).
+  double kept_envelope = 0;
+  // Σ V over the whole disk: a half's mirror has the same volume.
+  double envelope() const { return kept_envelope * (1 + fold_x + fold_y); }
 };
 static_assert(sizeof(SliceState) == 128, "two cache lines");
 
@@ -69,9 +72,10 @@ struct SliceMixture {
 // leaf by its stored nodes (library.cpp, build_one_evaluation).
 struct OneEvaluationSlice {
   const fb::Node* nodes = nullptr;
+  const fb::Leaf* stored_leaves = nullptr;  // as the file stores them, which `nodes` name
   fb::SliceHalf half = fb::SliceHalf::whole;
   const float* sampled_density = nullptr;  // of SliceState::leaves[i]
-  const float* stored_density = nullptr;   // of SliceState::stored_leaves[k]
+  const float* stored_density = nullptr;   // of stored_leaves[k]
 };
 
 }  // namespace detail
@@ -99,9 +103,26 @@ struct Material::State {
   std::vector<BrdfModel::Incident> incidents;  // one a slice where the model keeps one (SliceState::incident)
   std::vector<detail::OneEvaluationSlice> one_evaluation_slices;  // with one_evaluation only
   std::vector<float> leaf_densities;  // their densities, back to back
+  std::vector<double> coefficients;   // the model's, which `brdf` may borrow (Lafortune's lobes)
+  std::vector<SliceInfo> infos;       // slice_info(), as the file records it
+  // The MaterialData while the material is opened, and after it where sampling still reads it
+  // (SliceSampler::one_evaluation's pdf descends its nodes) or where it is the mapped file's
+  // (a raw section, whose pages are let go); else null, and section_data() inflates it again.
   const fb::MaterialData* data = nullptr;
   const std::uint8_t* section = nullptr;
   std::size_t section_size = 0;
+  // Where section_data() finds the section again (library.cpp, reload_section).
+  const fb::MaterialEntry* entry = nullptr;
+  const std::uint8_t* stored = nullptr;  // as stored, in the mapped file
+  const detail::MappedFile* file = nullptr;
+  mutable std::once_flag reload_once;
+  mutable std::unique_ptr<std::uint64_t[]> reloaded;  // the section inflated again
 };
+
+namespace detail {
+// The section of a material whose inflated copy was let go after open, inflated and checked
+// again on the first call (thread-safe); nullptr where that fails (memory, a changed file).
+const std::uint8_t* reload_section(const Material::State& st) noexcept;
+}  // namespace detail
 
 }  // namespace brdfbake
