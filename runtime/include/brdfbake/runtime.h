@@ -121,6 +121,8 @@ class Material {
   SliceChoice slice_choice() const noexcept;
   SliceSampler sampler() const noexcept;
   // The inflated MaterialData FlatBuffer (schema/baked_library.fbs), for tools that read it.
+  // Rejection sampling does not keep it after open: the first call inflates it again (thread-
+  // safe; it allocates), and returns nullptr if memory runs out or the file changed since.
   const std::uint8_t* section_data() const noexcept;
   std::size_t section_size() const noexcept;
 
