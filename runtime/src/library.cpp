@@ -46,10 +46,7 @@ BRDFBAKE_SAME_MODEL_ID(schlick_single) BRDFBAKE_SAME_MODEL_ID(schlick_double) BR
 #undef BRDFBAKE_SAME_MODEL_ID
 static_assert(int(fb::Model::MAX) + 1 == kModelCount, "ModelId and fb::Model hold different counts of models");
 
-// One slot per material the Library lists, in name order. A slot is loaded (checksum, inflate,
-// verify, tables) once: at open, or with OpenOptions::lazy at its first lookup, under its
-// once_flag; after that it is only read.
-// One slot per measured table the listed materials name, loaded with the first of them.
+// One slot per measured table the file holds, loaded with the first material that names it.
 struct TableSlot {
   const fb::MeasuredTable* entry = nullptr;
   const std::uint8_t* stored = nullptr;  // its section as stored, in the mapped file
@@ -59,13 +56,16 @@ struct TableSlot {
   std::string error;                          // why loading failed ("" if it did not)
 };
 
+// One slot per material the Library lists, in name order. A slot is loaded (checksum, inflate,
+// verify, tables) once: at open, or with OpenOptions::lazy at its first lookup, under its
+// once_flag; after that it is only read.
 struct Library::Slot {
   const fb::MaterialEntry* entry = nullptr;
   TableSlot* table = nullptr;                          // the measured table it samples, if any
   const std::uint8_t* stored = nullptr;                // its section as stored, in the mapped file
   std::string label;                                   // "material i 'name'"
   std::once_flag once;
-  std::unique_ptr<std::uint64_t[]> inflated;           // a zstd section's 8-byte aligned copy
+  std::unique_ptr<std::uint64_t[]> inflated;           // a zstd section, where SliceSampler::one_evaluation keeps it
   std::unique_ptr<Material::State> state;              // null until loaded, or if loading failed
   std::string error;                                   // why loading failed ("" if it did not)
 };
