@@ -32,6 +32,7 @@
 #include "brdfbake/baked_library_generated.h"
 #include "brdfbake/leaf_rect.h"
 #include "brdfbake/slice_half.h"
+#include "brdfbake/table_planes.h"
 
 namespace brdfbake::fb {
 namespace filter_detail {
@@ -62,11 +63,9 @@ inline void links(std::uint8_t* p, std::size_t n, bool decode) {
 inline void planes(std::uint8_t* p, std::size_t n, std::size_t size, bool split, std::vector<std::uint8_t>* scratch) {
   scratch->assign(p, p + n * size);
   const std::uint8_t* from = scratch->data();
+  if (split) return split_planes(from, n, size, p);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < size; ++j) {
-      if (split) p[j * n + i] = from[i * size + j];
-      else p[i * size + j] = from[j * n + i];
-    }
+    for (std::size_t j = 0; j < size; ++j) p[i * size + j] = from[j * n + i];
 }
 
 // Leaves: the rectangles (8 bytes a leaf) stay records, packed in front; the bounds' 4 bytes

@@ -2,8 +2,9 @@
 // MeasuredTable): n values of `width` bytes become byte 0 of every value, then byte 1, and so
 // on. Sign-and-exponent bytes and high mantissas are alike from bin to bin where low bytes are
 // noise, so zstd finds the repeats (docs/performance.md). The compiler splits a table into
-// planes before it compresses; the runtime restores the values from the inflated stream piece
-// by piece, so it never holds the planes and the table at once.
+// planes before it compresses (and the section filter a tree's links and bounds: section_filter.h);
+// the runtime restores a table's values from the inflated stream piece by piece, so it never
+// holds the planes and the table at once.
 #pragma once
 
 #include <cstddef>
